@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(lsma VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LSMA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LSMA_BUILD_BENCH "Build the Google Benchmark programs" OFF)
+option(LSMA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(LSMA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The library: one folder per concern, each listing its own sources.
+add_library(lsma_lib STATIC)
+set_target_properties(lsma_lib PROPERTIES OUTPUT_NAME lsma)
+target_include_directories(lsma_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(lsma_lib PUBLIC LSMA_VERSION="${PROJECT_VERSION}"
+  LSMA_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(lsma_lib PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
+  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+add_subdirectory(src/lsma)
+
+# The command-line program, built to build/lsma.
+add_executable(lsma apps/lsma_main.cpp)
+target_link_libraries(lsma PRIVATE lsma_lib CLI11::CLI11)
+set_target_properties(lsma PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(LSMA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LSMA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

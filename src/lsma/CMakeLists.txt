@@ -1,0 +1,4 @@
+# Each concern lists its own sources.
+foreach(dir core fem mesh lattice mapping bc statics io run verify)
+  add_subdirectory(${dir})
+endforeach()

@@ -1,14 +1,17 @@
 #include "lsma/core/error.hpp"
 
+#include <sstream>
+
 namespace lsma {
 
 std::string SourcePos::str() const {
-  std::string s = file.empty() ? std::string("<input>") : file;
+  std::ostringstream s;
+  s << (file.empty() ? "<input>" : file);
   if (line > 0) {
-    s += ":" + std::to_string(line);
-    if (column > 0) s += ":" + std::to_string(column);
+    s << ':' << line;
+    if (column > 0) s << ':' << column;
   }
-  return s;
+  return s.str();
 }
 
 InputError::InputError(const SourcePos& pos, const std::string& what)

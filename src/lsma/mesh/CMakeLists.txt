@@ -3,4 +3,5 @@ target_sources(lsma_lib PRIVATE
   gmsh_reader.cpp
   structured_mesh.cpp
   node_sets.cpp
+  boundary_edges.cpp
 )

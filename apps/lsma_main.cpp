@@ -1,0 +1,93 @@
+// lsma: the command-line program. Parses options, calls the library, and is the only place
+// that catches: every error surfaces here as one message on stderr and a non-zero exit.
+//   lsma run DECK --out DIR      static analysis of a deck -> DIR/summary.json, DIR/lattice.vtu
+//   lsma audit DECK              does the spring network reproduce the FE stiffness?
+//   lsma verify [STUDY...] --out DIR   the paper's verification studies -> DIR/report.md
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "lsma/core/error.hpp"
+#include "lsma/io/deck.hpp"
+#include "lsma/mapping/audit.hpp"
+#include "lsma/run/problem.hpp"
+#include "lsma/run/static_run.hpp"
+#include "lsma/verify/studies.hpp"
+
+namespace {
+
+int cmd_run(const std::string& deck_path, const std::string& out_dir, bool quiet) {
+  lsma::Problem p = lsma::build_problem(lsma::read_deck(deck_path));
+  const lsma::StaticRun run = lsma::run_static(p);
+  lsma::write_static_outputs(out_dir, p, run);
+  if (!quiet) {
+    std::printf("%s: %d nodes, %d springs, residual %.2e\n", deck_path.c_str(), p.lattice.n_nodes(),
+                p.lattice.n_springs(), run.solution.relative_residual);
+    for (const auto& pr : run.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
+    std::printf("wrote %s/summary.json%s\n", out_dir.c_str(), p.deck.output.vtu ? " and lattice.vtu" : "");
+  }
+  return 0;
+}
+
+int cmd_audit(const std::string& deck_path, unsigned seed) {
+  const lsma::Deck deck = lsma::read_deck(deck_path);
+  lsma::Problem p = lsma::build_problem(deck);
+  const auto a = lsma::audit_mapping(p.mesh, p.fe, p.lattice, p.max_block_row_sum, seed);
+  std::printf("deck                %s\n%s", deck_path.c_str(), lsma::to_text(a, p.fe.model).c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"lsma: lattice spring model with angle springs (Wang et al., TAFM 2020)"};
+  app.set_version_flag("--version", std::string("lsma ") + LSMA_VERSION);
+  app.require_subcommand(1);
+
+  std::string deck, out_dir;
+  bool quiet = false;
+  unsigned seed = 1;
+  auto* run = app.add_subcommand("run", "static analysis of a deck; writes DIR/summary.json and DIR/lattice.vtu");
+  run->add_option("deck", deck, "TOML input deck (see docs/deck.md)")->required();
+  run->add_option("--out", out_dir, "output directory (created; files are replaced atomically)")->required();
+  run->add_flag("--quiet,-q", quiet, "print nothing on success");
+
+  auto* audit = app.add_subcommand("audit", "check that the springs reproduce K*delta of the FE model");
+  audit->add_option("deck", deck, "TOML input deck")->required();
+  audit->add_option("--seed", seed, "seed of the random delta")->capture_default_str();
+
+  std::vector<std::string> names;
+  std::string verify_out = "verify-out";
+  auto* verify = app.add_subcommand("verify", "run the paper's verification studies (all when none is named)");
+  std::string study_list;
+  for (const auto& s : lsma::studies()) study_list += "\n  " + s.name + ": " + s.summary;
+  verify->add_option("studies", names, "studies to run:" + study_list);
+  verify->add_option("--out", verify_out, "output directory")->capture_default_str();
+  verify->add_flag("--quiet,-q", quiet, "no progress lines");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run) return cmd_run(deck, out_dir, quiet);
+    if (*audit) return cmd_audit(deck, seed);
+    if (*verify) {
+      lsma::run_studies(names, verify_out, [&](const std::string& line) {
+        if (!quiet) std::cerr << line << std::endl;
+      });
+      if (!quiet) std::cerr << "wrote " << verify_out << "/report.md" << std::endl;
+      return 0;
+    }
+  } catch (const lsma::InputError& e) {
+    std::cerr << e.what() << std::endl;
+    return 2;
+  } catch (const lsma::SolveError& e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << std::endl;
+    return 4;
+  }
+  return 0;
+}

@@ -1,0 +1,25 @@
+#include "lsma/fem/element_model.hpp"
+
+namespace lsma {
+
+std::string to_string(ElementModel m) { return m == ElementModel::lsma ? "lsma" : "cst"; }
+
+std::optional<ElementModel> parse_element_model(std::string_view name) {
+  if (name == "lsma") return ElementModel::lsma;
+  if (name == "cst") return ElementModel::cst;
+  return std::nullopt;
+}
+
+int dofs_per_node(ElementModel m) { return m == ElementModel::cst ? 2 : 3; }
+
+Matrix9d element_stiffness_3dof(ElementModel m, const Corners& c, const Eigen::Matrix3d& D,
+                                double thickness) {
+  if (m == ElementModel::lsma) return allman_stiffness(c, D, thickness);
+  const Matrix6d k6 = cst_stiffness(c, D, thickness);
+  Matrix9d k9 = Matrix9d::Zero();
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) k9.block<2, 2>(3 * a, 3 * b) = k6.block<2, 2>(2 * a, 2 * b);
+  return k9;
+}
+
+}  // namespace lsma

@@ -1,0 +1,29 @@
+// Which element the lattice is mapped from. "lsma" is the paper's model (Allman's 9-DOF
+// triangle, springs with normal, shear and angle stiffness); "cst" is the paper's baseline
+// "without angle spring" (constant-strain triangle, no phi).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "lsma/fem/elements.hpp"
+
+namespace lsma {
+
+enum class ElementModel { lsma, cst };
+
+std::string to_string(ElementModel m);
+std::optional<ElementModel> parse_element_model(std::string_view name);
+
+/// Active DOFs per node in the FE model: 3 (u, v, phi) for lsma, 2 (u, v) for cst.
+int dofs_per_node(ElementModel m);
+/// Whether phi is a degree of freedom of the model.
+inline bool has_rotation(ElementModel m) { return dofs_per_node(m) == 3; }
+
+/// Element stiffness in the lattice's uniform layout of 3 DOFs per node (u, v, phi);
+/// for cst the phi rows and columns are zero.
+Matrix9d element_stiffness_3dof(ElementModel m, const Corners& c, const Eigen::Matrix3d& D,
+                                double thickness);
+
+}  // namespace lsma

@@ -1,0 +1,31 @@
+// Isotropic linear elasticity in 2D: the D matrix of spec §2 for plane stress or strain.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace lsma {
+
+enum class PlaneState { stress, strain };
+
+/// "stress" / "strain"
+std::string to_string(PlaneState p);
+
+/// Isotropic material. Units: E [Pa], density [kg/m^3].
+struct Material {
+  std::string name;
+  double E = 0.0;
+  double nu = 0.0;
+  double density = 0.0;
+};
+
+/// Whether nu is physically admissible for the plane state (finite, positive-definite D):
+/// plane stress -1 < nu <= 0.5 ... strictly < 1 is enough for D, but a 3D isotropic solid
+/// needs nu <= 0.5; plane strain needs -1 < nu < 0.5 (D is singular at 0.5).
+bool poisson_ratio_admissible(double nu, PlaneState p);
+
+/// Stress = D * (eps_xx, eps_yy, gamma_xy). Spec §2.
+Eigen::Matrix3d elasticity_matrix(double E, double nu, PlaneState p);
+
+}  // namespace lsma

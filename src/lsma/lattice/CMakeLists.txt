@@ -1,0 +1,1 @@
+target_sources(lsma_lib PRIVATE lattice.cpp spring_measures.cpp)

@@ -1,0 +1,73 @@
+#include "lsma/lattice/lattice.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lsma {
+
+void NodeArrays::resize(int n) {
+  for (auto* a : {&x0, &y0, &u, &v, &phi, &mass, &inertia}) a->assign(n, 0.0);
+  fixed.assign(n, 0);
+}
+
+void SpringArrays::resize(int m) {
+  i.assign(m, 0);
+  j.assign(m, 0);
+  block.assign(9 * static_cast<std::size_t>(m), 0.0);
+  length0.assign(m, 0.0);
+  region.assign(m, 0);
+  on_interface.assign(m, 0);
+  state.assign(m, SpringState::intact);
+}
+
+void Lattice::build_adjacency() {
+  const int n = n_nodes(), m = n_springs();
+  adjacency.offset.assign(n + 1, 0);
+  for (int s = 0; s < m; ++s) {
+    ++adjacency.offset[springs.i[s] + 1];
+    ++adjacency.offset[springs.j[s] + 1];
+  }
+  for (int a = 0; a < n; ++a) adjacency.offset[a + 1] += adjacency.offset[a];
+  adjacency.spring.assign(2 * static_cast<std::size_t>(m), 0);
+  std::vector<int> fill(adjacency.offset.begin(), adjacency.offset.end() - 1);
+  for (int s = 0; s < m; ++s) {  // increasing s, so each node's list is sorted
+    adjacency.spring[fill[springs.i[s]]++] = s;
+    adjacency.spring[fill[springs.j[s]]++] = s;
+  }
+}
+
+SpringFrameStiffness spring_frame_stiffness(const Lattice& lat, int s) {
+  const auto& nd = lat.nodes;
+  const int i = lat.springs.i[s], j = lat.springs.j[s];
+  const double dx = nd.x0[j] - nd.x0[i], dy = nd.y0[j] - nd.y0[i];
+  const double len = std::hypot(dx, dy);
+  const double nx = dx / len, ny = dy / len;
+  const double* S = &lat.springs.block[9 * static_cast<std::size_t>(s)];
+  // n^T S n, s^T S s with s = (-ny, nx); z^T S z = S(2,2).
+  const double k_n = nx * (S[0] * nx + S[1] * ny) + ny * (S[3] * nx + S[4] * ny);
+  const double k_s = -ny * (-S[0] * ny + S[1] * nx) + nx * (-S[3] * ny + S[4] * nx);
+  return {k_n, k_s, S[8]};
+}
+
+void linear_spring_forces(const Lattice& lat, const double* u, const double* v,
+                          const double* phi, double* fu, double* fv, double* fphi) {
+  const int n = lat.n_nodes();
+  std::fill(fu, fu + n, 0.0);
+  std::fill(fv, fv + n, 0.0);
+  std::fill(fphi, fphi + n, 0.0);
+  const auto& sp = lat.springs;
+  for (int s = 0; s < sp.size(); ++s) {
+    if (sp.state[s] != SpringState::intact) continue;
+    const int i = sp.i[s], j = sp.j[s];
+    const double* S = &sp.block[9 * static_cast<std::size_t>(s)];
+    const double d0 = u[j] - u[i], d1 = v[j] - v[i], d2 = phi[j] - phi[i];
+    fu[i] += S[0] * d0 + S[1] * d1 + S[2] * d2;
+    fv[i] += S[3] * d0 + S[4] * d1 + S[5] * d2;
+    fphi[i] += S[6] * d0 + S[7] * d1 + S[8] * d2;
+    fu[j] -= S[0] * d0 + S[3] * d1 + S[6] * d2;
+    fv[j] -= S[1] * d0 + S[4] * d1 + S[7] * d2;
+    fphi[j] -= S[2] * d0 + S[5] * d1 + S[8] * d2;
+  }
+}
+
+}  // namespace lsma

@@ -1,0 +1,80 @@
+// The lattice: lattice points (mesh nodes) and springs (mesh edges), stored as
+// structure-of-arrays so that the step kernels stream through flat arrays. No heap object
+// per node or spring; all per-spring data lives in a few contiguous vectors.
+//
+// DOF order per node is (u, v, phi) throughout lsma; phi is counter-clockwise positive.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "lsma/fem/element_model.hpp"
+
+namespace lsma {
+
+/// Bits of NodeArrays::fixed: which DOFs of a node are prescribed.
+enum DofBit : std::uint8_t { dof_u = 1, dof_v = 2, dof_phi = 4 };
+
+struct NodeArrays {
+  std::vector<double> x0, y0;    // reference position [m], length n
+  std::vector<double> u, v;      // displacement [m], length n
+  std::vector<double> phi;       // rotation [rad], length n
+  std::vector<double> mass;      // lumped translational mass [kg], length n (spec §5)
+  std::vector<double> inertia;   // rotational inertia of phi [kg m^2], length n
+  std::vector<std::uint8_t> fixed;  // DofBit mask of prescribed DOFs, length n
+
+  int size() const { return static_cast<int>(x0.size()); }
+  void resize(int n);
+};
+
+enum class SpringState : std::uint8_t { intact = 0, broken = 1 };
+
+struct SpringArrays {
+  std::vector<int> i, j;          // end nodes, i < j, length m
+  // The spring's 3x3 block S_ij = -K_ij of the assembled FE stiffness (spec §4, Eq. 20),
+  // global frame, row-major, 9 values per spring (length 9m). Internal forces:
+  //   f_i += S (d_j - d_i),   f_j -= S^T (d_j - d_i),   d = (u, v, phi).
+  std::vector<double> block;
+  std::vector<double> length0;    // reference length [m], length m
+  std::vector<int> region;        // lowest mesh region of the triangles on the edge, length m
+  std::vector<std::uint8_t> on_interface;  // 1 if the edge separates two regions, length m
+  std::vector<SpringState> state; // length m
+
+  int size() const { return static_cast<int>(i.size()); }
+  void resize(int m);
+};
+
+/// Springs incident to each node, compressed-row: the springs of node a are
+/// spring[offset[a] .. offset[a+1]), in increasing spring id (a fixed order, so that
+/// gathers are deterministic whatever the thread count).
+struct NodeSpringAdjacency {
+  std::vector<int> offset;  // length n + 1
+  std::vector<int> spring;  // length 2m
+};
+
+struct Lattice {
+  ElementModel model = ElementModel::lsma;
+  NodeArrays nodes;
+  SpringArrays springs;
+  NodeSpringAdjacency adjacency;
+
+  int n_nodes() const { return nodes.size(); }
+  int n_springs() const { return springs.size(); }
+  /// Builds `adjacency` from springs.i / springs.j.
+  void build_adjacency();
+};
+
+/// A spring's stiffness seen in its own frame (n along i->j, s = z x n, spec §4):
+/// the diagonal of R S R^T, R = rows (n, s, z). Units: k_n, k_s [N/m], k_r [N m/rad].
+struct SpringFrameStiffness {
+  double k_n, k_s, k_r;
+};
+SpringFrameStiffness spring_frame_stiffness(const Lattice& lat, int s);
+
+/// Small-displacement internal forces of the spring network, f = sum_s S (d_j - d_i) as
+/// above; equals -K d of the FE model for an intact lattice (spec §4). Inputs and outputs
+/// are node arrays of length n; outputs are overwritten.
+void linear_spring_forces(const Lattice& lat, const double* u, const double* v,
+                          const double* phi, double* fu, double* fv, double* fphi);
+
+}  // namespace lsma

@@ -1,0 +1,32 @@
+// `lsma audit`: does the spring network reproduce the FE model? For a random delta,
+// compares the lattice's internal forces with K*delta of the independently assembled FE
+// stiffness (spec §4), and summarises the spring stiffnesses in their own frames.
+#pragma once
+
+#include <string>
+
+#include "lsma/fem/fe_assembly.hpp"
+#include "lsma/lattice/lattice.hpp"
+#include "lsma/mesh/tri_mesh.hpp"
+
+namespace lsma {
+
+struct MappingAudit {
+  int nodes = 0, springs = 0, triangles = 0;
+  double force_residual = 0;     // |f_lattice + K delta| / |K delta|
+  double max_block_row_sum = 0;  // from the mapping
+  double k_n_min = 0, k_n_max = 0, k_s_min = 0, k_s_max = 0, k_r_min = 0, k_r_max = 0;
+};
+
+/// Force residual |f_lattice + K delta| / |K delta| for a random delta (uniform in [-1, 1]
+/// per active DOF, seeded).
+double lattice_force_residual(const TriMesh& mesh, const FeModel& fe, const Lattice& lat,
+                              unsigned seed);
+
+MappingAudit audit_mapping(const TriMesh& mesh, const FeModel& fe, const Lattice& lat,
+                           double max_block_row_sum, unsigned seed = 1);
+
+/// Human-readable report of an audit, one item per line.
+std::string to_text(const MappingAudit& a, ElementModel model);
+
+}  // namespace lsma

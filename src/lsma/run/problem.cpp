@@ -1,0 +1,144 @@
+#include "lsma/run/problem.hpp"
+
+#include <chrono>
+
+#include "lsma/mapping/spring_mapping.hpp"
+#include "lsma/mesh/gmsh_reader.hpp"
+#include "lsma/mesh/node_sets.hpp"
+#include "lsma/mesh/structured_mesh.hpp"
+
+namespace lsma {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string group_list(const TriMesh& mesh) {
+  std::string s;
+  for (const auto& [name, ids] : mesh.node_groups) s += (s.empty() ? "" : ", ") + name;
+  return s.empty() ? "none" : s;
+}
+
+std::vector<int> select_nodes(const NodeSetSpec& spec, const TriMesh& mesh) {
+  std::vector<int> ids;
+  switch (spec.kind) {
+    case NodeSetSpec::Kind::group: {
+      const auto it = mesh.node_groups.find(spec.group);
+      if (it == mesh.node_groups.end())
+        throw InputError(spec.pos, "key 'sets." + spec.name + ".group': the mesh has no group \"" +
+                                       spec.group + "\" (its groups: " + group_list(mesh) + ")");
+      ids = it->second;
+      break;
+    }
+    case NodeSetSpec::Kind::box:
+      ids = nodes_in_box(mesh, spec.box[0], spec.box[1], spec.box[2], spec.box[3]);
+      if (ids.empty())
+        throw InputError(spec.pos, "key 'sets." + spec.name + ".box': no lattice point lies in the box");
+      break;
+    case NodeSetSpec::Kind::nearest:
+      ids = {nearest_node(mesh, spec.point[0], spec.point[1])};
+      break;
+  }
+  return ids;
+}
+
+// A set named in the deck: a [sets] entry, else a group of the mesh of that name.
+const std::vector<int>& resolve_set(const SetRef& ref, const Deck& deck, const TriMesh& mesh,
+                                    std::map<std::string, std::vector<int>>& sets,
+                                    const std::string& key) {
+  if (auto it = sets.find(ref.name); it != sets.end()) return it->second;
+  for (const auto& spec : deck.sets)
+    if (spec.name == ref.name) return sets[ref.name] = select_nodes(spec, mesh);
+  if (auto it = mesh.node_groups.find(ref.name); it != mesh.node_groups.end())
+    return sets[ref.name] = it->second;
+  std::string defined;
+  for (const auto& spec : deck.sets) defined += (defined.empty() ? "" : ", ") + spec.name;
+  throw InputError(ref.pos, "key '" + key + "': \"" + ref.name + "\" is neither a set of [sets] (" +
+                                (defined.empty() ? "none" : defined) +
+                                ") nor a group of the mesh (" + group_list(mesh) + ")");
+}
+
+}  // namespace
+
+TriMesh build_mesh(const Deck& deck) {
+  if (deck.mesh.kind == MeshSpec::Kind::gmsh) return read_gmsh(deck.mesh.file);
+  return rectangle_mesh(deck.mesh.rectangle);
+}
+
+std::vector<Material> region_materials(const Deck& deck, const TriMesh& mesh) {
+  std::vector<Material> out;
+  for (const auto& spec : deck.materials)
+    if (!spec.region.empty()) {
+      bool found = false;
+      for (const auto& r : mesh.region_names) found = found || r == spec.region;
+      if (!found) {
+        std::string names;
+        for (const auto& r : mesh.region_names) names += (names.empty() ? "\"" : ", \"") + r + "\"";
+        throw InputError(spec.pos, "material '" + spec.material.name + "': the mesh has no region \"" +
+                                       spec.region + "\" (its regions: " + names + ")");
+      }
+    }
+  for (const auto& r : mesh.region_names) {
+    const MaterialSpec* chosen = nullptr;
+    for (const auto& spec : deck.materials)
+      if (spec.region == r) chosen = &spec;
+    if (!chosen)
+      for (const auto& spec : deck.materials)
+        if (spec.region.empty()) chosen = &spec;
+    if (!chosen)
+      throw InputError(deck.mesh.pos, "mesh region \"" + r + "\" has no material: add a [[material]] "
+                                      "with region = \"" + r + "\" or one without 'region'");
+    out.push_back(chosen->material);
+  }
+  return out;
+}
+
+Problem build_problem(const Deck& deck) {
+  Problem p;
+  p.deck = deck;
+  auto t0 = std::chrono::steady_clock::now();
+  p.mesh = build_mesh(deck);
+  p.times.mesh = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  p.fe.model = deck.model;
+  p.fe.plane = deck.plane;
+  p.fe.thickness = deck.thickness;
+  p.fe.region_material = region_materials(deck, p.mesh);
+  MappingResult mapped = map_fe_to_springs(p.mesh, p.fe);
+  p.lattice = std::move(mapped.lattice);
+  p.max_block_row_sum = mapped.max_block_row_sum;
+  p.times.mapping = seconds_since(t0);
+
+  p.bc = BoundaryConditions(p.mesh.n_nodes());
+  for (std::size_t k = 0; k < deck.supports.size(); ++k) {
+    const auto& s = deck.supports[k];
+    const auto& nodes = resolve_set(s.set, deck, p.mesh, p.sets, "support[" + std::to_string(k + 1) + "].set");
+    for (int d = 0; d < 3; ++d)
+      if (s.value[d]) add_support(p.bc, nodes, d, *s.value[d]);
+  }
+  for (std::size_t k = 0; k < deck.loads.size(); ++k) {
+    const auto& l = deck.loads[k];
+    const std::string key = "load[" + std::to_string(k + 1) + "].set";
+    const auto& nodes = resolve_set(l.set, deck, p.mesh, p.sets, key);
+    switch (l.kind) {
+      case LoadSpec::Kind::total: add_total_load(p.bc, nodes, l.fx, l.fy, l.moment); break;
+      case LoadSpec::Kind::nodal: add_nodal_load(p.bc, nodes, l.fx, l.fy, l.moment); break;
+      case LoadSpec::Kind::traction:
+        if (add_edge_traction(p.bc, p.mesh, nodes, l.tx, l.ty, deck.thickness, deck.model) == 0)
+          throw InputError(l.set.pos, "key '" + key + "': set \"" + l.set.name +
+                                          "\" holds no boundary edge (a traction needs two "
+                                          "neighbouring boundary points)");
+        break;
+    }
+  }
+  for (std::size_t k = 0; k < deck.probes.size(); ++k)
+    resolve_set(deck.probes[k].set, deck, p.mesh, p.sets, "probe[" + std::to_string(k + 1) + "].set");
+  for (int a = 0; a < p.mesh.n_nodes(); ++a) p.lattice.nodes.fixed[a] = 0;
+  for (const auto& pd : p.bc.prescribed) p.lattice.nodes.fixed[pd.node] |= static_cast<std::uint8_t>(1u << pd.dof);
+  return p;
+}
+
+}  // namespace lsma

@@ -1,0 +1,42 @@
+// A deck wired into a simulation: mesh, FE model, lattice, node sets and boundary
+// conditions, each built once. Checks that need the mesh (group names, empty sets,
+// regions without a material) are made here and point back at the deck's lines.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "lsma/bc/boundary_conditions.hpp"
+#include "lsma/fem/fe_assembly.hpp"
+#include "lsma/io/deck.hpp"
+#include "lsma/lattice/lattice.hpp"
+#include "lsma/mesh/tri_mesh.hpp"
+
+namespace lsma {
+
+struct PhaseTimes {
+  double mesh = 0, mapping = 0, solve = 0, output = 0;  // wall seconds
+};
+
+struct Problem {
+  Deck deck;
+  TriMesh mesh;
+  FeModel fe;
+  Lattice lattice;
+  double max_block_row_sum = 0;                  // Eq. 19 check of the mapping
+  std::map<std::string, std::vector<int>> sets;  // every set the deck refers to, resolved
+  BoundaryConditions bc;
+  PhaseTimes times;
+};
+
+/// Builds the mesh (generated or read), the lattice and the boundary conditions.
+Problem build_problem(const Deck& deck);
+
+/// Builds just the mesh of a deck (for audit and tests).
+TriMesh build_mesh(const Deck& deck);
+
+/// One material per mesh region, from the deck's materials (region name or default).
+std::vector<Material> region_materials(const Deck& deck, const TriMesh& mesh);
+
+}  // namespace lsma

@@ -1,0 +1,53 @@
+#include "lsma/verify/studies.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+#include "lsma/core/error.hpp"
+#include "lsma/io/atomic_file.hpp"
+
+namespace lsma {
+
+const std::vector<Study>& studies() {
+  static const std::vector<Study> list = {
+      {"cantilever", "small-deflection cantilever, paper §6.1, Table 1", cantilever_study},
+  };
+  return list;
+}
+
+void run_studies(const std::vector<std::string>& names, const std::string& out_dir,
+                 const std::function<void(const std::string&)>& progress) {
+  std::vector<const Study*> chosen;
+  for (const auto& name : names) {
+    const Study* found = nullptr;
+    for (const auto& s : studies())
+      if (s.name == name) found = &s;
+    if (!found) {
+      std::string list;
+      for (const auto& s : studies()) list += (list.empty() ? "" : ", ") + s.name;
+      throw InputError("verify: unknown study \"" + name + "\" (studies: " + list + ")");
+    }
+    chosen.push_back(found);
+  }
+  if (chosen.empty())
+    for (const auto& s : studies()) chosen.push_back(&s);
+
+  OutputDir out(out_dir);
+  std::string report = "# lsma verification report\n\nlsma " LSMA_VERSION ". Produced by `lsma verify`.\n\n";
+  for (const Study* s : chosen) {
+    progress("verify: " + s->name + " (" + s->summary + ") ...");
+    const auto t0 = std::chrono::steady_clock::now();
+    const StudyReport r = s->run();
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    char t[64];
+    std::snprintf(t, sizeof t, "%.1f", secs);
+    progress("verify: " + s->name + " done in " + t + " s");
+    out.add(r.name + ".json", r.json);
+    out.add(r.name + ".md", r.markdown);
+    report += r.markdown + "\n(" + r.name + ": " + t + " s)\n\n";
+  }
+  out.add("report.md", report);
+  out.commit();
+}
+
+}  // namespace lsma

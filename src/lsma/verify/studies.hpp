@@ -1,0 +1,26 @@
+// The registry of verification studies that `lsma verify` runs.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "lsma/verify/cantilever_study.hpp"
+
+namespace lsma {
+
+struct Study {
+  std::string name;
+  std::string summary;
+  std::function<StudyReport()> run;
+};
+
+const std::vector<Study>& studies();
+
+/// Runs the named studies (all when `names` is empty) and writes DIR/<name>.json,
+/// DIR/<name>.md and DIR/report.md. Unknown names throw InputError before anything runs.
+/// `progress` receives one line per study started and finished (the library never prints).
+void run_studies(const std::vector<std::string>& names, const std::string& out_dir,
+                 const std::function<void(const std::string&)>& progress);
+
+}  // namespace lsma

@@ -1,0 +1,102 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lsma/mapping/audit.hpp"
+#include "lsma/mapping/spring_mapping.hpp"
+#include "mapping_test_util.hpp"
+
+namespace lsma {
+namespace {
+
+using test::fe_model;
+
+const ElementModel models[] = {ElementModel::lsma, ElementModel::cst};
+
+TEST(SpringMapping, OneSpringPerMeshEdge) {
+  RectangleSpec s;
+  s.nx = 6;
+  s.ny = 3;
+  const TriMesh m = rectangle_mesh(s);
+  const auto r = map_fe_to_springs(m, fe_model(ElementModel::lsma));
+  // Euler: horizontal nx(ny+1) + vertical ny(nx+1) + one diagonal per cell.
+  EXPECT_EQ(r.lattice.n_springs(), 6 * 4 + 3 * 7 + 18);
+  EXPECT_EQ(r.lattice.adjacency.offset.back(), 2 * r.lattice.n_springs());
+}
+
+TEST(SpringMapping, BlockRowsSumToZero) {
+  const TriMesh m = test::distorted_two_material_mesh(3);
+  for (auto model : models) EXPECT_LT(map_fe_to_springs(m, fe_model(model)).max_block_row_sum, 1e-12);
+}
+
+TEST(SpringMapping, SpringForcesEqualFeStiffnessTimesDeltaOnStructuredMeshes) {
+  for (auto d : {DiagonalPattern::one_way, DiagonalPattern::alternating, DiagonalPattern::crossed}) {
+    RectangleSpec s;
+    s.lx = 1.0;
+    s.ly = 0.1;
+    s.nx = 20;
+    s.ny = 3;
+    s.diagonal = d;
+    const TriMesh m = rectangle_mesh(s);
+    for (auto model : models) {
+      const FeModel fe = fe_model(model, PlaneState::strain);
+      const auto r = map_fe_to_springs(m, fe);
+      EXPECT_LT(lattice_force_residual(m, fe, r.lattice, 7), 1e-12) << to_string(d) << " " << to_string(model);
+    }
+  }
+}
+
+TEST(SpringMapping, SpringForcesEqualFeStiffnessTimesDeltaOnTwoMaterialDistortedMesh) {
+  const TriMesh m = test::distorted_two_material_mesh(11);
+  for (auto model : models) {
+    const FeModel fe = fe_model(model);
+    const auto r = map_fe_to_springs(m, fe);
+    int interface = 0;
+    for (auto f : r.lattice.springs.on_interface) interface += f;
+    EXPECT_GT(interface, 0);
+    for (unsigned seed : {1u, 2u, 3u}) EXPECT_LT(lattice_force_residual(m, fe, r.lattice, seed), 1e-12);
+  }
+}
+
+TEST(SpringMapping, LumpedMassesSumToTheBodyMass) {
+  const TriMesh m = test::distorted_two_material_mesh(5);
+  const FeModel fe = fe_model(ElementModel::lsma);
+  const auto r = map_fe_to_springs(m, fe);
+  double expected = 0, total = 0;
+  for (int e = 0; e < m.n_tris(); ++e)
+    expected += fe.region_material[m.tri_region[e]].density * fe.thickness * m.signed_area(e);
+  for (double x : r.lattice.nodes.mass) total += x;
+  EXPECT_NEAR(total, expected, 1e-12 * expected);
+}
+
+// k_n, k_s, k_r are read in each spring's own frame: turning the whole mesh must not change
+// them (while the global-frame blocks do change).
+TEST(SpringMapping, FrameStiffnessesAreInvariantUnderRotatingTheMesh) {
+  const TriMesh m = test::distorted_two_material_mesh(8);
+  TriMesh turned = m;
+  const double a = 0.6435;
+  for (int n = 0; n < m.n_nodes(); ++n) {
+    turned.x[n] = std::cos(a) * m.x[n] - std::sin(a) * m.y[n];
+    turned.y[n] = std::sin(a) * m.x[n] + std::cos(a) * m.y[n];
+  }
+  for (auto model : models) {
+    const auto r0 = map_fe_to_springs(m, fe_model(model));
+    const auto r1 = map_fe_to_springs(turned, fe_model(model));
+    for (int s = 0; s < r0.lattice.n_springs(); ++s) {
+      const auto k0 = spring_frame_stiffness(r0.lattice, s), k1 = spring_frame_stiffness(r1.lattice, s);
+      const double scale = std::abs(k0.k_n) + std::abs(k0.k_s);
+      EXPECT_NEAR(k0.k_n, k1.k_n, 1e-9 * scale);
+      EXPECT_NEAR(k0.k_s, k1.k_s, 1e-9 * scale);
+      EXPECT_NEAR(k0.k_r, k1.k_r, 1e-9 * (std::abs(k0.k_r) + 1e-30));
+    }
+  }
+}
+
+TEST(SpringMapping, CstSpringsCarryNoAngleStiffness) {
+  const TriMesh m = test::distorted_two_material_mesh(2);
+  const auto r = map_fe_to_springs(m, fe_model(ElementModel::cst));
+  for (int s = 0; s < r.lattice.n_springs(); ++s) EXPECT_EQ(spring_frame_stiffness(r.lattice, s).k_r, 0.0);
+}
+
+}  // namespace
+}  // namespace lsma

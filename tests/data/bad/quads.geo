@@ -1,0 +1,15 @@
+// A recombined (quadrangle) mesh: lsma must refuse element type 3.
+// Regenerate: gmsh -2 -format msh41 quads.geo -o quads_v41.msh
+Point(1) = {0, 0, 0, 0.5};
+Point(2) = {1, 0, 0, 0.5};
+Point(3) = {1, 1, 0, 0.5};
+Point(4) = {0, 1, 0, 0.5};
+Line(1) = {1, 2};
+Line(2) = {2, 3};
+Line(3) = {3, 4};
+Line(4) = {4, 1};
+Curve Loop(1) = {1, 2, 3, 4};
+Plane Surface(1) = {1};
+Transfinite Surface{1};
+Recombine Surface{1};
+Physical Surface("square") = {1};

@@ -1,0 +1,23 @@
+// Unit square split at x = 0.5 into two materials sharing the interface line 5.
+// Regenerate: gmsh -2 -format msh41 two_material.geo -o two_material_v41.msh
+lc = 0.1;
+Point(1) = {0, 0, 0, lc};
+Point(2) = {0.5, 0, 0, lc};
+Point(3) = {1, 0, 0, lc};
+Point(4) = {1, 1, 0, lc};
+Point(5) = {0.5, 1, 0, lc};
+Point(6) = {0, 1, 0, lc};
+Line(1) = {1, 2};
+Line(2) = {2, 3};
+Line(3) = {3, 4};
+Line(4) = {4, 5};
+Line(5) = {5, 2};   // interface
+Line(6) = {5, 6};
+Line(7) = {6, 1};
+Curve Loop(1) = {1, -5, 6, 7};
+Curve Loop(2) = {2, 3, 4, 5};
+Plane Surface(1) = {1};
+Plane Surface(2) = {2};
+Physical Curve("bottom") = {1, 2};
+Physical Surface("concrete") = {1};
+Physical Surface("steel") = {2};

@@ -4,6 +4,7 @@
 
 #include "lsma/mapping/audit.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
+#include "lsma/mesh/gmsh_reader.hpp"
 #include "mapping_test_util.hpp"
 
 namespace lsma {
@@ -96,6 +97,26 @@ TEST(SpringMapping, CstSpringsCarryNoAngleStiffness) {
   const TriMesh m = test::distorted_two_material_mesh(2);
   const auto r = map_fe_to_springs(m, fe_model(ElementModel::cst));
   for (int s = 0; s < r.lattice.n_springs(); ++s) EXPECT_EQ(spring_frame_stiffness(r.lattice, s).k_r, 0.0);
+}
+
+}  // namespace
+}  // namespace lsma
+
+namespace lsma {
+namespace {
+
+TEST(SpringMapping, SpringForcesEqualFeStiffnessTimesDeltaOnUnstructuredGmshMeshes) {
+  const TriMesh hole = read_gmsh(LSMA_TEST_DATA "/plate_hole_v41.msh");
+  const TriMesh two = read_gmsh(LSMA_TEST_DATA "/two_material_v41.msh");
+  ASSERT_EQ(two.region_names.size(), 2u);
+  for (auto model : {ElementModel::lsma, ElementModel::cst})
+    for (const TriMesh* m : {&hole, &two}) {
+      FeModel fe = test::fe_model(model, PlaneState::strain);
+      fe.region_material.resize(m->region_names.size());
+      const auto r = map_fe_to_springs(*m, fe);
+      EXPECT_LT(r.max_block_row_sum, 1e-12);
+      EXPECT_LT(lattice_force_residual(*m, fe, r.lattice, 5), 1e-12) << m->source << " " << to_string(model);
+    }
 }
 
 }  // namespace

@@ -24,8 +24,8 @@ int cmd_run(const std::string& deck_path, const std::string& out_dir, bool quiet
   const lsma::StaticRun run = lsma::run_static(p);
   lsma::write_static_outputs(out_dir, p, run);
   if (!quiet) {
-    std::printf("%s: %d nodes, %d springs, residual %.2e\n", deck_path.c_str(), p.lattice.n_nodes(),
-                p.lattice.n_springs(), run.solution.relative_residual);
+    std::printf("%s: %d nodes, %d springs, solve backward error %.1e\n", deck_path.c_str(),
+                p.lattice.n_nodes(), p.lattice.n_springs(), run.solution.backward_error);
     for (const auto& pr : run.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
     std::printf("wrote %s/summary.json%s\n", out_dir.c_str(), p.deck.output.vtu ? " and lattice.vtu" : "");
   }

@@ -74,7 +74,8 @@ nlohmann::json run_summary(const Problem& p, const StaticRun& run) {
   j["mapping"] = {{"max_block_row_sum", p.max_block_row_sum}};
   j["solver"] = {{"kind", "sparse LDLT (Eigen SimplicialLDLT)"},
                  {"unknowns", run.solution.n_free},
-                 {"relative_residual", run.solution.relative_residual}};
+                 {"relative_residual", run.solution.relative_residual},
+                 {"backward_error", run.solution.backward_error}};
   j["timings_seconds"] = {{"mesh", p.times.mesh}, {"mapping", p.times.mapping},
                           {"solve", p.times.solve}, {"output", p.times.output}};
   j["probes"] = nlohmann::json::object();

@@ -147,8 +147,11 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc) {
     throw SolveError("singular stiffness: a pivot vanished (" + std::to_string(piv.minCoeff() / pmax) +
                      " of the largest); is every part of the lattice connected to a support?");
   const Eigen::VectorXd x = ldlt.solve(rhs);
-  const double rn = rhs.norm();
-  sol.relative_residual = rn > 0 ? (Kff * x - rhs).norm() / rn : (Kff * x).norm();
+  const double rn = rhs.norm(), res = (Kff * x - rhs).norm();
+  sol.relative_residual = rn > 0 ? res / rn : res;
+  // The residual of a slender lattice is dominated by cancellation in K x (entries ~E t,
+  // forces ~F): the normwise backward error is the figure that shows a sound solve.
+  sol.backward_error = res / (Kff.norm() * x.norm() + rn);
   for (int g = 0; g < N; ++g)
     if (free_index[g] >= 0) d[g] = x[free_index[g]];
   sol.u.assign(n, 0.0);

@@ -15,6 +15,7 @@ namespace lsma {
 struct StaticSolution {
   std::vector<double> u, v, phi;   // length n
   double relative_residual = 0.0;  // |K_ff d_f - r_f| / |r_f| of the reduced system
+  double backward_error = 0.0;     // |K_ff d_f - r_f| / (|K_ff| |d_f| + |r_f|), Frobenius/2-norms
   int n_free = 0;                  // unknowns solved for
   double factor_seconds = 0.0;
 };

@@ -13,6 +13,7 @@ add_executable(lsma_tests
   statics/test_static_solver.cpp
   io/test_deck_errors.cpp
   verify/test_cantilever.cpp
+  examples/test_examples.cpp
 )
 target_link_libraries(lsma_tests PRIVATE lsma_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(lsma_tests PRIVATE

@@ -54,10 +54,16 @@ MappingResult map_fe_to_springs(const TriMesh& mesh, const FeModel& fe) {
     for (int k = 0; k < 3; ++k) c[k] = {mesh.x[t[k]], mesh.y[t[k]]};
     const Matrix9d ke = element_stiffness_3dof(fe.model, c, elasticity_matrix(mat.E, mat.nu, fe.plane),
                                                fe.thickness);
-    const double lumped = mat.density * fe.thickness * triangle_area(c) / 3.0;
+    const double area = triangle_area(c);
+    const double lumped = mat.density * fe.thickness * area / 3.0;
+    // Rotational inertia (docs/dynamics.md): each corner gets one third of the triangle's
+    // polar moment of inertia about its centroid, rho t A (a^2 + b^2 + c^2) / 36.
+    const double sides2 = (c[1] - c[0]).squaredNorm() + (c[2] - c[1]).squaredNorm() + (c[0] - c[2]).squaredNorm();
+    const double polar = mat.density * fe.thickness * area * sides2 / 36.0;
     for (int a = 0; a < 3; ++a) {
       diag[t[a]] += ke.block<3, 3>(3 * a, 3 * a);
       lat.nodes.mass[t[a]] += lumped;
+      if (has_rotation(fe.model)) lat.nodes.inertia[t[a]] += polar / 3.0;
       for (int b = 0; b < 3; ++b) {
         if (a == b) continue;
         const int na = t[a], nb = t[b];

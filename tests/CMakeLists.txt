@@ -12,6 +12,7 @@ add_executable(lsma_tests
   mapping/test_spring_mapping.cpp
   statics/test_static_solver.cpp
   io/test_deck_errors.cpp
+  cli/test_cli.cpp
   verify/test_cantilever.cpp
 )
 target_link_libraries(lsma_tests PRIVATE lsma_lib GTest::gtest GTest::gtest_main)

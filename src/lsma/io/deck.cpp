@@ -1,5 +1,6 @@
 #include "lsma/io/deck.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -41,6 +42,14 @@ namespace {
 
 constexpr long long max_lattice_points = 50'000'000;  // keeps ids in int and memory sane
 
+// A value echoed in a message as the user wrote it, near enough: std::to_string's fixed six
+// decimals would print nu = 0.5000001 as "0.500000" and E = -1e-9 as "-0.000000".
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
 void read_model(const TomlTable& root, Deck& deck) {
   const auto t = root.table("model");
   if (!t) return;  // all defaults
@@ -48,7 +57,7 @@ void read_model(const TomlTable& root, Deck& deck) {
   if (auto p = t->choice("plane", {"stress", "strain"}))
     deck.plane = *p == "stress" ? PlaneState::stress : PlaneState::strain;
   deck.thickness = t->number("thickness", deck.thickness);
-  if (deck.thickness <= 0) t->fail("thickness", "must be > 0 (got " + std::to_string(deck.thickness) + ")");
+  if (deck.thickness <= 0) t->fail("thickness", "must be > 0 (got " + num(deck.thickness) + ")");
   t->finish();
 }
 
@@ -64,10 +73,10 @@ void read_materials(const TomlTable& root, Deck& deck) {
     m.region = t.string("region").value_or("");
     m.material.name = t.string("name").value_or(m.region.empty() ? "material" + std::to_string(k + 1) : m.region);
     m.material.E = t.required_number("E");
-    if (m.material.E <= 0) t.fail("E", "Young's modulus must be > 0 (got " + std::to_string(m.material.E) + ")");
+    if (m.material.E <= 0) t.fail("E", "Young's modulus must be > 0 (got " + num(m.material.E) + ")");
     m.material.nu = t.required_number("nu");
     if (!poisson_ratio_admissible(m.material.nu, deck.plane))
-      t.fail("nu", "Poisson's ratio " + std::to_string(m.material.nu) + " is outside " +
+      t.fail("nu", "Poisson's ratio " + num(m.material.nu) + " is outside " +
                        (deck.plane == PlaneState::stress ? "(-1, 0.5] for plane stress"
                                                          : "(-1, 0.5) for plane strain"));
     m.material.density = t.number("density", 0.0);
@@ -119,7 +128,9 @@ void read_mesh(const TomlTable& root, Deck& deck) {
     const long long lo = has_points ? 2 : 1;
     if (counts[0] < lo || counts[1] < lo)
       t->fail(key, "counts must be >= " + std::to_string(lo));
-    if ((counts[0] + 1) * (counts[1] + 1) > max_lattice_points)
+    // Each count is bounded first so that the product cannot overflow.
+    if (counts[0] > max_lattice_points || counts[1] > max_lattice_points ||
+        (counts[0] + 1) * (counts[1] + 1) > max_lattice_points)
       t->fail(key, "more than " + std::to_string(max_lattice_points) + " lattice points");
     r.nx = static_cast<int>(has_points ? counts[0] - 1 : counts[0]);
     r.ny = static_cast<int>(has_points ? counts[1] - 1 : counts[1]);
@@ -182,7 +193,7 @@ void read_supports(const TomlTable& root, Deck& deck) {
         int k = d == "u" ? 0 : d == "v" ? 1 : d == "phi" ? 2 : -1;
         if (k < 0) t.fail("fix", "\"" + d + "\" is not one of \"u\", \"v\", \"phi\"");
         if (s.value[k] && *s.value[k] != 0.0)
-          t.fail("fix", "\"" + d + "\" is both fixed and given the value " + std::to_string(*s.value[k]));
+          t.fail("fix", "\"" + d + "\" is both fixed and given the value " + num(*s.value[k]));
         s.value[k] = 0.0;
       }
     }

@@ -23,6 +23,14 @@ const char* type_name(const toml::node& n) {
   }
 }
 
+// The node's value as a double. toml++'s value<double>() refuses integers that a double
+// cannot hold exactly (e.g. 2^53 + 1), which would escape as bad_optional_access; a deck
+// number is a measurement, so the nearest double is what is meant.
+double as_double(const toml::node& n) {
+  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+  return n.as_floating_point()->get();
+}
+
 }  // namespace
 
 TomlTable::TomlTable(const toml::table& table, std::string file, std::string path)
@@ -54,7 +62,7 @@ std::optional<double> TomlTable::number(const std::string& key) const {
   const toml::node* n = get(key);
   if (!n) return std::nullopt;
   if (!n->is_number()) fail(key, std::string("expected a number, got ") + type_name(*n));
-  const double v = n->value<double>().value();
+  const double v = as_double(*n);
   if (!std::isfinite(v)) fail(key, "must be finite");
   return v;
 }
@@ -115,7 +123,7 @@ std::optional<std::array<double, N>> TomlTable::numbers(const std::string& key) 
   std::array<double, N> out{};
   for (std::size_t k = 0; k < N; ++k) {
     if (!(*a)[k].is_number()) fail(key, "expected an array of " + std::to_string(N) + " numbers");
-    out[k] = (*a)[k].value<double>().value();
+    out[k] = as_double((*a)[k]);
     if (!std::isfinite(out[k])) fail(key, "entries must be finite");
   }
   return out;

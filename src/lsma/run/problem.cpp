@@ -69,17 +69,20 @@ TriMesh build_mesh(const Deck& deck) {
 
 std::vector<Material> region_materials(const Deck& deck, const TriMesh& mesh) {
   std::vector<Material> out;
-  for (const auto& spec : deck.materials)
-    if (!spec.region.empty()) {
-      bool found = false;
-      for (const auto& r : mesh.region_names) found = found || r == spec.region;
-      if (!found) {
-        std::string names;
-        for (const auto& r : mesh.region_names) names += (names.empty() ? "\"" : ", \"") + r + "\"";
-        throw InputError(spec.pos, "material '" + spec.material.name + "': the mesh has no region \"" +
-                                       spec.region + "\" (its regions: " + names + ")");
-      }
+  for (std::size_t k = 0; k < deck.materials.size(); ++k) {
+    const auto& spec = deck.materials[k];
+    if (spec.region.empty()) continue;
+    bool found = false;
+    for (const auto& r : mesh.region_names) found = found || r == spec.region;
+    if (!found) {
+      std::string names;
+      for (const auto& r : mesh.region_names)
+        if (!r.empty()) names += (names.empty() ? "\"" : ", \"") + r + "\"";
+      // The message names the key, as every deck error does; a rectangle has one unnamed region.
+      throw InputError(spec.pos, "key 'material[" + std::to_string(k + 1) + "].region': the mesh has no region \"" +
+                                     spec.region + "\" (its regions: " + (names.empty() ? "none named" : names) + ")");
     }
+  }
   for (const auto& r : mesh.region_names) {
     const MaterialSpec* chosen = nullptr;
     for (const auto& spec : deck.materials)
@@ -112,6 +115,11 @@ Problem build_problem(const Deck& deck) {
   p.max_block_row_sum = mapped.max_block_row_sum;
   p.times.mapping = seconds_since(t0);
 
+  // Every [sets] entry is resolved, named or not, so that a typo in an unused set (an unknown
+  // group, an empty box) is reported rather than silently ignored.
+  for (const auto& spec : deck.sets)
+    resolve_set(SetRef{spec.name, spec.pos}, deck, p.mesh, p.sets, "sets." + spec.name);
+
   p.bc = BoundaryConditions(p.mesh.n_nodes());
   for (std::size_t k = 0; k < deck.supports.size(); ++k) {
     const auto& s = deck.supports[k];
@@ -134,8 +142,19 @@ Problem build_problem(const Deck& deck) {
         break;
     }
   }
-  for (std::size_t k = 0; k < deck.probes.size(); ++k)
-    resolve_set(deck.probes[k].set, deck, p.mesh, p.sets, "probe[" + std::to_string(k + 1) + "].set");
+  for (std::size_t k = 0; k < deck.probes.size(); ++k) {
+    const auto& probe = deck.probes[k];
+    const std::string key = "probe[" + std::to_string(k + 1) + "].set";
+    const auto& nodes = resolve_set(probe.set, deck, p.mesh, p.sets, key);
+    // Checked here, with the key, rather than after the solve in evaluate_probe.
+    if (probe.quantity == ProbeSpec::Quantity::section_rotation) {
+      bool two_y = false;
+      for (int a : nodes) two_y = two_y || p.mesh.y[a] != p.mesh.y[nodes.front()];
+      if (!two_y)
+        throw InputError(probe.set.pos, "key '" + key + "': section_rotation needs points at two "
+                                        "different y in set \"" + probe.set.name + "\"");
+    }
+  }
   for (int a = 0; a < p.mesh.n_nodes(); ++a) p.lattice.nodes.fixed[a] = 0;
   for (const auto& pd : p.bc.prescribed) p.lattice.nodes.fixed[pd.node] |= static_cast<std::uint8_t>(1u << pd.dof);
   return p;

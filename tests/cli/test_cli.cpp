@@ -1,0 +1,300 @@
+// The lsma program as a user runs it: decks on disk, `lsma run DECK --out DIR`, exit codes,
+// stderr, and what is (or is not) left in DIR. The library tests check the messages in
+// detail; these check that the program delivers them, one line each, and writes nothing
+// when it fails.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << text;
+}
+
+// Single-quoted for sh; temp paths hold no quote, but a path with spaces must still work.
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+int exit_status(int raw) { return raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1; }
+
+// One folder per test, under one folder per test process, so parallel ctest runs and
+// reruns never see each other's files.
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // Parameterised test names hold a '/', which must not become a sub-folder.
+    std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    for (char& c : name)
+      if (c == '/') c = '_';
+    root_ = fs::temp_directory_path() / ("lsma_cli_test_" + std::to_string(::getpid()));
+    dir_ = root_ / name;
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(root_, ec);
+  }
+
+  fs::path deck(const std::string& name, const std::string& text) const {
+    const fs::path p = dir_ / name;
+    write_text(p, text);
+    return p;
+  }
+
+  CliResult lsma(const std::string& args) const {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = quoted(LSMA_EXE) + " " + args + " >" + quoted(out.string()) + " 2>" +
+                            quoted(err.string());
+    CliResult r;
+    r.exit_code = exit_status(std::system(cmd.c_str()));
+    r.out = read_text(out);
+    r.err = read_text(err);
+    return r;
+  }
+
+  CliResult run(const fs::path& deck_path, const fs::path& out_dir) const {
+    return lsma("run " + quoted(deck_path.string()) + " --out " + quoted(out_dir.string()));
+  }
+
+  fs::path root_, dir_;
+};
+
+constexpr const char* good_deck = R"(title = "cantilever"
+[[material]]
+name = "steel"
+E = 2.0e11
+nu = 0.3
+[mesh]
+kind = "rectangle"
+size = [2.0, 0.5]
+cells = [8, 2]
+[sets.tip]
+nearest = [2.0, 0.25]
+[[support]]
+set = "left"
+fix = ["u", "v", "phi"]
+[[load]]
+set = "right"
+type = "traction"
+ty = -1.0e6
+[[probe]]
+name = "tip_deflection"
+set = "tip"
+quantity = "v"
+[[probe]]
+name = "tip_rotation"
+set = "right"
+quantity = "section_rotation"
+)";
+
+// The integer after `attr="` in an XML start tag, or -1.
+long long xml_attribute(const std::string& xml, const std::string& attr) {
+  std::smatch m;
+  if (!std::regex_search(xml, m, std::regex(attr + "=\"([0-9]+)\""))) return -1;
+  return std::stoll(m[1].str());
+}
+
+bool python3_available() { return exit_status(std::system("python3 -c pass >/dev/null 2>&1")) == 0; }
+
+TEST_F(Cli, GoodDeckWritesSummaryAndVtu) {
+  const fs::path out = dir_ / "out";
+  const CliResult r = run(deck("good.toml", good_deck), out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+
+  ASSERT_TRUE(fs::is_regular_file(out / "summary.json"));
+  const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(s["nodes"], 27);  // 9 x 3 lattice points
+  ASSERT_TRUE(s["springs"].is_number_integer());
+  EXPECT_GT(s["springs"].get<int>(), 0);
+  const auto& rd = s["resolved_deck"];
+  EXPECT_EQ(rd["title"], "cantilever");
+  EXPECT_EQ(rd["model"]["element"], "lsma");  // defaults are echoed
+  EXPECT_EQ(rd["model"]["plane"], "stress");
+  EXPECT_EQ(rd["model"]["thickness"], 1.0);
+  EXPECT_EQ(rd["material"][0]["density"], 0.0);
+  EXPECT_EQ(rd["mesh"]["diagonal"], "alternating");
+  EXPECT_EQ(rd["output"]["vtu"], true);
+  for (const char* phase : {"mesh", "mapping", "solve", "output"}) {
+    ASSERT_TRUE(s["timings_seconds"].contains(phase)) << phase;
+    EXPECT_GE(s["timings_seconds"][phase].get<double>(), 0.0);
+  }
+  ASSERT_TRUE(s["probes"].contains("tip_deflection"));
+  EXPECT_LT(s["probes"]["tip_deflection"].get<double>(), 0.0);  // pushed down, moves down
+  ASSERT_TRUE(s["probes"].contains("tip_rotation"));
+  EXPECT_LT(s["probes"]["tip_rotation"].get<double>(), 0.0);
+
+  ASSERT_TRUE(fs::is_regular_file(out / "lattice.vtu"));
+  const std::string vtu = read_text(out / "lattice.vtu");
+  EXPECT_EQ(vtu.rfind("<?xml", 0), 0u);
+  EXPECT_NE(vtu.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos);
+  EXPECT_EQ(xml_attribute(vtu, "NumberOfPoints"), s["nodes"].get<long long>());
+  EXPECT_EQ(xml_attribute(vtu, "NumberOfCells"), s["springs"].get<long long>());
+  EXPECT_NE(vtu.find("</VTKFile>"), std::string::npos);
+
+  // Only the two outputs: no staging files left behind by the atomic writes.
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++files;
+  EXPECT_EQ(files, 2);
+
+  // A real XML parser and a count of the numbers, when python3 is there (stdlib only).
+  if (python3_available()) {
+    const fs::path script = dir_ / "check_vtu.py";
+    write_text(script,
+               "import sys, xml.etree.ElementTree as ET\n"
+               "root = ET.parse(sys.argv[1]).getroot()\n"
+               "piece = root.find('UnstructuredGrid/Piece')\n"
+               "n, m = int(piece.get('NumberOfPoints')), int(piece.get('NumberOfCells'))\n"
+               "def count(a): return len(a.text.split())\n"
+               "assert count(piece.find('Points/DataArray')) == 3 * n\n"
+               "cells = {a.get('Name'): a for a in piece.find('Cells')}\n"
+               "assert count(cells['connectivity']) == 2 * m\n"
+               "assert count(cells['offsets']) == m and count(cells['types']) == m\n"
+               "for a in piece.find('PointData'):\n"
+               "    assert count(a) == n * int(a.get('NumberOfComponents', '1')), a.get('Name')\n"
+               "for a in piece.find('CellData'):\n"
+               "    assert count(a) == m, a.get('Name')\n");
+    EXPECT_EQ(exit_status(std::system(("python3 " + quoted(script.string()) + " " +
+                                       quoted((out / "lattice.vtu").string()))
+                                          .c_str())),
+              0);
+  }
+}
+
+TEST_F(Cli, VtuIsSkippedWhenSwitchedOff) {
+  const fs::path out = dir_ / "out";
+  const CliResult r = run(deck("novtu.toml", std::string(good_deck) + "[output]\nvtu = false\n"), out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "lattice.vtu"));
+}
+
+struct BadCliDeck {
+  const char* name;
+  const char* toml;
+  int line, column;
+  const char* phrase;
+};
+
+void PrintTo(const BadCliDeck& c, std::ostream* os) { *os << c.name; }
+
+const std::vector<BadCliDeck> bad_cli_decks = {
+    {"SyntaxError", "[model\n", 1, 7, "TOML syntax error"},
+    {"UnknownModelKey", "[model]\nelemnt = \"cst\"\n", 2, 1, "unknown key 'model.elemnt'"},
+    {"NuAtHalfInPlaneStrain", "[model]\nplane = \"strain\"\n[[material]]\nE = 1e9\nnu = 0.5\n", 5, 6,
+     "key 'material[1].nu'"},
+    // Relative mesh files are looked up beside the deck; the message gives the resolved path.
+    {"MissingGmshFile", "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"gmsh\"\nfile = \"meshes/none.msh\"\n",
+     6, 8, "meshes/none.msh\" does not exist"},
+    {"UndefinedSet",
+     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [2, 2]\n"
+     "[[support]]\nset = \"clamp\"\nfix = [\"u\", \"v\", \"phi\"]\n",
+     9, 7, "key 'support[1].set'"},
+    {"SectionRotationOnOnePoint",
+     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [2, 2]\n"
+     "[sets.p]\nnearest = [1.0, 0.5]\n"
+     "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
+     "[[probe]]\nname = \"rot\"\nset = \"p\"\nquantity = \"section_rotation\"\n",
+     15, 7, "key 'probe[1].set'"},
+};
+
+class CliBadDeck : public Cli, public ::testing::WithParamInterface<BadCliDeck> {};
+
+TEST_P(CliBadDeck, FailsWithOnePositionedLineAndNoOutput) {
+  const BadCliDeck& c = GetParam();
+  const fs::path deck_path = deck("bad.toml", c.toml), out = dir_ / "out";
+  const CliResult r = run(deck_path, out);
+  EXPECT_EQ(r.exit_code, 2);  // an input error
+  const std::string prefix =
+      deck_path.string() + ":" + std::to_string(c.line) + ":" + std::to_string(c.column) + ":";
+  EXPECT_EQ(r.err.rfind(prefix, 0), 0u) << "stderr: " << r.err << "expected prefix: " << prefix;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not exactly one line: " << r.err;
+  EXPECT_NE(r.err.find(c.phrase), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(out)) << "output directory left behind";
+}
+
+INSTANTIATE_TEST_SUITE_P(Bad, CliBadDeck, ::testing::ValuesIn(bad_cli_decks),
+                         [](const ::testing::TestParamInfo<BadCliDeck>& i) { return std::string(i.param.name); });
+
+// The worked example of docs/deck.md must stay a deck that runs.
+TEST_F(Cli, DocumentedExampleDeckRuns) {
+  const std::string doc = read_text(fs::path(LSMA_SOURCE_DIR) / "docs" / "deck.md");
+  const std::string open = "```toml\n";
+  const auto begin = doc.find(open);
+  ASSERT_NE(begin, std::string::npos) << "no ```toml block in docs/deck.md";
+  const auto end = doc.find("```", begin + open.size());
+  ASSERT_NE(end, std::string::npos);
+  const fs::path out = dir_ / "out";
+  const CliResult r = run(deck("example.toml", doc.substr(begin + open.size(), end - begin - open.size())), out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(s["nodes"], 41 * 11);
+  for (const char* probe : {"tip_deflection", "tip_rotation", "mid_max_u"})
+    EXPECT_TRUE(s["probes"].contains(probe)) << probe;
+}
+
+TEST_F(Cli, MissingDeckFileIsNamed) {
+  const fs::path missing = dir_ / "no_such_deck.toml", out = dir_ / "out";
+  const CliResult r = run(missing, out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(missing.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot open"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// u and v held along a whole side stop both translations and the rigid rotation, but not
+// Allman's equal-rotation mode (phi = const, u = v = 0): the solver must say so, not
+// produce garbage.
+TEST_F(Cli, UnheldPhiIsReportedAsTheEqualRotationMode) {
+  const fs::path out = dir_ / "out";
+  const CliResult r = run(deck("singular.toml",
+                               "[[material]]\nE = 1e9\nnu = 0.3\n"
+                               "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+                               "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\"]\n"
+                               "[[load]]\nset = \"right\"\nfy = -1.0\n"),
+                          out);
+  EXPECT_EQ(r.exit_code, 3);  // a solve error
+  EXPECT_NE(r.err.find("equal-rotation"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("rigid rotation"), std::string::npos) << "only phi is free: " << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Cli, RunWithoutOutIsRefusedByTheOptionParser) {
+  const CliResult r = lsma("run " + quoted(deck("good.toml", good_deck).string()));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--out is required"), std::string::npos) << r.err;
+}
+
+}  // namespace

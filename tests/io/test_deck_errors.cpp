@@ -1,0 +1,408 @@
+// Strict deck validation: every bad input gives an InputError whose message starts with
+// "bad.toml:LINE:COL:" and names the key. One table row per case, so adding a case is one
+// line of data; the expected positions are counted by hand from the text (1-based, at the
+// value, at the key for unknown keys, at the table header when a key is missing).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cctype>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "lsma/core/error.hpp"
+#include "lsma/io/deck.hpp"
+#include "lsma/run/problem.hpp"
+#include "lsma/run/static_run.hpp"
+
+namespace {
+
+enum class Level { deck, problem };  // parse_deck alone, or parse_deck + build_problem
+
+struct BadDeck {
+  const char* name;
+  Level level;
+  const char* toml;
+  std::size_t line;
+  std::size_t column;  // 0: only the line is checked
+  std::vector<std::string> expected;  // the key, and the phrase
+};
+
+// gtest prints parameters on failure; the name says which row failed.
+void PrintTo(const BadDeck& c, std::ostream* os) { *os << c.name; }
+
+// Shared lines 1-3 and 4-7 of most decks, spelled out in each text so positions stay visible:
+//   1 [[material]]  2 E = 1e9  3 nu = 0.25
+//   4 [mesh]  5 kind = "rectangle"  6 size = [2.0, 1.0]  7 cells = [4, 2]
+const std::vector<BadDeck> bad_decks = {
+    // --- TOML itself -------------------------------------------------------------------
+    {"TomlSyntaxErrorIsRefused", Level::deck, "[model\nelement = \"lsma\"\n", 1, 7,
+     {"TOML syntax error"}},
+    {"RedefinedKeyIsRefused", Level::deck, "[model]\nthickness = 1\nthickness = 2\n", 3, 13,
+     {"TOML syntax error", "thickness"}},
+
+    // --- unknown keys ------------------------------------------------------------------
+    {"UnknownTopLevelKeyIsRefused", Level::deck,
+     "titel = \"x\"\n[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n",
+     1, 1, {"unknown key 'titel'"}},
+    {"UnknownKeyInModelIsRefused", Level::deck, "[model]\nelement = \"lsma\"\nthicknes = 2\n", 3, 1,
+     {"unknown key 'model.thicknes'"}},
+    {"UnknownKeyInMaterialIsRefused", Level::deck, "[[material]]\nE = 1e9\nnu = 0.25\nrho = 7800\n",
+     4, 1, {"unknown key 'material[1].rho'"}},
+    {"UnknownKeyInMeshIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n  diagonals = \"crossed\"\n",
+     8, 3, {"unknown key 'mesh.diagonals'"}},
+    {"UnknownKeyInSupportIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[support]]\nset = \"left\"\nfix = [\"u\"]\nw = 0.0\n",
+     11, 1, {"unknown key 'support[1].w'"}},
+
+    // --- wrong types -------------------------------------------------------------------
+    {"StringForEIsRefused", Level::deck, "[[material]]\nE = \"200e9\"\nnu = 0.3\n", 2, 5,
+     {"material[1].E", "expected a number, got a string"}},
+    {"NumberForTitleIsRefused", Level::deck, "title = 3\n", 1, 9,
+     {"'title'", "expected a string, got an integer"}},
+    {"StringForOutputVtuIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[output]\nvtu = \"yes\"\n",
+     9, 7, {"output.vtu", "expected true or false"}},
+    {"FloatCellCountsAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4.0, 2]\n",
+     7, 9, {"mesh.cells", "array of 2 integers"}},
+
+    // --- out-of-range values -----------------------------------------------------------
+    {"NegativeEIsRefused", Level::deck, "[[material]]\nE = -1.0\nnu = 0.3\n", 2, 5,
+     {"material[1].E", "must be > 0"}},
+    {"ZeroEIsRefused", Level::deck, "[[material]]\nE = 0\nnu = 0.3\n", 2, 5,
+     {"material[1].E", "must be > 0"}},
+    {"NuAtHalfInPlaneStrainIsRefused", Level::deck,
+     "[model]\nplane = \"strain\"\n[[material]]\nE = 1e9\nnu = 0.5\n", 5, 6,
+     {"material[1].nu", "(-1, 0.5) for plane strain"}},
+    // The message echoes the value as given, not rounded to six decimals.
+    {"NuJustAboveHalfIsRefusedShowingItsValue", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.5000001\n", 3, 6, {"material[1].nu", "0.5000001 is outside"}},
+    {"NuAtMinusOneIsRefused", Level::deck, "[[material]]\nE = 1e9\nnu = -1\n", 3, 6,
+     {"material[1].nu", "(-1, 0.5] for plane stress"}},
+    {"NuAboveHalfInPlaneStressIsRefused", Level::deck, "[[material]]\nE = 1e9\nnu = 0.6\n", 3, 6,
+     {"material[1].nu", "for plane stress"}},
+    {"ZeroThicknessIsRefused", Level::deck, "[model]\nthickness = 0\n", 2, 13,
+     {"model.thickness", "must be > 0"}},
+    {"NegativeThicknessIsRefused", Level::deck, "[model]\nthickness = -0.1\n", 2, 13,
+     {"model.thickness", "must be > 0"}},
+    {"NegativeDensityIsRefused", Level::deck, "[[material]]\nE = 1e9\nnu = 0.3\ndensity = -1\n", 4,
+     11, {"material[1].density", "must be >= 0"}},
+    {"InfiniteEIsRefused", Level::deck, "[[material]]\nE = inf\nnu = 0.3\n", 2, 5,
+     {"material[1].E", "finite"}},
+    {"NonPositiveSizeIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [0.0, 1.0]\ncells = [4, 2]\n",
+     6, 8, {"mesh.size", "must be > 0"}},
+    {"FewerThanTwoPointsAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\npoints = [1, 5]\n",
+     7, 10, {"mesh.points", ">= 2"}},
+    {"ZeroCellsAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 0]\n",
+     7, 9, {"mesh.cells", ">= 1"}},
+    // The product of huge counts used to overflow before the size check.
+    {"HugeCountsAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [9223372036854775807, 2]\n",
+     7, 9, {"mesh.cells", "more than"}},
+    {"BoxWithXminAboveXmaxIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[sets.a]\nbox = [1.0, 0.0, 0.0, 1.0]\n",
+     9, 7, {"sets.a.box", "xmin <= xmax"}},
+
+    // --- missing required keys and tables ----------------------------------------------
+    {"MissingMaterialIsRefused", Level::deck,
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n", 1, 1,
+     {"[[material]]", "at least one material"}},
+    {"MissingEIsRefused", Level::deck, "[model]\nplane = \"stress\"\n[[material]]\nnu = 0.3\n", 3, 1,
+     {"material[1].E", "missing"}},
+    {"MissingNuIsRefused", Level::deck, "[[material]]\nE = 1e9\n", 1, 1,
+     {"material[1].nu", "missing"}},
+    {"MissingMeshIsRefused", Level::deck, "[[material]]\nE = 1e9\nnu = 0.25\n", 1, 1,
+     {"[mesh]", "missing"}},
+    {"MissingMeshKindIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nsize = [2.0, 1.0]\ncells = [4, 2]\n", 4, 1,
+     {"mesh.kind", "missing"}},
+    {"MissingSizeIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"rectangle\"\ncells = [4, 2]\n", 4, 1,
+     {"mesh.size", "missing"}},
+    {"MissingSupportSetIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[[support]]\nfix = [\"u\"]\n",
+     8, 1, {"support[1].set", "missing"}},
+    {"ProbeWithoutQuantityIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"tip\"\nset = \"right\"\n",
+     8, 1, {"probe[1].quantity", "missing"}},
+
+    // --- choices and combinations ------------------------------------------------------
+    {"UnknownElementIsRefused", Level::deck, "[model]\nelement = \"q4\"\n", 2, 11,
+     {"model.element", "\"q4\" is not one of \"lsma\", \"cst\""}},
+    {"UnknownMeshKindIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"quad\"\n", 5, 8,
+     {"mesh.kind", "is not one of \"rectangle\", \"gmsh\""}},
+    {"PointsAndCellsTogetherAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\npoints = [5, 3]\ncells = [4, 2]\n",
+     8, 9, {"mesh.cells", "exactly one of 'points'"}},
+    {"NeitherPointsNorCellsIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\n", 4, 1,
+     {"mesh.points", "exactly one of 'points'"}},
+    {"UnknownDiagonalIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\ndiagonal = \"zigzag\"\n",
+     8, 12, {"mesh.diagonal", "\"zigzag\" is not one of"}},
+    {"SetWithTwoSelectorsIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[sets.a]\ngroup = \"left\"\nnearest = [0.0, 0.0]\n",
+     8, 1, {"sets.a", "exactly one of 'group', 'box' or 'nearest'"}},
+    {"SupportPrescribingNothingIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[[support]]\nset = \"left\"\n",
+     9, 7, {"support[1].set", "prescribes nothing"}},
+    {"FixWithUnknownDofIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[support]]\nset = \"left\"\nfix = [\"u\", \"w\"]\n",
+     10, 7, {"support[1].fix", "\"w\" is not one of"}},
+    {"FixAndNonzeroValueOfOneDofAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[support]]\nset = \"left\"\nu = 0.1\nfix = [\"u\"]\n",
+     11, 7, {"support[1].fix", "both fixed"}},
+    {"UnknownLoadTypeIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[load]]\nset = \"right\"\ntype = \"pressure\"\n",
+     10, 8, {"load[1].type", "\"pressure\" is not one of"}},
+    {"TractionWithFxIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[load]]\nset = \"right\"\ntype = \"traction\"\nfx = 1.0\n",
+     11, 1, {"unknown key 'load[1].fx'"}},
+    {"MomentWithCstModelIsRefused", Level::deck,
+     "[model]\nelement = \"cst\"\n[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[load]]\nset = \"right\"\nmoment = 1.0\n",
+     12, 10, {"load[1].moment", "cst"}},
+    {"DuplicateProbeNameIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n"
+     "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"u\"\n",
+     13, 8, {"probe[2].name", "defined twice"}},
+    {"SectionRotationWithMaxIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"rot\"\nset = \"right\"\nquantity = \"section_rotation\"\nstat = \"max\"\n",
+     12, 8, {"probe[1].stat", "use stat = \"mean\""}},
+    {"NonStaticAnalysisIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"dynamic\"\n",
+     9, 8, {"analysis.type", "\"dynamic\" is not one of \"static\""}},
+    {"TwoDefaultMaterialsAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[[material]]\nE = 2e9\nnu = 0.3\n", 5, 5,
+     {"material[2]", "only one default material"}},
+    {"TwoMaterialsForOneRegionAreRefused", Level::deck,
+     "[[material]]\nregion = \"a\"\nE = 1e9\nnu = 0.25\n[[material]]\nregion = \"a\"\nE = 2e9\nnu = 0.3\n",
+     6, 10, {"material[2].region", "already has a material"}},
+    {"MissingGmshFileIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"gmsh\"\nfile = \"no_such_mesh.msh\"\n", 6, 8,
+     {"mesh.file", "\"no_such_mesh.msh\" does not exist"}},
+
+    // --- checks that need the mesh: build_problem ---------------------------------------
+    {"UnknownGroupNameIsRefused", Level::problem,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[sets.clamp]\ngroup = \"lft\"\n[[support]]\nset = \"clamp\"\nfix = [\"u\", \"v\", \"phi\"]\n",
+     9, 9, {"sets.clamp.group", "no group \"lft\"", "left"}},
+    // A set no support, load or probe names is still checked: a typo must not pass silently.
+    {"UnusedSetWithUnknownGroupIsRefused", Level::problem,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[sets.spare]\ngroup = \"middle\"\n",
+     9, 9, {"sets.spare.group", "no group \"middle\""}},
+    {"BoxSelectingNoNodeIsRefused", Level::problem,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[sets.far]\nbox = [5.0, 5.0, 6.0, 6.0]\n[[support]]\nset = \"far\"\nfix = [\"u\"]\n",
+     9, 7, {"sets.far.box", "no lattice point"}},
+    {"MaterialRegionNotInMeshIsRefused", Level::problem,
+     "[[material]]\nregion = \"steel\"\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n",
+     1, 1, {"material[1].region", "no region \"steel\""}},
+    {"TractionOnSetWithoutBoundaryEdgeIsRefused", Level::problem,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[sets.corner]\nnearest = [0.0, 0.0]\n[[load]]\nset = \"corner\"\ntype = \"traction\"\nty = -1.0\n",
+     11, 7, {"load[1].set", "no boundary edge"}},
+    {"UndefinedSetNameIsRefused", Level::problem,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[support]]\nset = \"clamp\"\nfix = [\"u\", \"v\"]\n",
+     9, 7, {"support[1].set", "\"clamp\" is neither a set of [sets]", "left, right"}},
+    {"ProbeOnUndefinedSetIsRefused", Level::problem,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"tip\"\nset = \"tipp\"\nquantity = \"v\"\n",
+     10, 7, {"probe[1].set", "\"tipp\" is neither"}},
+    // Checked with the mesh, before the solve, so that no solve is wasted on it.
+    {"SectionRotationOnOnePointIsRefused", Level::problem,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[sets.tip]\nnearest = [2.0, 0.5]\n[[probe]]\nname = \"rot\"\nset = \"tip\"\n"
+     "quantity = \"section_rotation\"\n",
+     12, 7, {"probe[1].set", "two different y"}},
+};
+
+class DeckErrors : public ::testing::TestWithParam<BadDeck> {};
+
+TEST_P(DeckErrors, IsRefusedAtItsPositionNamingTheKey) {
+  const BadDeck& c = GetParam();
+  std::string message;
+  try {
+    const lsma::Deck deck = lsma::parse_deck(c.toml, "bad.toml");
+    ASSERT_EQ(c.level, Level::problem) << "parse_deck accepted the deck";
+    (void)lsma::build_problem(deck);
+    FAIL() << "build_problem accepted the deck";
+  } catch (const lsma::InputError& e) {
+    message = e.what();
+  }
+  std::string prefix = "bad.toml:" + std::to_string(c.line) + ":";
+  if (c.column > 0) prefix += std::to_string(c.column) + ":";
+  EXPECT_EQ(message.rfind(prefix, 0), 0u) << "message: " << message << "\nexpected prefix: " << prefix;
+  if (c.column == 0) {  // still a full "line:col:" position, whatever the column is
+    const std::string rest = message.substr(std::min(prefix.size(), message.size()));
+    EXPECT_TRUE(!rest.empty() && std::isdigit(static_cast<unsigned char>(rest[0])) &&
+                rest.find(':') != std::string::npos)
+        << "message: " << message;
+  }
+  for (const std::string& s : c.expected)
+    EXPECT_NE(message.find(s), std::string::npos) << "message: " << message << "\nmissing: " << s;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(Bad, DeckErrors, ::testing::ValuesIn(bad_decks),
+                         [](const ::testing::TestParamInfo<BadDeck>& i) { return std::string(i.param.name); });
+
+// --- accepted decks ------------------------------------------------------------------
+
+constexpr const char* minimal_deck =
+    "[[material]]\nE = 1e9\nnu = 0.25\n"
+    "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n";
+
+TEST(DeckDefaults, MinimalDeckGetsTheDocumentedDefaults) {
+  const lsma::Deck d = lsma::parse_deck(minimal_deck, "good.toml");
+  EXPECT_EQ(d.title, "");
+  EXPECT_EQ(d.model, lsma::ElementModel::lsma);
+  EXPECT_EQ(d.plane, lsma::PlaneState::stress);
+  EXPECT_EQ(d.thickness, 1.0);
+  ASSERT_EQ(d.materials.size(), 1u);
+  EXPECT_EQ(d.materials[0].material.name, "material1");
+  EXPECT_EQ(d.materials[0].region, "");
+  EXPECT_EQ(d.materials[0].material.density, 0.0);
+  EXPECT_EQ(d.mesh.kind, lsma::MeshSpec::Kind::rectangle);
+  EXPECT_EQ(d.mesh.rectangle.x0, 0.0);
+  EXPECT_EQ(d.mesh.rectangle.y0, 0.0);
+  EXPECT_EQ(d.mesh.rectangle.diagonal, lsma::DiagonalPattern::alternating);
+  EXPECT_TRUE(d.output.vtu);
+  EXPECT_TRUE(d.sets.empty());
+  EXPECT_TRUE(d.supports.empty());
+}
+
+TEST(DeckDefaults, ResolvedDeckEchoesTheDefaults) {
+  const nlohmann::json j = lsma::parse_deck(minimal_deck, "good.toml").resolved();
+  EXPECT_EQ(j["model"]["element"], "lsma");
+  EXPECT_EQ(j["model"]["plane"], "stress");
+  EXPECT_EQ(j["model"]["thickness"], 1.0);
+  EXPECT_EQ(j["material"][0]["density"], 0.0);
+  EXPECT_EQ(j["mesh"]["diagonal"], "alternating");
+  EXPECT_EQ(j["mesh"]["points"], nlohmann::json({5, 3}));
+  EXPECT_EQ(j["analysis"]["type"], "static");
+  EXPECT_EQ(j["output"]["vtu"], true);
+}
+
+TEST(DeckDefaults, PointsAreCellsPlusOne) {
+  const lsma::Deck d = lsma::parse_deck(
+      "[[material]]\nE = 1e9\nnu = 0.25\n"
+      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\npoints = [5, 3]\n",
+      "good.toml");
+  EXPECT_EQ(d.mesh.rectangle.nx, 4);
+  EXPECT_EQ(d.mesh.rectangle.ny, 2);
+  EXPECT_EQ(d.mesh.count_reading, "points");
+}
+
+TEST(DeckDefaults, LoadIsTotalAndProbeStatIsMeanByDefault) {
+  const lsma::Deck d = lsma::parse_deck(
+      std::string(minimal_deck) +
+          "[[load]]\nset = \"right\"\nfy = -1.0\n[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n",
+      "good.toml");
+  ASSERT_EQ(d.loads.size(), 1u);
+  EXPECT_EQ(d.loads[0].kind, lsma::LoadSpec::Kind::total);
+  EXPECT_EQ(d.loads[0].fx, 0.0);
+  EXPECT_EQ(d.loads[0].moment, 0.0);
+  ASSERT_EQ(d.probes.size(), 1u);
+  EXPECT_EQ(d.probes[0].stat, lsma::ProbeSpec::Stat::mean);
+}
+
+TEST(DeckDefaults, NuAtHalfIsAcceptedInPlaneStress) {
+  EXPECT_NO_THROW(lsma::parse_deck(
+      "[[material]]\nE = 1e9\nnu = 0.5\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [1, 1]\n",
+      "good.toml"));
+}
+
+// An integer too large for an exact double is still a number (it used to escape as an
+// internal error from toml++'s lossless conversion).
+TEST(DeckDefaults, LargeIntegerModulusIsReadAsANumber) {
+  const lsma::Deck d = lsma::parse_deck(
+      "[[material]]\nE = 9007199254740993\nnu = 0.25\n"
+      "[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [1, 1]\n",
+      "good.toml");
+  EXPECT_DOUBLE_EQ(d.materials[0].material.E, 9007199254740993.0);
+}
+
+TEST(DeckDefaults, FixAndValuesCombinePerDof) {
+  const lsma::Deck d = lsma::parse_deck(
+      std::string(minimal_deck) + "[[support]]\nset = \"left\"\nfix = [\"u\", \"phi\"]\nv = 0.001\n",
+      "good.toml");
+  ASSERT_EQ(d.supports.size(), 1u);
+  EXPECT_EQ(d.supports[0].value[0], 0.0);
+  EXPECT_EQ(d.supports[0].value[1], 0.001);
+  EXPECT_EQ(d.supports[0].value[2], 0.0);
+}
+
+TEST(DeckProblem, RectangleGroupsAndSetsResolve) {
+  const lsma::Problem p = lsma::build_problem(lsma::parse_deck(
+      std::string(minimal_deck) +
+          "[sets.mid]\nbox = [1.0, 0.0, 1.0, 1.0]\n"
+          "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
+          "[[load]]\nset = \"right\"\ntype = \"traction\"\nty = -1.0\n",
+      "good.toml"));
+  EXPECT_EQ(p.lattice.n_nodes(), 15);
+  EXPECT_EQ(p.sets.at("left").size(), 3u);
+  EXPECT_EQ(p.sets.at("mid").size(), 3u);
+}
+
+// cst has no phi: a support on phi is accepted and ignored, so a clamp copied from an lsma
+// deck still solves.
+TEST(DeckProblem, CstIgnoresPhiSupports) {
+  lsma::Problem p = lsma::build_problem(lsma::parse_deck(
+      "[model]\nelement = \"cst\"\n" + std::string(minimal_deck) +
+          "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n[[load]]\nset = \"right\"\nfy = -1.0\n",
+      "good.toml"));
+  const lsma::StaticRun run = lsma::run_static(p);
+  EXPECT_LT(run.solution.relative_residual, 1e-10);
+}
+
+}  // namespace

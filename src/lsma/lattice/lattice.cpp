@@ -28,11 +28,11 @@ void Lattice::build_adjacency() {
     ++adjacency.offset[springs.j[s] + 1];
   }
   for (int a = 0; a < n; ++a) adjacency.offset[a + 1] += adjacency.offset[a];
-  adjacency.spring.assign(2 * static_cast<std::size_t>(m), 0);
+  adjacency.slot.assign(2 * static_cast<std::size_t>(m), 0);
   std::vector<int> fill(adjacency.offset.begin(), adjacency.offset.end() - 1);
   for (int s = 0; s < m; ++s) {  // increasing s, so each node's list is sorted
-    adjacency.spring[fill[springs.i[s]]++] = s;
-    adjacency.spring[fill[springs.j[s]]++] = s;
+    adjacency.slot[fill[springs.i[s]]++] = 2 * s;
+    adjacency.slot[fill[springs.j[s]]++] = 2 * s + 1;
   }
 }
 

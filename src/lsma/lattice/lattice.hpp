@@ -44,12 +44,13 @@ struct SpringArrays {
   void resize(int m);
 };
 
-/// Springs incident to each node, compressed-row: the springs of node a are
-/// spring[offset[a] .. offset[a+1]), in increasing spring id (a fixed order, so that
-/// gathers are deterministic whatever the thread count).
+/// Springs incident to each node, compressed-row: node a's entries are
+/// slot[offset[a] .. offset[a+1]), in increasing spring id (a fixed order, so that gathers
+/// are deterministic whatever the thread count). A slot is 2 s + side: spring s = slot / 2,
+/// side 0 when a is its node i, 1 when a is its node j.
 struct NodeSpringAdjacency {
   std::vector<int> offset;  // length n + 1
-  std::vector<int> spring;  // length 2m
+  std::vector<int> slot;    // length 2m
 };
 
 struct Lattice {

@@ -166,10 +166,13 @@ StudyReport cantilever_study() {
   md += "\n|---|---|---|---|---|---|---|\n";
   for (ElementModel m : {ElementModel::lsma, ElementModel::cst})
     for (DiagonalPattern d : {DiagonalPattern::alternating, DiagonalPattern::one_way, DiagonalPattern::crossed}) {
-      md += "| " + to_string(m) + " | " + to_string(d) + " |";
+      md.append("| ").append(to_string(m)).append(" | ").append(to_string(d)).append(" |");
       for (const auto& l : table1_lattices)
-        md += " " + fmt("%.1f", find(m, l[0], l[1], "points", d).error_percent) + " / " +
-              fmt("%.1f", find(m, l[0], l[1], "cells", d).error_percent) + " |";
+        md.append(" ")
+            .append(fmt("%.1f", find(m, l[0], l[1], "points", d).error_percent))
+            .append(" / ")
+            .append(fmt("%.1f", find(m, l[0], l[1], "cells", d).error_percent))
+            .append(" |");
       md += "\n";
     }
   md += "\nConvergence on finer lattices (cells reading, alternating diagonals):\n\n";

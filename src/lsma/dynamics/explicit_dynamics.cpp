@@ -1,0 +1,218 @@
+#include "lsma/dynamics/explicit_dynamics.hpp"
+
+#include <cstdio>
+#include <string>
+
+#include "lsma/core/deterministic_sum.hpp"
+#include "lsma/core/error.hpp"
+
+namespace lsma {
+
+ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
+                                   std::vector<PrescribedMotion> motions, DynamicsOptions options)
+    : lat_(lat), loads_(std::move(loads)), motions_(std::move(motions)), alpha_(options.mass_damping) {
+  const int n = lat.n_nodes();
+  nd_ = dofs_per_node(lat.model);
+  bound_ = stable_time_step(lat);
+  if (options.dt < 0) throw InputError("dynamics: dt must be > 0");
+  if (options.dt > bound_.dt_limit) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "dynamics: dt = %.6g s exceeds the stable limit %.6g s (Gershgorin bound on "
+                  "lambda_max(M^-1 K), set by lattice point %d, DOF %s)",
+                  options.dt, bound_.dt_limit, bound_.critical_node, bound_.critical_dof == 2 ? "phi" : bound_.critical_dof == 1 ? "v" : "u");
+    throw InputError(buf);
+  }
+  dt_ = options.dt > 0 ? options.dt : default_dt_safety * bound_.dt_limit;
+  x_ = {lat.nodes.u.data(), lat.nodes.v.data(), lat.nodes.phi.data()};
+  m_ = {lat.nodes.mass.data(), lat.nodes.mass.data(), lat.nodes.inertia.data()};
+  for (auto* arrays : {&vel_, &acc_, &acc_prev_, &fint_, &fext_, &fext_new_})
+    for (auto& a : *arrays) a.assign(n, 0.0);
+  is_driven_.assign(3 * static_cast<std::size_t>(n), 0);
+  for (int k = 0; k < static_cast<int>(motions_.size()); ++k)
+    for (int a : motions_[k].nodes) {
+      const int dof = motions_[k].dof;
+      if (dof >= nd_) continue;  // phi is no DOF of cst
+      const std::size_t g = 3 * static_cast<std::size_t>(a) + dof;
+      if (is_driven_[g]) {  // a later motion of the same DOF replaces the earlier one
+        for (auto& d : driven_)
+          if (d.node == a && d.dof == dof) d.motion = k;
+        continue;
+      }
+      is_driven_[g] = 1;
+      driven_.push_back({a, dof, k, x_[dof][a]});
+    }
+  reaction_.assign(driven_.size(), 0.0);
+  old_driven_.assign(driven_.size(), 0.0);
+  std::vector<char> loaded(3 * static_cast<std::size_t>(n), 0);
+  for (const auto& l : loads_)
+    for (int a : l.node)
+      for (int k = 0; k < nd_; ++k)
+        if (!loaded[3 * static_cast<std::size_t>(a) + k]++) loaded_.emplace_back(a, k);
+  old_loaded_.assign(loaded_.size(), 0.0);
+  start();
+}
+
+void ExplicitDynamics::set_velocity(int node, int dof, double value) {
+  if (steps_ > 0 || is_driven_[3 * static_cast<std::size_t>(node) + dof]) return;
+  vel_[dof][node] = value;
+  start();  // accelerations (damping) and the initial energy depend on it
+}
+
+double ExplicitDynamics::prescribed_value(const Driven& d, double t) const {
+  const PrescribedMotion& p = motions_[d.motion];
+  if (p.kind == PrescribedMotion::Kind::velocity) return d.start + p.amplitude * p.fn.integral(t);
+  return d.start + p.amplitude * (p.fn(t) - p.fn(0.0));
+}
+
+void ExplicitDynamics::external_forces(double t, std::array<std::vector<double>, 3>& f) const {
+  for (auto& c : f) std::fill(c.begin(), c.end(), 0.0);
+  for (const auto& l : loads_) {
+    const double s = l.fn(t);
+    for (std::size_t k = 0; k < l.node.size(); ++k) {
+      f[0][l.node[k]] += s * l.fx[k];
+      f[1][l.node[k]] += s * l.fy[k];
+      if (nd_ == 3) f[2][l.node[k]] += s * l.moment[k];
+    }
+  }
+}
+
+void ExplicitDynamics::forces_at_current_position() {
+  kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(), fint_[2].data());
+}
+
+// The force the support exerts so that the DOF follows its history: m a = f_int + f_ext + R.
+double ExplicitDynamics::reaction(const Driven& d, double acceleration) const {
+  return m_[d.dof][d.node] * acceleration - fint_[d.dof][d.node] - fext_[d.dof][d.node];
+}
+
+void ExplicitDynamics::start() {
+  const int n = lat_.n_nodes();
+  for (const auto& d : driven_) x_[d.dof][d.node] = prescribed_value(d, 0.0);
+  for (const auto& d : driven_) {
+    const PrescribedMotion& p = motions_[d.motion];
+    vel_[d.dof][d.node] = p.kind == PrescribedMotion::Kind::velocity
+                              ? p.amplitude * p.fn(0.0)
+                              : (prescribed_value(d, dt_) - prescribed_value(d, 0.0)) / dt_;
+  }
+  forces_at_current_position();
+  external_forces(0.0, fext_);
+  for (int k = 0; k < nd_; ++k)
+    for (int a = 0; a < n; ++a) {
+      if (is_driven_[3 * static_cast<std::size_t>(a) + k]) continue;
+      acc_[k][a] = (fint_[k][a] + fext_[k][a] - alpha_ * m_[k][a] * vel_[k][a]) / m_[k][a];
+      acc_prev_[k][a] = acc_[k][a];  // Beeman start: a(-dt) = a(0)
+    }
+  for (std::size_t r = 0; r < driven_.size(); ++r) reaction_[r] = reaction(driven_[r], 0.0);
+  damping_power_ = 0;
+  for (int k = 0; k < nd_; ++k)
+    damping_power_ += deterministic_sum(n, [&](int a) {
+      return is_driven_[3 * static_cast<std::size_t>(a) + k] ? 0.0 : alpha_ * m_[k][a] * vel_[k][a] * vel_[k][a];
+    });
+  initial_total_ = energy().total();
+}
+
+void ExplicitDynamics::step() {
+  const int n = lat_.n_nodes();
+  const double dt = dt_, t_new = time_ + dt;
+  const char* driven = is_driven_.data();
+
+  // Work of loads and supports over the step needs the old positions of their DOFs.
+  for (std::size_t r = 0; r < loaded_.size(); ++r) old_loaded_[r] = x_[loaded_[r].second][loaded_[r].first];
+  for (std::size_t r = 0; r < driven_.size(); ++r) old_driven_[r] = x_[driven_[r].dof][driven_[r].node];
+  double work = 0;
+
+  // 1. positions
+  for (int k = 0; k < nd_; ++k) {
+    double* x = x_[k];
+    const double* v = vel_[k].data();
+    const double* a = acc_[k].data();
+    const double* ap = acc_prev_[k].data();
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i)
+      if (!driven[3 * static_cast<std::size_t>(i) + k]) x[i] += v[i] * dt + (4.0 * a[i] - ap[i]) * dt * dt / 6.0;
+  }
+  for (const auto& d : driven_) x_[d.dof][d.node] = prescribed_value(d, t_new);
+
+  // 2. forces at t + dt
+  forces_at_current_position();
+  external_forces(t_new, fext_new_);
+
+  // 3. accelerations and velocities (damping through the velocity predictor)
+  for (int k = 0; k < nd_; ++k) {
+    double* v = vel_[k].data();
+    double* a = acc_[k].data();
+    double* ap = acc_prev_[k].data();
+    const double* f = fint_[k].data();
+    const double* fe = fext_new_[k].data();
+    const double* m = m_[k];
+    const double alpha = alpha_;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      if (driven[3 * static_cast<std::size_t>(i) + k]) continue;
+      const double v_pred = v[i] + (3.0 * a[i] - ap[i]) * dt / 2.0;
+      const double a_new = (f[i] + fe[i] - alpha * m[i] * v_pred) / m[i];
+      v[i] += (2.0 * a_new + 5.0 * a[i] - ap[i]) * dt / 6.0;
+      ap[i] = a[i];
+      a[i] = a_new;
+    }
+  }
+  std::swap(fext_, fext_new_);
+
+  // 4. driven DOFs: velocity from the history, reaction from m a = f_int + f_ext + R
+  for (std::size_t r = 0; r < driven_.size(); ++r) {
+    const Driven& d = driven_[r];
+    const PrescribedMotion& p = motions_[d.motion];
+    const double v_old = vel_[d.dof][d.node];
+    const double v_new = p.kind == PrescribedMotion::Kind::velocity
+                             ? p.amplitude * p.fn(t_new)
+                             : (x_[d.dof][d.node] - old_driven_[r]) / dt;
+    vel_[d.dof][d.node] = v_new;
+    const double r_new = reaction(d, (v_new - v_old) / dt);
+    work += 0.5 * (reaction_[r] + r_new) * (x_[d.dof][d.node] - old_driven_[r]);
+    reaction_[r] = r_new;
+  }
+  // Loads: trapezoid (f_old + f_new)/2 . (x_new - x_old); fext_new_ now holds f_old.
+  for (std::size_t r = 0; r < loaded_.size(); ++r) {
+    const int a = loaded_[r].first, k = loaded_[r].second;
+    work += 0.5 * (fext_new_[k][a] + fext_[k][a]) * (x_[k][a] - old_loaded_[r]);
+  }
+  external_work_ += work;
+
+  // 5. damping dissipation, trapezoid in time of alpha m v^2
+  if (alpha_ > 0) {
+    double power = 0;
+    for (int k = 0; k < nd_; ++k)
+      power += deterministic_sum(n, [&](int a) {
+        return driven[3 * static_cast<std::size_t>(a) + k] ? 0.0 : alpha_ * m_[k][a] * vel_[k][a] * vel_[k][a];
+      });
+    damping_dissipation_ += 0.5 * (damping_power_ + power) * dt;
+    damping_power_ = power;
+  }
+  time_ = t_new;
+  ++steps_;
+}
+
+EnergyLedger ExplicitDynamics::energy() const {
+  const int n = lat_.n_nodes();
+  EnergyLedger e;
+  e.time = time_;
+  const double* m = lat_.nodes.mass.data();
+  const double* J = lat_.nodes.inertia.data();
+  e.kinetic_translational = 0.5 * deterministic_sum(n, [&](int a) {
+    return m[a] * (vel_[0][a] * vel_[0][a] + vel_[1][a] * vel_[1][a]);
+  });
+  if (nd_ == 3) e.kinetic_rotational = 0.5 * deterministic_sum(n, [&](int a) { return J[a] * vel_[2][a] * vel_[2][a]; });
+  // Linear springs: U = 1/2 d^T K d = -1/2 sum f_int . d
+  e.elastic = -0.5 * deterministic_sum(n, [&](int a) {
+    double s = fint_[0][a] * x_[0][a] + fint_[1][a] * x_[1][a];
+    if (nd_ == 3) s += fint_[2][a] * x_[2][a];
+    return s;
+  });
+  e.external_work = external_work_;
+  e.damping_dissipation = damping_dissipation_;
+  e.initial_total = initial_total_;
+  return e;
+}
+
+}  // namespace lsma

@@ -1,0 +1,109 @@
+// Explicit dynamics of the lattice: Beeman integration (spec §7, paper Eq. 22) of u, v and
+// phi with lumped mass and rotational inertia,
+//   x(t+dt) = x(t) + v(t) dt + (4 a(t) - a(t-dt)) dt^2 / 6
+//   v(t+dt) = v(t) + (2 a(t+dt) + 5 a(t) - a(t-dt)) dt / 6,
+// a = f / m for u, v and a = M / J for phi. Mass-proportional damping f_d = -alpha m v
+// needs v(t+dt) before it is known: it is evaluated with the predictor
+//   v_p = v(t) + (3 a(t) - a(t-dt)) dt / 2.
+// Loads scale with time functions; node sets can follow prescribed displacement or velocity
+// histories. The energy ledger (kinetic, elastic, external work, damping) is kept as the run
+// goes. Setup (time step, masks, load lists) happens once; step() only reads prepared data.
+#pragma once
+
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "lsma/dynamics/spring_forces.hpp"
+#include "lsma/dynamics/stable_time_step.hpp"
+#include "lsma/dynamics/time_function.hpp"
+#include "lsma/lattice/lattice.hpp"
+
+namespace lsma {
+
+/// Nodal forces (fx, fy [N], moment [N m], per listed node) times fn(t).
+struct TimedLoad {
+  std::vector<int> node;
+  std::vector<double> fx, fy, moment;
+  TimeFunction fn;
+};
+
+/// A DOF (0 u, 1 v, 2 phi) of a node set driven by a history:
+///   displacement: d(t) = d(0) + amplitude (fn(t) - fn(0))
+///   velocity:     d(t) = d(0) + amplitude * integral_0^t fn,   v(t) = amplitude fn(t).
+struct PrescribedMotion {
+  enum class Kind { displacement, velocity } kind = Kind::displacement;
+  std::vector<int> nodes;
+  int dof = 0;
+  double amplitude = 0.0;
+  TimeFunction fn;
+};
+
+struct DynamicsOptions {
+  double dt = 0.0;            // [s]; 0 = default_dt_safety * the stable limit
+  double mass_damping = 0.0;  // alpha [1/s] of f_d = -alpha m v (and -alpha J omega)
+};
+
+/// Energies at one time [J]. balance = kinetic + elastic + damping - external - initial
+/// total; it stays at round-off plus the integrator's O(dt^2) error.
+struct EnergyLedger {
+  double time = 0;
+  double kinetic_translational = 0, kinetic_rotational = 0, elastic = 0;
+  double external_work = 0;         // loads and prescribed motions (reactions)
+  double damping_dissipation = 0;
+  double initial_total = 0;
+  double total() const { return kinetic_translational + kinetic_rotational + elastic; }
+  double balance() const { return total() + damping_dissipation - external_work - initial_total; }
+};
+
+class ExplicitDynamics {
+ public:
+  /// Takes the lattice's current u, v, phi as the initial state, at rest (set_velocity
+  /// changes that before the first step). Throws InputError if options.dt exceeds the
+  /// stable limit (the message gives the limit) or a node has no mass.
+  ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads, std::vector<PrescribedMotion> motions,
+                   DynamicsOptions options);
+
+  /// Initial velocity of one DOF (0 u, 1 v, 2 phi); ignored after the first step.
+  void set_velocity(int node, int dof, double value);
+  void step();
+
+  double time() const { return time_; }
+  long step_count() const { return steps_; }
+  double dt() const { return dt_; }
+  const TimeStepBound& bound() const { return bound_; }
+  EnergyLedger energy() const;
+  const std::vector<double>& velocity(int dof) const { return vel_[dof]; }
+  const std::vector<double>& internal_force(int dof) const { return fint_[dof]; }
+
+ private:
+  struct Driven {
+    int node, dof, motion;
+    double start;  // d(0)
+  };
+  void start();
+  double prescribed_value(const Driven& d, double t) const;
+  void external_forces(double t, std::array<std::vector<double>, 3>& f) const;
+  void forces_at_current_position();
+  double reaction(const Driven& d, double acceleration) const;
+
+  Lattice& lat_;
+  std::vector<TimedLoad> loads_;
+  std::vector<PrescribedMotion> motions_;
+  std::vector<Driven> driven_;
+  std::vector<char> is_driven_;  // length 3n
+  TimeStepBound bound_;
+  double dt_ = 0, alpha_ = 0, time_ = 0;
+  long steps_ = 0;
+  int nd_ = 3;
+  SpringForceKernel kernel_;
+  std::array<double*, 3> x_{};
+  std::array<const double*, 3> m_{};
+  std::array<std::vector<double>, 3> vel_, acc_, acc_prev_, fint_, fext_, fext_new_;
+  std::vector<double> reaction_;  // per driven DOF, at the current time
+  std::vector<std::pair<int, int>> loaded_;  // (node, dof) that some load acts on
+  std::vector<double> old_loaded_, old_driven_;  // positions at the start of a step
+  double external_work_ = 0, damping_dissipation_ = 0, damping_power_ = 0, initial_total_ = 0;
+};
+
+}  // namespace lsma

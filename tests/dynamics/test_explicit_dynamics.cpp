@@ -1,0 +1,226 @@
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+
+#include <Eigen/Dense>
+
+#include "dynamics_test_util.hpp"
+#include "lsma/core/error.hpp"
+#include "lsma/dynamics/dynamic_relaxation.hpp"
+#include "lsma/dynamics/explicit_dynamics.hpp"
+#include "lsma/statics/static_solver.hpp"
+
+namespace lsma {
+namespace {
+
+using test::clamp;
+using test::steel_plate;
+
+// Dense M^-1/2 K M^-1/2 of the free DOFs of a small lattice, from the lattice stiffness.
+struct FreeModes {
+  std::vector<int> dofs;  // global index 3a + k of each free DOF
+  Eigen::VectorXd omega2;
+  Eigen::MatrixXd shapes;  // columns: mass-normalised-free shapes in the free DOFs (x = M^-1/2 y)
+};
+
+FreeModes free_modes(const Lattice& lat, const std::vector<int>& clamped) {
+  const int nd = dofs_per_node(lat.model);
+  const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_lattice_stiffness(lat));
+  std::vector<char> fixed(lat.n_nodes(), 0);
+  for (int a : clamped) fixed[a] = 1;
+  FreeModes fm;
+  std::vector<int> local;
+  for (int a = 0; a < lat.n_nodes(); ++a)
+    for (int k = 0; k < nd; ++k)
+      if (!fixed[a]) {
+        fm.dofs.push_back(3 * a + k);
+        local.push_back(nd * a + k);
+      }
+  const int f = static_cast<int>(local.size());
+  Eigen::MatrixXd A(f, f);
+  Eigen::VectorXd minv_sqrt(f);
+  for (int r = 0; r < f; ++r) {
+    const int a = fm.dofs[r] / 3, k = fm.dofs[r] % 3;
+    minv_sqrt[r] = 1.0 / std::sqrt(k < 2 ? lat.nodes.mass[a] : lat.nodes.inertia[a]);
+  }
+  for (int r = 0; r < f; ++r)
+    for (int c = 0; c < f; ++c) A(r, c) = minv_sqrt[r] * K(local[r], local[c]) * minv_sqrt[c];
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
+  fm.omega2 = es.eigenvalues();
+  fm.shapes = minv_sqrt.asDiagonal() * es.eigenvectors();
+  return fm;
+}
+
+double* dof_ptr(Lattice& lat, int g) {
+  double* x[3] = {lat.nodes.u.data(), lat.nodes.v.data(), lat.nodes.phi.data()};
+  return &x[g % 3][g / 3];
+}
+
+TEST(StableTimeStep, GershgorinBoundsTheLargestEigenvalueFromAbove) {
+  for (auto model : {ElementModel::lsma, ElementModel::cst}) {
+    auto p = steel_plate(model, 0.4, 0.1, 8, 2);
+    const FreeModes fm = free_modes(p.lattice, {});
+    const TimeStepBound b = stable_time_step(p.lattice);
+    const double lambda_max = fm.omega2.maxCoeff();
+    EXPECT_GE(b.lambda_bound, lambda_max * (1 - 1e-12)) << to_string(model);
+    EXPECT_LT(b.lambda_bound, 4.0 * lambda_max) << to_string(model);  // and is not useless
+  }
+}
+
+TEST(StableTimeStep, TimeStepAboveTheLimitIsRefusedWithTheLimitInTheMessage) {
+  auto p = steel_plate(ElementModel::lsma, 0.4, 0.1, 8, 2);
+  const double limit = stable_time_step(p.lattice).dt_limit;
+  DynamicsOptions o;
+  o.dt = 1.01 * limit;
+  try {
+    ExplicitDynamics sim(p.lattice, {}, {}, o);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", limit);
+    EXPECT_NE(std::string(e.what()).find(buf), std::string::npos) << e.what();
+  }
+}
+
+// Free vibration released from a smooth static deflection: Beeman keeps the total energy.
+TEST(ExplicitDynamics, UndampedFreeVibrationConservesEnergyOverOneHundredThousandSteps) {
+  for (auto model : {ElementModel::lsma, ElementModel::cst}) {
+    auto p = steel_plate(model, 0.5, 0.05, 20, 2);
+    BoundaryConditions bc(p.mesh.n_nodes());
+    for (int d = 0; d < 3; ++d) add_support(bc, p.mesh.node_groups.at("left"), d, 0.0);
+    add_total_load(bc, p.mesh.node_groups.at("top"), 0.0, 1e3, 0.0);
+    const StaticSolution s = solve_static(p.lattice, bc);
+    p.lattice.nodes.u = s.u;
+    p.lattice.nodes.v = s.v;
+    p.lattice.nodes.phi = s.phi;
+    ExplicitDynamics sim(p.lattice, {}, clamp(p.mesh.node_groups.at("left")), {});
+    const double e0 = sim.energy().total();
+    double worst = 0;
+    for (int k = 0; k < 100000; ++k) {
+      sim.step();
+      if (k % 97 == 0) worst = std::max(worst, std::abs(sim.energy().balance()) / e0);
+    }
+    EXPECT_LT(worst, 1e-5) << to_string(model);
+    EXPECT_GT(sim.time(), 20 * 2 * M_PI / std::sqrt(free_modes(p.lattice, p.mesh.node_groups.at("left")).omega2.minCoeff()))
+        << "run should span many periods of the fundamental mode";
+  }
+}
+
+// Known solution: released from a mode shape at rest, x(t) = shape cos(omega t). The error
+// is compared at t = 2.25 periods, where the phase error shows fully (at whole periods its
+// first-order effect vanishes). Halving dt divides it by four: second-order accuracy.
+TEST(ExplicitDynamics, HalvingTheTimeStepShowsSecondOrderAccuracy) {
+  auto p = steel_plate(ElementModel::lsma, 0.3, 0.06, 5, 2);
+  const auto& left = p.mesh.node_groups.at("left");
+  const FreeModes fm = free_modes(p.lattice, left);
+  const int mode = 1;
+  const double omega = std::sqrt(fm.omega2[mode]);
+  const double T = 2 * M_PI / omega;
+  const Eigen::VectorXd shape = 1e-4 * fm.shapes.col(mode) / fm.shapes.col(mode).cwiseAbs().maxCoeff();
+  std::vector<double> errors;
+  for (int steps : {400, 800, 1600}) {
+    Lattice lat = p.lattice;
+    for (std::size_t r = 0; r < fm.dofs.size(); ++r) *dof_ptr(lat, fm.dofs[r]) = shape[r];
+    DynamicsOptions o;
+    o.dt = 2.25 * T / steps;
+    ExplicitDynamics sim(lat, {}, clamp(left), o);
+    for (int k = 0; k < steps; ++k) sim.step();
+    double err = 0;
+    for (std::size_t r = 0; r < fm.dofs.size(); ++r)
+      err = std::max(err, std::abs(*dof_ptr(lat, fm.dofs[r]) - shape[r] * std::cos(omega * sim.time())));
+    errors.push_back(err);
+  }
+  const double order1 = std::log2(errors[0] / errors[1]), order2 = std::log2(errors[1] / errors[2]);
+  EXPECT_NEAR(order1, 2.0, 0.1);
+  EXPECT_NEAR(order2, 2.0, 0.1);
+}
+
+// Released from a smooth static deflection with mass-proportional damping: the energy
+// decays, and kinetic + elastic + dissipated stays equal to the initial energy.
+TEST(ExplicitDynamics, DampedVibrationLosesEnergyAndTheLedgerBalances) {
+  auto p = steel_plate(ElementModel::lsma, 0.5, 0.05, 20, 2);
+  const auto& left = p.mesh.node_groups.at("left");
+  BoundaryConditions bc(p.mesh.n_nodes());
+  for (int d = 0; d < 3; ++d) add_support(bc, left, d, 0.0);
+  add_total_load(bc, p.mesh.node_groups.at("top"), 0.0, 1e3, 0.0);
+  const StaticSolution s = solve_static(p.lattice, bc);
+  p.lattice.nodes.u = s.u;
+  p.lattice.nodes.v = s.v;
+  p.lattice.nodes.phi = s.phi;
+  DynamicsOptions o;
+  o.mass_damping = 200.0;
+  ExplicitDynamics sim(p.lattice, {}, clamp(left), o);
+  const double e0 = sim.energy().total();
+  for (int k = 0; k < 20000; ++k) sim.step();
+  const EnergyLedger e = sim.energy();
+  EXPECT_LT(e.total(), 0.5 * e0);
+  EXPECT_GT(e.damping_dissipation, 0.5 * e0);
+  EXPECT_LT(std::abs(e.balance()) / e0, 1e-4);
+}
+
+// A bar pulled at one end at constant velocity, with a tip load ramped on: the work of the
+// driven end (its reaction) and of the load goes into kinetic and elastic energy.
+TEST(ExplicitDynamics, WorkOfPrescribedVelocityAndLoadsBalancesTheEnergy) {
+  auto p = steel_plate(ElementModel::lsma, 0.5, 0.05, 20, 2);
+  std::vector<PrescribedMotion> m = clamp(p.mesh.node_groups.at("left"));
+  m.push_back({PrescribedMotion::Kind::velocity, p.mesh.node_groups.at("right"), 0, 0.05, TimeFunction::ramp(0.0, 2e-5)});
+  TimedLoad load;
+  for (int a : p.mesh.node_groups.at("top")) {
+    load.node.push_back(a);
+    load.fx.push_back(0.0);
+    load.fy.push_back(50.0);
+    load.moment.push_back(0.0);
+  }
+  load.fn = TimeFunction::ramp(0.0, 5e-5);
+  ExplicitDynamics sim(p.lattice, {load}, m, {});
+  for (int k = 0; k < 20000; ++k) sim.step();
+  const EnergyLedger e = sim.energy();
+  EXPECT_GT(e.external_work, 0.0);
+  EXPECT_LT(std::abs(e.balance()) / e.external_work, 1e-3);
+  EXPECT_NEAR(p.lattice.nodes.u[p.mesh.node_groups.at("right")[0]], 0.05 * (sim.time() - 1e-5), 1e-12);
+}
+
+TEST(ExplicitDynamics, ResultsAreBitIdenticalForOneAndTwoThreads) {
+  std::vector<std::vector<double>> results;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    auto p = steel_plate(ElementModel::lsma, 1.0, 0.5, 100, 50);
+    for (int a = 0; a < p.mesh.n_nodes(); ++a) p.lattice.nodes.v[a] = 1e-5 * std::sin(7 * p.mesh.x[a]) * p.mesh.y[a];
+    DynamicsOptions o;
+    o.mass_damping = 10.0;
+    ExplicitDynamics sim(p.lattice, {}, clamp(p.mesh.node_groups.at("left")), o);
+    for (int k = 0; k < 200; ++k) sim.step();
+    std::vector<double> r = p.lattice.nodes.u;
+    r.insert(r.end(), p.lattice.nodes.phi.begin(), p.lattice.nodes.phi.end());
+    const EnergyLedger e = sim.energy();
+    r.push_back(e.total());
+    r.push_back(e.damping_dissipation);
+    results.push_back(r);
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_EQ(results[0].size(), results[1].size());
+  EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(double)), 0);
+}
+
+TEST(DynamicRelaxation, ReachesTheStaticSolution) {
+  for (auto model : {ElementModel::lsma, ElementModel::cst}) {
+    auto p = steel_plate(model, 0.2, 0.1, 10, 5);
+    BoundaryConditions bc(p.mesh.n_nodes());
+    for (int d = 0; d < 3; ++d) add_support(bc, p.mesh.node_groups.at("left"), d, 0.0);
+    add_total_load(bc, p.mesh.node_groups.at("right"), 2e4, -1e4, 0.0);
+    const StaticSolution s = solve_static(p.lattice, bc);
+    const RelaxationResult r = relax_to_equilibrium(p.lattice, bc, 1e-11);
+    ASSERT_TRUE(r.converged) << to_string(model) << " residual " << r.relative_residual;
+    double err = 0, scale = 0;
+    for (int a = 0; a < p.mesh.n_nodes(); ++a) {
+      err = std::max({err, std::abs(p.lattice.nodes.u[a] - s.u[a]), std::abs(p.lattice.nodes.v[a] - s.v[a])});
+      scale = std::max({scale, std::abs(s.u[a]), std::abs(s.v[a])});
+    }
+    EXPECT_LT(err / scale, 1e-6) << to_string(model) << " after " << r.iterations << " iterations";
+  }
+}
+
+}  // namespace
+}  // namespace lsma

@@ -13,7 +13,7 @@ add_executable(lsma_tests
   statics/test_static_solver.cpp
   io/test_deck_errors.cpp
   cli/test_cli.cpp
-  dynamics/test_time_function.cpp
+  bc/test_time_function.cpp
   dynamics/test_explicit_dynamics.cpp
   verify/test_cantilever.cpp
   examples/test_examples.cpp

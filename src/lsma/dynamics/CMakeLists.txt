@@ -1,5 +1,4 @@
 target_sources(lsma_lib PRIVATE
-  time_function.cpp
   spring_forces.cpp
   stable_time_step.cpp
   explicit_dynamics.cpp

@@ -16,28 +16,10 @@
 
 #include "lsma/dynamics/spring_forces.hpp"
 #include "lsma/dynamics/stable_time_step.hpp"
-#include "lsma/dynamics/time_function.hpp"
+#include "lsma/bc/histories.hpp"
 #include "lsma/lattice/lattice.hpp"
 
 namespace lsma {
-
-/// Nodal forces (fx, fy [N], moment [N m], per listed node) times fn(t).
-struct TimedLoad {
-  std::vector<int> node;
-  std::vector<double> fx, fy, moment;
-  TimeFunction fn;
-};
-
-/// A DOF (0 u, 1 v, 2 phi) of a node set driven by a history:
-///   displacement: d(t) = d(0) + amplitude (fn(t) - fn(0))
-///   velocity:     d(t) = d(0) + amplitude * integral_0^t fn,   v(t) = amplitude fn(t).
-struct PrescribedMotion {
-  enum class Kind { displacement, velocity } kind = Kind::displacement;
-  std::vector<int> nodes;
-  int dof = 0;
-  double amplitude = 0.0;
-  TimeFunction fn;
-};
 
 struct DynamicsOptions {
   double dt = 0.0;            // [s]; 0 = default_dt_safety * the stable limit

@@ -1,4 +1,4 @@
-#include "lsma/dynamics/time_function.hpp"
+#include "lsma/bc/time_function.hpp"
 
 #include <algorithm>
 #include <cassert>

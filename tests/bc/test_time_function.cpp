@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "lsma/dynamics/time_function.hpp"
+#include "lsma/bc/time_function.hpp"
 
 namespace lsma {
 namespace {

@@ -208,10 +208,44 @@ const std::vector<BadDeck> bad_decks = {
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[probe]]\nname = \"rot\"\nset = \"right\"\nquantity = \"section_rotation\"\nstat = \"max\"\n",
      12, 8, {"probe[1].stat", "use stat = \"mean\""}},
-    {"NonStaticAnalysisIsRefused", Level::deck,
+    {"UnknownAnalysisTypeIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"implicit\"\n",
+     9, 8, {"analysis.type", "\"implicit\" is not one of \"static\", \"dynamic\", \"relaxation\""}},
+    {"DynamicAnalysisWithoutEndTimeIsRefused", Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"dynamic\"\n",
-     9, 8, {"analysis.type", "\"dynamic\" is not one of \"static\""}},
+     8, 1, {"analysis.end_time", "missing"}},
+    {"NegativeTimeStepIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"dynamic\"\n"
+     "end_time = 1e-3\ndt = -1e-7\n",
+     11, 6, {"analysis.dt", "must be > 0"}},
+    {"RampEndingBeforeItStartsIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[load]]\nset = \"right\"\nfx = 1.0\ntime = { kind = \"ramp\", t0 = 2.0, t1 = 1.0 }\n",
+     11, 40, {"load[1].time.t1", "t1 > t0"}},
+    {"UnknownTimeFunctionKindIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[load]]\nset = \"right\"\nfx = 1.0\ntime = { kind = \"sine\" }\n",
+     11, 17, {"load[1].time.kind", "\"sine\" is not one of"}},
+    {"TableTimesNotIncreasingAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[load]]\nset = \"right\"\nfx = 1.0\ntime = { kind = \"table\", times = [0.0, 0.0], values = [1.0, 2.0] }\n",
+     11, 34, {"load[1].time.times", "increase strictly"}},
+    {"MotionInStaticAnalysisIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[motion]]\nset = \"right\"\ndof = \"u\"\nvalue = 0.3\n[analysis]\ntype = \"static\"\n",
+     13, 8, {"analysis.type", "need type = \"dynamic\""}},
+    {"MotionOfPhiInCstIsRefused", Level::deck,
+     "[model]\nelement = \"cst\"\n[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[motion]]\nset = \"right\"\ndof = \"phi\"\nvalue = 0.3\n",
+     12, 7, {"motion[1].dof", "no rotation DOF"}},
     {"TwoDefaultMaterialsAreRefused", Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n[[material]]\nE = 2e9\nnu = 0.3\n", 5, 5,
      {"material[2]", "only one default material"}},

@@ -38,6 +38,29 @@ std::string to_string(LoadSpec::Kind k) {
   return "?";
 }
 
+std::string to_string(AnalysisSpec::Kind k) {
+  switch (k) {
+    case AnalysisSpec::Kind::static_solve: return "static";
+    case AnalysisSpec::Kind::dynamic: return "dynamic";
+    case AnalysisSpec::Kind::relaxation: return "relaxation";
+  }
+  return "?";
+}
+
+nlohmann::json to_json(const TimeFunction& f) {
+  nlohmann::json j = {{"kind", to_string(f.kind)}};
+  if (f.kind == TimeFunction::Kind::ramp) {
+    j["t0"] = f.t0;
+    j["t1"] = f.t1;
+  }
+  if (f.kind == TimeFunction::Kind::step) j["t0"] = f.t0;
+  if (f.kind == TimeFunction::Kind::table) {
+    j["times"] = f.times;
+    j["values"] = f.values;
+  }
+  return j;
+}
+
 namespace {
 
 constexpr long long max_lattice_points = 50'000'000;  // keeps ids in int and memory sane
@@ -204,6 +227,35 @@ void read_supports(const TomlTable& root, Deck& deck) {
   }
 }
 
+// time = { kind = "constant" | "ramp" (t0, t1) | "step" (t0) | "table" (times, values) }
+TimeFunction read_time_function(const TomlTable& parent) {
+  const auto t = parent.table("time");
+  if (!t) return TimeFunction::constant_one();
+  const auto kind = t->choice("kind", {"constant", "ramp", "step", "table"});
+  if (!kind) t->fail("kind", "missing (\"constant\", \"ramp\", \"step\" or \"table\")");
+  TimeFunction f;
+  if (*kind == "ramp") {
+    f = TimeFunction::ramp(t->number("t0", 0.0), t->required_number("t1"));
+    if (!(f.t1 > f.t0)) t->fail("t1", "the ramp must end after it starts (t1 > t0)");
+  } else if (*kind == "step") {
+    f = TimeFunction::step(t->number("t0", 0.0));
+  } else if (*kind == "table") {
+    auto read_list = [&](const std::string& key) {
+      const auto list = t->number_list(key);
+      if (!list) t->fail(key, "missing (an array of numbers)");
+      return *list;
+    };
+    std::vector<double> times = read_list("times"), values = read_list("values");
+    if (times.empty() || times.size() != values.size())
+      t->fail("values", "needs one value per entry of 'times' (and at least one)");
+    for (std::size_t k = 1; k < times.size(); ++k)
+      if (!(times[k] > times[k - 1])) t->fail("times", "must increase strictly");
+    f = TimeFunction::table(std::move(times), std::move(values));
+  }
+  t->finish();
+  return f;
+}
+
 void read_loads(const TomlTable& root, Deck& deck) {
   for (const TomlTable& t : root.table_array("load")) {
     LoadSpec l;
@@ -222,6 +274,7 @@ void read_loads(const TomlTable& root, Deck& deck) {
       if (l.moment != 0.0 && deck.model == ElementModel::cst)
         t.fail("moment", "the cst model has no rotation DOF to carry a moment");
     }
+    l.time = read_time_function(t);
     t.finish();
     deck.loads.push_back(l);
   }
@@ -252,17 +305,62 @@ void read_probes(const TomlTable& root, Deck& deck) {
   }
 }
 
-void read_analysis(const TomlTable& root) {
+void read_motions(const TomlTable& root, Deck& deck) {
+  for (const TomlTable& t : root.table_array("motion")) {
+    MotionSpec m;
+    m.set = read_set_ref(t);
+    const auto dof = t.choice("dof", {"u", "v", "phi"});
+    if (!dof) t.fail("dof", "missing (\"u\", \"v\" or \"phi\")");
+    m.dof = *dof == "u" ? 0 : *dof == "v" ? 1 : 2;
+    if (m.dof == 2 && deck.model == ElementModel::cst)
+      t.fail("dof", "the cst model has no rotation DOF to drive");
+    const std::string kind = t.choice("kind", {"displacement", "velocity"}).value_or("velocity");
+    m.kind = kind == "displacement" ? MotionSpec::Kind::displacement : MotionSpec::Kind::velocity;
+    m.value = t.required_number("value");
+    m.time = read_time_function(t);
+    t.finish();
+    deck.motions.push_back(m);
+  }
+}
+
+void read_analysis(const TomlTable& root, Deck& deck) {
   const auto t = root.table("analysis");
+  AnalysisSpec& a = deck.analysis;
   if (!t) return;
-  t->choice("type", {"static"});  // dynamics arrive with later versions
+  const std::string type = t->choice("type", {"static", "dynamic", "relaxation"}).value_or("static");
+  a.kind = type == "static"    ? AnalysisSpec::Kind::static_solve
+           : type == "dynamic" ? AnalysisSpec::Kind::dynamic
+                               : AnalysisSpec::Kind::relaxation;
+  if (a.kind == AnalysisSpec::Kind::dynamic) {
+    a.end_time = t->required_number("end_time");
+    if (!(a.end_time > 0)) t->fail("end_time", "must be > 0");
+    a.dt = t->number("dt", 0.0);
+    if (a.dt < 0 || (t->has("dt") && a.dt == 0)) t->fail("dt", "must be > 0 (omit it for 0.9 x the stable limit)");
+    a.mass_damping = t->number("mass_damping", 0.0);
+    if (a.mass_damping < 0) t->fail("mass_damping", "must be >= 0");
+  }
+  if (a.kind == AnalysisSpec::Kind::relaxation) {
+    a.tolerance = t->number("tolerance", a.tolerance);
+    if (!(a.tolerance > 0 && a.tolerance < 1)) t->fail("tolerance", "must lie in (0, 1)");
+    if (auto it = t->integer("max_iterations")) {
+      if (*it < 1) t->fail("max_iterations", "must be >= 1");
+      a.max_iterations = static_cast<long>(*it);
+    }
+  }
   t->finish();
+  if (a.kind != AnalysisSpec::Kind::dynamic && !deck.motions.empty())
+    throw InputError(t->pos("type"), "key 'analysis.type': [[motion]] histories need type = \"dynamic\"");
 }
 
 void read_output(const TomlTable& root, Deck& deck) {
   const auto t = root.table("output");
   if (!t) return;
   deck.output.vtu = t->boolean("vtu").value_or(true);
+  for (const char* key : {"vtu_interval", "csv_interval"})
+    if (auto v = t->integer(key)) {
+      if (*v < 0 || (*v == 0 && std::string(key) == "csv_interval")) t->fail(key, std::string("must be ") + (std::string(key) == "csv_interval" ? ">= 1" : ">= 0"));
+      (std::string(key) == "vtu_interval" ? deck.output.vtu_interval : deck.output.csv_interval) = static_cast<long>(*v);
+    }
   t->finish();
 }
 
@@ -286,7 +384,8 @@ Deck parse_deck(const std::string& toml_text, const std::string& path) {
   read_supports(root, deck);
   read_loads(root, deck);
   read_probes(root, deck);
-  read_analysis(root);
+  read_motions(root, deck);
+  read_analysis(root, deck);
   read_output(root, deck);
   root.finish();
   return deck;
@@ -332,7 +431,7 @@ nlohmann::json Deck::resolved() const {
   }
   j["load"] = json::array();
   for (const auto& l : loads) {
-    json e = {{"set", l.set.name}, {"type", to_string(l.kind)}};
+    json e = {{"set", l.set.name}, {"type", to_string(l.kind)}, {"time", to_json(l.time)}};
     if (l.kind == LoadSpec::Kind::traction) {
       e["tx"] = l.tx;
       e["ty"] = l.ty;
@@ -347,8 +446,22 @@ nlohmann::json Deck::resolved() const {
   for (const auto& p : probes)
     j["probe"].push_back({{"name", p.name}, {"set", p.set.name}, {"quantity", to_string(p.quantity)},
                           {"stat", to_string(p.stat)}});
-  j["analysis"] = {{"type", "static"}};
-  j["output"] = {{"vtu", output.vtu}};
+  j["motion"] = json::array();
+  for (const auto& m : motions)
+    j["motion"].push_back({{"set", m.set.name}, {"dof", m.dof == 0 ? "u" : m.dof == 1 ? "v" : "phi"},
+                           {"kind", m.kind == MotionSpec::Kind::velocity ? "velocity" : "displacement"},
+                           {"value", m.value}, {"time", to_json(m.time)}});
+  j["analysis"] = {{"type", to_string(analysis.kind)}};
+  if (analysis.kind == AnalysisSpec::Kind::dynamic) {
+    j["analysis"]["end_time"] = analysis.end_time;
+    j["analysis"]["dt"] = analysis.dt;
+    j["analysis"]["mass_damping"] = analysis.mass_damping;
+  }
+  if (analysis.kind == AnalysisSpec::Kind::relaxation) {
+    j["analysis"]["tolerance"] = analysis.tolerance;
+    j["analysis"]["max_iterations"] = analysis.max_iterations;
+  }
+  j["output"] = {{"vtu", output.vtu}, {"vtu_interval", output.vtu_interval}, {"csv_interval", output.csv_interval}};
   return j;
 }
 

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lsma/bc/time_function.hpp"
 #include "lsma/core/error.hpp"
 #include "lsma/fem/element_model.hpp"
 #include "lsma/fem/material.hpp"
@@ -58,6 +59,25 @@ struct LoadSpec {
   SetRef set;
   double fx = 0.0, fy = 0.0, moment = 0.0;  // total/nodal: [N], [N], [N m]
   double tx = 0.0, ty = 0.0;                // traction [Pa]
+  TimeFunction time;                        // dynamic analyses scale the load by time(t)
+};
+
+/// A DOF of a node set driven by a history in a dynamic analysis ([[motion]]).
+struct MotionSpec {
+  SetRef set;
+  int dof = 0;  // 0 u, 1 v, 2 phi
+  enum class Kind { displacement, velocity } kind = Kind::velocity;
+  double value = 0.0;  // amplitude [m, rad, m/s or rad/s]
+  TimeFunction time;
+};
+
+struct AnalysisSpec {
+  enum class Kind { static_solve, dynamic, relaxation } kind = Kind::static_solve;
+  double end_time = 0.0;       // dynamic [s]
+  double dt = 0.0;             // dynamic [s]; 0 = 0.9 x the stable limit
+  double mass_damping = 0.0;   // dynamic: alpha [1/s] of f = -alpha m v
+  double tolerance = 1e-10;    // relaxation: relative force residual
+  long max_iterations = 1'000'000;  // relaxation
 };
 
 struct ProbeSpec {
@@ -69,6 +89,8 @@ struct ProbeSpec {
 
 struct OutputSpec {
   bool vtu = true;
+  long vtu_interval = 0;    // dynamic: steps between VTU frames (0: the final state only)
+  long csv_interval = 10;   // dynamic: steps between rows of timeseries.csv
 };
 
 struct Deck {
@@ -83,6 +105,8 @@ struct Deck {
   std::vector<SupportSpec> supports;
   std::vector<LoadSpec> loads;
   std::vector<ProbeSpec> probes;
+  std::vector<MotionSpec> motions;
+  AnalysisSpec analysis;
   OutputSpec output;
 
   /// The deck with every default filled in, as echoed into summary.json.
@@ -100,5 +124,7 @@ Deck parse_deck(const std::string& toml_text, const std::string& path);
 std::string to_string(ProbeSpec::Quantity q);
 std::string to_string(ProbeSpec::Stat s);
 std::string to_string(LoadSpec::Kind k);
+std::string to_string(AnalysisSpec::Kind k);
+nlohmann::json to_json(const TimeFunction& f);
 
 }  // namespace lsma

@@ -161,6 +161,21 @@ std::optional<std::vector<std::string>> TomlTable::strings(const std::string& ke
   return out;
 }
 
+std::optional<std::vector<double>> TomlTable::number_list(const std::string& key) const {
+  const toml::node* n = get(key);
+  if (!n) return std::nullopt;
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, std::string("expected an array of numbers, got ") + type_name(*n));
+  std::vector<double> out;
+  for (const auto& e : *a) {
+    if (!e.is_number()) fail(key, "expected an array of numbers");
+    const double v = as_double(e);
+    if (!std::isfinite(v)) fail(key, "entries must be finite");
+    out.push_back(v);
+  }
+  return out;
+}
+
 std::optional<TomlTable> TomlTable::table(const std::string& key) const {
   const toml::node* n = get(key);
   if (!n) return std::nullopt;

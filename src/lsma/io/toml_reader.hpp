@@ -46,6 +46,8 @@ class TomlTable {
   template <std::size_t N>
   std::optional<std::array<long long, N>> integers(const std::string& key) const;
   std::optional<std::vector<std::string>> strings(const std::string& key) const;
+  /// An array of finite numbers of any length.
+  std::optional<std::vector<double>> number_list(const std::string& key) const;
   /// A sub-table (or nullopt when absent); a non-table value is an error.
   std::optional<TomlTable> table(const std::string& key) const;
   /// An array of tables ([[key]]); absent gives an empty list.

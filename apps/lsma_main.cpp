@@ -1,9 +1,13 @@
 // lsma: the command-line program. Parses options, calls the library, and is the only place
 // that catches: every error surfaces here as one message on stderr and a non-zero exit.
-//   lsma run DECK --out DIR      static analysis of a deck -> DIR/summary.json, DIR/lattice.vtu
+//   lsma run DECK --out DIR      the deck's analysis (static, relaxation or dynamic) -> DIR/
 //   lsma audit DECK              does the spring network reproduce the FE stiffness?
 //   lsma verify [STUDY...] --out DIR   the paper's verification studies -> DIR/report.md
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -13,19 +17,58 @@
 #include "lsma/core/error.hpp"
 #include "lsma/io/deck.hpp"
 #include "lsma/mapping/audit.hpp"
+#include "lsma/run/dynamic_run.hpp"
 #include "lsma/run/problem.hpp"
 #include "lsma/run/static_run.hpp"
 #include "lsma/verify/studies.hpp"
 
 namespace {
 
+// Progress of a long run on stderr: rewritten in place on a terminal; in a log (not a
+// terminal) one line per tenth of the run, so that it does not flood.
+lsma::ProgressFn progress_printer() {
+  const bool tty = ::isatty(2);
+  auto last_tenth = std::make_shared<long>(-1);
+  return [tty, last_tenth](const lsma::ProgressInfo& p) {
+    const double pct = 100.0 * p.step / std::max(1L, p.total_steps);
+    char line[160];
+    std::snprintf(line, sizeof line, "[%5.1f%%] step %ld/%ld  %.3g steps/s  %.0f s left", pct, p.step,
+                  p.total_steps, p.steps_per_second, p.seconds_left);
+    if (tty) {
+      std::fprintf(stderr, "\r%s\033[K%s", line, p.step == p.total_steps ? "\n" : "");
+    } else if (const long tenth = static_cast<long>(pct / 10.0); tenth > *last_tenth) {
+      *last_tenth = tenth;
+      std::fprintf(stderr, "%s\n", line);
+    }
+  };
+}
+
+int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::string& out_dir, bool quiet) {
+  const auto r = lsma::run_dynamic(p, out_dir, quiet ? lsma::ProgressFn{} : progress_printer());
+  if (!quiet) {
+    std::printf("%s: %d nodes, %d springs, %ld steps of %.4g s (limit %.4g s), energy balance %.2e J\n",
+                deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), r.steps, r.dt, r.dt_limit,
+                r.energy.balance());
+    for (const auto& pr : r.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
+    std::printf("wrote %s/summary.json, timeseries.csv%s\n", out_dir.c_str(),
+                r.frames > 0 ? ", lattice.pvd and frames/" : p.deck.output.vtu ? " and lattice.vtu" : "");
+  }
+  return 0;
+}
+
 int cmd_run(const std::string& deck_path, const std::string& out_dir, bool quiet) {
   lsma::Problem p = lsma::build_problem(lsma::read_deck(deck_path));
+  if (p.deck.analysis.kind == lsma::AnalysisSpec::Kind::dynamic) return cmd_run_dynamic(p, deck_path, out_dir, quiet);
   const lsma::StaticRun run = lsma::run_static(p);
   lsma::write_static_outputs(out_dir, p, run);
   if (!quiet) {
-    std::printf("%s: %d nodes, %d springs, solve backward error %.1e\n", deck_path.c_str(),
-                p.lattice.n_nodes(), p.lattice.n_springs(), run.solution.backward_error);
+    if (run.relaxation)
+      std::printf("%s: %d nodes, %d springs, dynamic relaxation: %ld iterations, residual %.1e\n",
+                  deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), run.relaxation->iterations,
+                  run.relaxation->relative_residual);
+    else
+      std::printf("%s: %d nodes, %d springs, solve backward error %.1e\n", deck_path.c_str(),
+                  p.lattice.n_nodes(), p.lattice.n_springs(), run.solution.backward_error);
     for (const auto& pr : run.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
     std::printf("wrote %s/summary.json%s\n", out_dir.c_str(), p.deck.output.vtu ? " and lattice.vtu" : "");
   }
@@ -50,7 +93,7 @@ int main(int argc, char** argv) {
   std::string deck, out_dir;
   bool quiet = false;
   unsigned seed = 1;
-  auto* run = app.add_subcommand("run", "static analysis of a deck; writes DIR/summary.json and DIR/lattice.vtu");
+  auto* run = app.add_subcommand("run", "run a deck's analysis; writes DIR/summary.json, DIR/lattice.vtu (and, dynamic, DIR/timeseries.csv, DIR/lattice.pvd)");
   run->add_option("deck", deck, "TOML input deck (see docs/deck.md)")->required();
   run->add_option("--out", out_dir, "output directory (created; files are replaced atomically)")->required();
   run->add_flag("--quiet,-q", quiet, "print nothing on success");

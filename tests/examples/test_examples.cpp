@@ -5,9 +5,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "lsma/io/deck.hpp"
+#include "lsma/run/problem.hpp"
+#include "lsma/run/static_run.hpp"
 #include "lsma/verify/cantilever_study.hpp"
 
 namespace lsma {
@@ -43,6 +47,49 @@ TEST(Examples, PlateWithHoleIsSofterThanTheIntactPlate) {
   const double u = j["probes"]["right_u_mean"].get<double>();
   EXPECT_GT(u, sigma * L / E);
   EXPECT_LT(u, 2 * sigma * L / E);
+}
+
+}  // namespace
+}  // namespace lsma
+
+namespace lsma {
+namespace {
+
+// A step load on an undamped linear body at rest: the response overshoots to twice the
+// static deflection (each mode swings from 0 to twice its static share), less a little
+// because the higher modes do not peak together with the first.
+TEST(Examples, StepLoadOvershootsToTwiceTheStaticDeflection) {
+  const std::string deck_path = LSMA_SOURCE_DIR "/examples/step_load/step_load.toml";
+  Deck deck = read_deck(deck_path);
+  Deck static_deck = deck;
+  static_deck.analysis = AnalysisSpec{};
+  static_deck.loads[0].time = TimeFunction::constant_one();
+  Problem ps = build_problem(static_deck);
+  const double v_static = run_static(ps).probes.at(0).value;
+
+  const auto out = std::filesystem::temp_directory_path() / ("lsma_step_load_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(out);
+  const std::string cmd = std::string(LSMA_EXE) + " run --quiet " + deck_path + " --out " + out.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream csv(out / "timeseries.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("time,step,kinetic_translational", 0), 0u) << line;
+  double peak = 0, worst_balance = 0, work = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(std::stod(cell));
+    peak = std::max(peak, f.back());          // tip_v, the only probe
+    worst_balance = std::max(worst_balance, std::abs(f[7]));
+    work = f[5];
+  }
+  EXPECT_GT(peak / v_static, 1.85);
+  EXPECT_LE(peak / v_static, 2.0);
+  EXPECT_LT(worst_balance / work, 1e-5);
+  EXPECT_TRUE(std::filesystem::exists(out / "lattice.pvd"));
+  EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace

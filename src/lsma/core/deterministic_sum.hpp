@@ -13,7 +13,7 @@ template <class Term>
 double deterministic_sum(int n, Term term) {
   const int chunks = (n + deterministic_chunk - 1) / deterministic_chunk;
   std::vector<double> partial(static_cast<std::size_t>(chunks), 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (chunks > 1)
   for (int c = 0; c < chunks; ++c) {
     double s = 0.0;
     const int end = std::min(n, (c + 1) * deterministic_chunk);

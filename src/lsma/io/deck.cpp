@@ -327,6 +327,7 @@ void read_analysis(const TomlTable& root, Deck& deck) {
   const auto t = root.table("analysis");
   AnalysisSpec& a = deck.analysis;
   if (!t) return;
+  a.pos = t->table_pos();
   const std::string type = t->choice("type", {"static", "dynamic", "relaxation"}).value_or("static");
   a.kind = type == "static"    ? AnalysisSpec::Kind::static_solve
            : type == "dynamic" ? AnalysisSpec::Kind::dynamic
@@ -335,6 +336,7 @@ void read_analysis(const TomlTable& root, Deck& deck) {
     a.end_time = t->required_number("end_time");
     if (!(a.end_time > 0)) t->fail("end_time", "must be > 0");
     a.dt = t->number("dt", 0.0);
+    if (t->has("dt")) a.pos = t->pos("dt");
     if (a.dt < 0 || (t->has("dt") && a.dt == 0)) t->fail("dt", "must be > 0 (omit it for 0.9 x the stable limit)");
     a.mass_damping = t->number("mass_damping", 0.0);
     if (a.mass_damping < 0) t->fail("mass_damping", "must be >= 0");

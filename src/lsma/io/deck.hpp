@@ -78,6 +78,7 @@ struct AnalysisSpec {
   double mass_damping = 0.0;   // dynamic: alpha [1/s] of f = -alpha m v
   double tolerance = 1e-10;    // relaxation: relative force residual
   long max_iterations = 1'000'000;  // relaxation
+  SourcePos pos;               // the [analysis] table (or the dt value), for run-time refusals
 };
 
 struct ProbeSpec {

@@ -131,16 +131,50 @@ Problem build_problem(const Deck& deck) {
     const auto& l = deck.loads[k];
     const std::string key = "load[" + std::to_string(k + 1) + "].set";
     const auto& nodes = resolve_set(l.set, deck, p.mesh, p.sets, key);
+    BoundaryConditions one(p.mesh.n_nodes());  // this load alone, for its time function
     switch (l.kind) {
-      case LoadSpec::Kind::total: add_total_load(p.bc, nodes, l.fx, l.fy, l.moment); break;
-      case LoadSpec::Kind::nodal: add_nodal_load(p.bc, nodes, l.fx, l.fy, l.moment); break;
+      case LoadSpec::Kind::total: add_total_load(one, nodes, l.fx, l.fy, l.moment); break;
+      case LoadSpec::Kind::nodal: add_nodal_load(one, nodes, l.fx, l.fy, l.moment); break;
       case LoadSpec::Kind::traction:
-        if (add_edge_traction(p.bc, p.mesh, nodes, l.tx, l.ty, deck.thickness, deck.model) == 0)
+        if (add_edge_traction(one, p.mesh, nodes, l.tx, l.ty, deck.thickness, deck.model) == 0)
           throw InputError(l.set.pos, "key '" + key + "': set \"" + l.set.name +
                                           "\" holds no boundary edge (a traction needs two "
                                           "neighbouring boundary points)");
         break;
     }
+    TimedLoad timed;
+    timed.fn = l.time;
+    for (int a = 0; a < p.mesh.n_nodes(); ++a) {
+      p.bc.fx[a] += one.fx[a];
+      p.bc.fy[a] += one.fy[a];
+      p.bc.moment[a] += one.moment[a];
+      if (one.fx[a] != 0.0 || one.fy[a] != 0.0 || one.moment[a] != 0.0) {
+        timed.node.push_back(a);
+        timed.fx.push_back(one.fx[a]);
+        timed.fy.push_back(one.fy[a]);
+        timed.moment.push_back(one.moment[a]);
+      }
+    }
+    p.timed_loads.push_back(std::move(timed));
+  }
+  // Supports hold their DOFs at the prescribed value for the whole of a dynamic run: the
+  // lattice starts there, and the history is constant.
+  for (const auto& pd : p.bc.prescribed) {
+    double* x[3] = {p.lattice.nodes.u.data(), p.lattice.nodes.v.data(), p.lattice.nodes.phi.data()};
+    x[pd.dof][pd.node] = pd.value;
+  }
+  for (int d = 0; d < 3; ++d) {
+    PrescribedMotion hold{PrescribedMotion::Kind::displacement, {}, d, 0.0, {}};
+    for (const auto& pd : p.bc.prescribed)
+      if (pd.dof == d) hold.nodes.push_back(pd.node);
+    if (!hold.nodes.empty()) p.motions.push_back(std::move(hold));
+  }
+  for (std::size_t k = 0; k < deck.motions.size(); ++k) {
+    const auto& m = deck.motions[k];
+    const auto& nodes = resolve_set(m.set, deck, p.mesh, p.sets, "motion[" + std::to_string(k + 1) + "].set");
+    p.motions.push_back({m.kind == MotionSpec::Kind::velocity ? PrescribedMotion::Kind::velocity
+                                                              : PrescribedMotion::Kind::displacement,
+                         nodes, m.dof, m.value, m.time});
   }
   for (std::size_t k = 0; k < deck.probes.size(); ++k) {
     const auto& probe = deck.probes[k];

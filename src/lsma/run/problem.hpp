@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lsma/bc/boundary_conditions.hpp"
+#include "lsma/bc/histories.hpp"
 #include "lsma/fem/fe_assembly.hpp"
 #include "lsma/io/deck.hpp"
 #include "lsma/lattice/lattice.hpp"
@@ -26,7 +27,9 @@ struct Problem {
   Lattice lattice;
   double max_block_row_sum = 0;                  // Eq. 19 check of the mapping
   std::map<std::string, std::vector<int>> sets;  // every set the deck refers to, resolved
-  BoundaryConditions bc;
+  BoundaryConditions bc;                 // supports and loads at full amplitude (static)
+  std::vector<TimedLoad> timed_loads;    // one per deck load, with its time function
+  std::vector<PrescribedMotion> motions; // supports (held at their value) and [[motion]]s
   PhaseTimes times;
 };
 

@@ -10,54 +10,32 @@
 #include "lsma/core/error.hpp"
 #include "lsma/io/atomic_file.hpp"
 #include "lsma/io/vtu_writer.hpp"
+#include "lsma/run/probes.hpp"
 
 namespace lsma {
-
-double evaluate_probe(const ProbeSpec& probe, const std::vector<int>& nodes, const TriMesh& mesh,
-                      const StaticSolution& sol) {
-  if (probe.quantity == ProbeSpec::Quantity::section_rotation) {
-    // theta = -slope of u(y): fit u = c - theta y through the set's points.
-    double ym = 0, um = 0;
-    for (int a : nodes) {
-      ym += mesh.y[a];
-      um += sol.u[a];
-    }
-    ym /= nodes.size();
-    um /= nodes.size();
-    double syy = 0, syu = 0;
-    for (int a : nodes) {
-      syy += (mesh.y[a] - ym) * (mesh.y[a] - ym);
-      syu += (mesh.y[a] - ym) * (sol.u[a] - um);
-    }
-    if (syy <= 0)
-      throw InputError(probe.set.pos, "probe '" + probe.name + "': section_rotation needs points at "
-                                      "two different y in set \"" + probe.set.name + "\"");
-    return -syu / syy;
-  }
-  const std::vector<double>& f = probe.quantity == ProbeSpec::Quantity::u   ? sol.u
-                                 : probe.quantity == ProbeSpec::Quantity::v ? sol.v
-                                                                            : sol.phi;
-  double acc = probe.stat == ProbeSpec::Stat::mean  ? 0.0
-               : probe.stat == ProbeSpec::Stat::min ? std::numeric_limits<double>::infinity()
-                                                    : -std::numeric_limits<double>::infinity();
-  for (int a : nodes) {
-    if (probe.stat == ProbeSpec::Stat::mean) acc += f[a];
-    if (probe.stat == ProbeSpec::Stat::min) acc = std::min(acc, f[a]);
-    if (probe.stat == ProbeSpec::Stat::max) acc = std::max(acc, f[a]);
-  }
-  return probe.stat == ProbeSpec::Stat::mean ? acc / nodes.size() : acc;
-}
 
 StaticRun run_static(Problem& p) {
   StaticRun run;
   const auto t0 = std::chrono::steady_clock::now();
-  run.solution = solve_static(p.lattice, p.bc);
+  if (p.deck.analysis.kind == AnalysisSpec::Kind::relaxation) {
+    run.relaxation = relax_to_equilibrium(p.lattice, p.bc, p.deck.analysis.tolerance, p.deck.analysis.max_iterations);
+    if (!run.relaxation->converged)
+      throw SolveError("dynamic relaxation did not converge: relative force residual " +
+                       std::to_string(run.relaxation->relative_residual) + " after " +
+                       std::to_string(run.relaxation->iterations) + " iterations (tolerance " +
+                       std::to_string(p.deck.analysis.tolerance) + "); raise analysis.max_iterations");
+    run.solution.u = p.lattice.nodes.u;
+    run.solution.v = p.lattice.nodes.v;
+    run.solution.phi = p.lattice.nodes.phi;
+    run.solution.relative_residual = run.relaxation->relative_residual;
+  } else {
+    run.solution = solve_static(p.lattice, p.bc);
+    p.lattice.nodes.u = run.solution.u;
+    p.lattice.nodes.v = run.solution.v;
+    p.lattice.nodes.phi = run.solution.phi;
+  }
   p.times.solve = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  p.lattice.nodes.u = run.solution.u;
-  p.lattice.nodes.v = run.solution.v;
-  p.lattice.nodes.phi = run.solution.phi;
-  for (const auto& probe : p.deck.probes)
-    run.probes.push_back({probe.name, evaluate_probe(probe, p.sets.at(probe.set.name), p.mesh, run.solution)});
+  run.probes = evaluate_probes(p);
   return run;
 }
 
@@ -72,10 +50,15 @@ nlohmann::json run_summary(const Problem& p, const StaticRun& run) {
   j["model"] = to_string(p.fe.model);
   j["resolved_deck"] = p.deck.resolved();
   j["mapping"] = {{"max_block_row_sum", p.max_block_row_sum}};
-  j["solver"] = {{"kind", "sparse LDLT (Eigen SimplicialLDLT)"},
-                 {"unknowns", run.solution.n_free},
-                 {"relative_residual", run.solution.relative_residual},
-                 {"backward_error", run.solution.backward_error}};
+  if (run.relaxation)
+    j["solver"] = {{"kind", "dynamic relaxation"},
+                   {"iterations", run.relaxation->iterations},
+                   {"relative_residual", run.relaxation->relative_residual}};
+  else
+    j["solver"] = {{"kind", "sparse LDLT (Eigen SimplicialLDLT)"},
+                   {"unknowns", run.solution.n_free},
+                   {"relative_residual", run.solution.relative_residual},
+                   {"backward_error", run.solution.backward_error}};
   j["timings_seconds"] = {{"mesh", p.times.mesh}, {"mapping", p.times.mapping},
                           {"solve", p.times.solve}, {"output", p.times.output}};
   j["probes"] = nlohmann::json::object();

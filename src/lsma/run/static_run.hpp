@@ -1,32 +1,27 @@
 // The static analysis of a problem, its probes, and its output directory.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "lsma/dynamics/dynamic_relaxation.hpp"
+#include "lsma/run/probes.hpp"
 #include "lsma/run/problem.hpp"
 #include "lsma/statics/static_solver.hpp"
 
 namespace lsma {
 
-struct ProbeValue {
-  std::string name;
-  double value;
-};
-
 struct StaticRun {
   StaticSolution solution;
+  std::optional<RelaxationResult> relaxation;  // when solved by dynamic relaxation
   std::vector<ProbeValue> probes;
 };
 
-/// Mean/min/max of u, v or phi over the set; section_rotation is the least-squares
-/// rotation of the set's points from displacements alone, theta = -du/dy (the set should
-/// be a cross-section x = const).
-double evaluate_probe(const ProbeSpec& probe, const std::vector<int>& nodes, const TriMesh& mesh,
-                      const StaticSolution& sol);
-
+/// The static answer of the problem: a sparse direct solve, or dynamic relaxation when the
+/// deck asks for analysis type "relaxation" (SolveError if it does not converge).
 StaticRun run_static(Problem& problem);
 
 /// summary.json of a run: counts, resolved deck, timings, probes, solver figures.

@@ -1,0 +1,164 @@
+#include "lsma/run/dynamic_run.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
+#include "lsma/core/error.hpp"
+#include "lsma/io/atomic_file.hpp"
+#include "lsma/io/vtu_writer.hpp"
+
+namespace lsma {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The time series, streamed to a temporary file and renamed into place by close().
+class TimeSeriesCsv {
+ public:
+  TimeSeriesCsv(const std::string& path, const std::vector<ProbeSpec>& probes)
+      : path_(path), tmp_(path + ".tmp-" + std::to_string(::getpid())), out_(tmp_) {
+    if (!out_) throw InputError(path + ": cannot write output file");
+    out_ << "time,step,kinetic_translational,kinetic_rotational,elastic,external_work,"
+            "damping_dissipation,energy_balance";
+    for (const auto& p : probes) out_ << ',' << p.name;
+    out_ << '\n';
+  }
+  void row(long step, const EnergyLedger& e, const std::vector<ProbeValue>& probes) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%.9e,%ld,%.9e,%.9e,%.9e,%.9e,%.9e,%.3e", e.time, step,
+                  e.kinetic_translational, e.kinetic_rotational, e.elastic, e.external_work,
+                  e.damping_dissipation, e.balance());
+    out_ << buf;
+    for (const auto& p : probes) {
+      std::snprintf(buf, sizeof buf, ",%.9e", p.value);
+      out_ << buf;
+    }
+    out_ << '\n';
+  }
+  void close() {
+    out_.close();
+    if (!out_) throw InputError(path_ + ": write failed");
+    std::filesystem::rename(tmp_, path_);
+  }
+
+ private:
+  std::string path_, tmp_;
+  std::ofstream out_;
+};
+
+std::string pvd_index(const std::vector<std::pair<double, std::string>>& frames) {
+  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [t, file] : frames) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.9e", t);
+    s += "<DataSet timestep=\"" + std::string(buf) + "\" part=\"0\" file=\"" + file + "\"/>\n";
+  }
+  return s + "</Collection>\n</VTKFile>\n";
+}
+
+}  // namespace
+
+DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const ProgressFn& progress) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const AnalysisSpec& an = p.deck.analysis;
+  DynamicsOptions options;
+  options.dt = an.dt;
+  options.mass_damping = an.mass_damping;
+  // The integrator refuses a dt above the stable limit and nodes without mass: both are
+  // deck errors, reported at the deck's [analysis] (or its dt).
+  std::optional<ExplicitDynamics> made;
+  try {
+    made.emplace(p.lattice, p.timed_loads, p.motions, options);
+  } catch (const InputError& e) {
+    throw InputError(an.pos, std::string(an.dt > 0 ? "key 'analysis.dt': " : "analysis: ") + e.what());
+  }
+  ExplicitDynamics& sim = *made;
+
+  DynamicRunResult r;
+  r.dt = sim.dt();
+  r.dt_limit = sim.bound().dt_limit;
+  const long total = static_cast<long>(std::ceil(an.end_time / r.dt - 1e-9));
+  const OutputSpec& out = p.deck.output;
+  const bool series = out.vtu && out.vtu_interval > 0;
+
+  std::error_code ec;
+  std::filesystem::create_directories(series ? std::filesystem::path(out_dir) / "frames" : std::filesystem::path(out_dir), ec);
+  if (ec) throw InputError(out_dir + ": cannot create output directory: " + ec.message());
+  TimeSeriesCsv csv((std::filesystem::path(out_dir) / "timeseries.csv").string(), p.deck.probes);
+  std::vector<std::pair<double, std::string>> frames;
+  const auto& nd = p.lattice.nodes;
+  auto write_frame = [&](long step) {
+    char name[64];
+    std::snprintf(name, sizeof name, "frames/lattice_%07ld.vtu", step);
+    write_file_atomically((std::filesystem::path(out_dir) / name).string(),
+                          lattice_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data()));
+    frames.emplace_back(sim.time(), name);
+    write_file_atomically((std::filesystem::path(out_dir) / "lattice.pvd").string(), pvd_index(frames));
+  };
+
+  csv.row(0, sim.energy(), evaluate_probes(p));
+  if (series) write_frame(0);
+  auto t_report = std::chrono::steady_clock::now();
+  const auto t_loop = t_report;
+  for (long k = 1; k <= total; ++k) {
+    sim.step();
+    if (k % out.csv_interval == 0 || k == total) csv.row(k, sim.energy(), evaluate_probes(p));
+    if (series && (k % out.vtu_interval == 0 || k == total)) write_frame(k);
+    if (progress && (seconds_since(t_report) > 0.5 || k == total)) {
+      t_report = std::chrono::steady_clock::now();
+      const double rate = k / std::max(1e-9, seconds_since(t_loop));
+      progress({k, total, rate, (total - k) / rate});
+    }
+  }
+  csv.close();
+  r.steps = total;
+  r.energy = sim.energy();
+  r.probes = evaluate_probes(p);
+  r.frames = static_cast<long>(frames.size());
+  p.times.solve = seconds_since(t_loop);
+  if (out.vtu && !series)
+    write_file_atomically((std::filesystem::path(out_dir) / "lattice.vtu").string(),
+                          lattice_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data()));
+  r.seconds = seconds_since(t_start);
+
+  nlohmann::json j;
+  j["lsma_version"] = LSMA_VERSION;
+  j["deck"] = p.deck.path;
+  j["threads"] = omp_get_max_threads();
+  j["nodes"] = p.lattice.n_nodes();
+  j["springs"] = p.lattice.n_springs();
+  j["triangles"] = p.mesh.n_tris();
+  j["model"] = to_string(p.fe.model);
+  j["resolved_deck"] = p.deck.resolved();
+  j["mapping"] = {{"max_block_row_sum", p.max_block_row_sum}};
+  j["dynamics"] = {{"integrator", "Beeman"},
+                   {"dt", r.dt},
+                   {"dt_limit", r.dt_limit},
+                   {"steps", r.steps},
+                   {"end_time", sim.time()},
+                   {"frames", r.frames},
+                   {"steps_per_second", r.steps / std::max(1e-9, p.times.solve)}};
+  const EnergyLedger& e = r.energy;
+  j["energy"] = {{"kinetic_translational", e.kinetic_translational}, {"kinetic_rotational", e.kinetic_rotational},
+                 {"elastic", e.elastic}, {"external_work", e.external_work},
+                 {"damping_dissipation", e.damping_dissipation}, {"initial_total", e.initial_total},
+                 {"balance", e.balance()}};
+  j["timings_seconds"] = {{"mesh", p.times.mesh}, {"mapping", p.times.mapping}, {"steps", p.times.solve},
+                          {"total_run", r.seconds}};
+  j["probes"] = nlohmann::json::object();
+  for (const auto& pr : r.probes) j["probes"][pr.name] = pr.value;
+  write_file_atomically((std::filesystem::path(out_dir) / "summary.json").string(), j.dump(2) + "\n");
+  return r;
+}
+
+}  // namespace lsma

@@ -226,6 +226,15 @@ const std::vector<BadCliDeck> bad_cli_decks = {
      "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
      "[[probe]]\nname = \"rot\"\nset = \"p\"\nquantity = \"section_rotation\"\n",
      15, 7, "key 'probe[1].set'"},
+    // Run-time refusals of a dynamic analysis still point at the deck and leave nothing.
+    {"TimeStepAboveTheStableLimit",
+     "[[material]]\nE = 1e9\nnu = 0.3\ndensity = 1000.0\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [2, 2]\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1.0\ndt = 1.0\n",
+     12, 6, "exceeds the stable limit"},
+    {"DynamicAnalysisWithoutDensity",
+     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [2, 2]\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1.0\n",
+     8, 1, "density > 0"},
 };
 
 class CliBadDeck : public Cli, public ::testing::WithParamInterface<BadCliDeck> {};

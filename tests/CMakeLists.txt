@@ -15,6 +15,7 @@ add_executable(lsma_tests
   cli/test_cli.cpp
   bc/test_time_function.cpp
   dynamics/test_explicit_dynamics.cpp
+  dynamics/test_node_frame_forces.cpp
   verify/test_cantilever.cpp
   examples/test_examples.cpp
 )

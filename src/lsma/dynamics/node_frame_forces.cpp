@@ -1,0 +1,96 @@
+#include "lsma/dynamics/node_frame_forces.hpp"
+
+#include <cmath>
+
+namespace lsma {
+
+void node_frame_relative_displacement(const Lattice& lat, int s, const double* u, const double* v,
+                                      const double* phi, double out[3]) {
+  const int i = lat.springs.i[s], j = lat.springs.j[s];
+  const auto& nd = lat.nodes;
+  const double X = nd.x0[j] - nd.x0[i], Y = nd.y0[j] - nd.y0[i];
+  const double dx = u[j] - u[i], dy = v[j] - v[i];
+  const double ex = X + dx, ey = Y + dy;
+  const double h = std::sin(0.5 * phi[i]);
+  const double cm1 = -2.0 * h * h, sn = std::sin(phi[i]);
+  out[0] = dx + cm1 * ex + sn * ey;
+  out[1] = dy + cm1 * ey - sn * ex;
+  out[2] = phi[j] - phi[i];
+}
+
+void NodeFrameForceKernel::compute(const Lattice& lat, const double* __restrict u, const double* __restrict v,
+                                   const double* __restrict phi, double* __restrict fu, double* __restrict fv,
+                                   double* __restrict fphi) {
+  const int n = lat.n_nodes();
+  const int m = lat.n_springs();
+  slots_.resize(6 * static_cast<std::size_t>(m));
+  cs_.resize(2 * static_cast<std::size_t>(n));
+  double* __restrict out = slots_.data();
+  double* __restrict cs = cs_.data();
+  const double* __restrict x0 = lat.nodes.x0.data();
+  const double* __restrict y0 = lat.nodes.y0.data();
+  const int* __restrict si = lat.springs.i.data();
+  const int* __restrict sj = lat.springs.j.data();
+  const double* __restrict block = lat.springs.block.data();
+  const SpringState* __restrict state = lat.springs.state.data();
+  const int* __restrict offset = lat.adjacency.offset.data();
+  const int* __restrict slot = lat.adjacency.slot.data();
+
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (int a = 0; a < n; ++a) {
+      // cos(phi) - 1 = -2 sin^2(phi/2): with it, R^T e - X = d + (c - 1) e + ... has no
+      // cancellation of the reference vector X against the (small) relative displacement d.
+      const double h = std::sin(0.5 * phi[a]);
+      cs[2 * a] = -2.0 * h * h;
+      cs[2 * a + 1] = std::sin(phi[a]);
+    }
+#pragma omp for schedule(static)
+    for (int s = 0; s < m; ++s) {
+      double* o = out + 6 * static_cast<std::size_t>(s);
+      if (state[s] != SpringState::intact) {
+        for (int k = 0; k < 6; ++k) o[k] = 0.0;
+        continue;
+      }
+      const int i = si[s], j = sj[s];
+      const double* S = block + 9 * static_cast<std::size_t>(s);
+      const double dx = u[j] - u[i], dy = v[j] - v[i];
+      const double ex = x0[j] - x0[i] + dx, ey = y0[j] - y0[i] + dy;
+      const double dphi = phi[j] - phi[i];
+      {  // node i, its frame
+        const double cm1 = cs[2 * i], sn = cs[2 * i + 1], c = 1.0 + cm1;
+        const double d0 = dx + cm1 * ex + sn * ey, d1 = dy + cm1 * ey - sn * ex;
+        const double g0 = S[0] * d0 + S[1] * d1 + S[2] * dphi;
+        const double g1 = S[3] * d0 + S[4] * d1 + S[5] * dphi;
+        o[0] = c * g0 - sn * g1;
+        o[1] = sn * g0 + c * g1;
+        o[2] = S[6] * d0 + S[7] * d1 + S[8] * dphi;
+      }
+      {  // node j, its frame
+        const double cm1 = cs[2 * j], sn = cs[2 * j + 1], c = 1.0 + cm1;
+        const double d0 = dx + cm1 * ex + sn * ey, d1 = dy + cm1 * ey - sn * ex;
+        const double h0 = S[0] * d0 + S[3] * d1 + S[6] * dphi;
+        const double h1 = S[1] * d0 + S[4] * d1 + S[7] * dphi;
+        o[3] = -(c * h0 - sn * h1);
+        o[4] = -(sn * h0 + c * h1);
+        o[5] = -(S[2] * d0 + S[5] * d1 + S[8] * dphi);
+      }
+    }
+#pragma omp for schedule(static)
+    for (int a = 0; a < n; ++a) {
+      double x = 0.0, y = 0.0, z = 0.0;
+      for (int k = offset[a]; k < offset[a + 1]; ++k) {
+        const double* o = out + 3 * static_cast<std::size_t>(slot[k]);
+        x += o[0];
+        y += o[1];
+        z += o[2];
+      }
+      fu[a] = x;
+      fv[a] = y;
+      fphi[a] = z;
+    }
+  }
+}
+
+}  // namespace lsma

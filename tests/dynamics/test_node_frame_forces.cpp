@@ -1,0 +1,159 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "../mapping/mapping_test_util.hpp"
+#include "lsma/dynamics/node_frame_forces.hpp"
+#include "lsma/dynamics/spring_forces.hpp"
+#include "lsma/mapping/born_model.hpp"
+#include "lsma/mapping/spring_mapping.hpp"
+#include "lsma/mesh/gmsh_reader.hpp"
+
+namespace lsma {
+namespace {
+
+struct Forces {
+  std::vector<double> u, v, phi;
+  explicit Forces(int n) : u(n), v(n), phi(n) {}
+};
+
+template <class Kernel>
+Forces forces(Kernel& k, const Lattice& lat, const std::vector<double>& u, const std::vector<double>& v,
+              const std::vector<double>& phi) {
+  Forces f(lat.n_nodes());
+  k.compute(lat, u.data(), v.data(), phi.data(), f.u.data(), f.v.data(), f.phi.data());
+  return f;
+}
+
+// The scale of a spring force: |S| L0 (a unit strain), per node the largest of its springs.
+double force_scale(const Lattice& lat) {
+  double s = 0;
+  for (int k = 0; k < lat.n_springs(); ++k) {
+    double norm = 0;
+    for (int c = 0; c < 9; ++c) norm += lat.springs.block[9 * k + c] * lat.springs.block[9 * k + c];
+    s = std::max(s, std::sqrt(norm) * lat.springs.length0[k]);
+  }
+  return s;
+}
+
+std::vector<TriMesh> meshes() {
+  std::vector<TriMesh> m;
+  RectangleSpec r;
+  r.lx = 1.0;
+  r.ly = 0.2;
+  r.nx = 10;
+  r.ny = 3;
+  r.diagonal = DiagonalPattern::crossed;
+  m.push_back(rectangle_mesh(r));
+  m.push_back(read_gmsh(LSMA_TEST_DATA "/plate_hole_v41.msh"));
+  m.push_back(test::distorted_two_material_mesh(9));
+  return m;
+}
+
+FeModel fe_for(const TriMesh& m) {
+  FeModel fe = test::fe_model(ElementModel::lsma, PlaneState::strain);
+  fe.region_material.resize(std::max<std::size_t>(m.region_names.size(), 1), fe.region_material[0]);
+  if (m.region_names.size() == 2) fe.region_material[1] = Material{"steel", 210e9, 0.3, 7800};
+  return fe;
+}
+
+// (i) Small displacements: the node-frame forces are -K d of the FE model. The linear limit
+// is taken by central differences, (f(e d) - f(-e d)) / 2e, which cancels the second-order
+// terms (a one-sided f(e d)/e differs from -K d by O(e) relative).
+TEST(NodeFrameForces, SmallDisplacementLimitEqualsFeStiffnessTimesDelta) {
+  for (const TriMesh& m : meshes()) {
+    const FeModel fe = fe_for(m);
+    const Lattice lat = map_fe_to_springs(m, fe).lattice;
+    const int n = m.n_nodes();
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> uni(-1, 1);
+    const double eps = 1e-5;  // third-order terms: eps^2 = 1e-10 relative
+    std::vector<double> u(n), v(n), phi(n);
+    Eigen::VectorXd d(3 * n);
+    for (int a = 0; a < n; ++a) d.segment<3>(3 * a) << uni(rng), uni(rng), uni(rng);
+    const Eigen::VectorXd Kd = assemble_fe_stiffness(m, fe) * d;
+    NodeFrameForceKernel k;
+    Eigen::VectorXd fv = Eigen::VectorXd::Zero(3 * n);
+    for (double sign : {1.0, -1.0}) {
+      for (int a = 0; a < n; ++a) {
+        u[a] = sign * eps * d[3 * a];
+        v[a] = sign * eps * d[3 * a + 1];
+        phi[a] = sign * eps * d[3 * a + 2];
+      }
+      const Forces f = forces(k, lat, u, v, phi);
+      for (int a = 0; a < n; ++a) fv.segment<3>(3 * a) += sign / (2 * eps) * Eigen::Vector3d(f.u[a], f.v[a], f.phi[a]);
+    }
+    EXPECT_LT((fv + Kd).norm() / Kd.norm(), 1e-9) << m.source;
+  }
+}
+
+// (ii) Rigid rotations of any angle (phi = theta) and a translation, intact and with 10 %
+// of the springs broken: no force and no strain anywhere.
+TEST(NodeFrameForces, RigidRotationOfAnyAngleGivesNoForceIntactOrBroken) {
+  for (const TriMesh& m : meshes())
+    for (double broken_fraction : {0.0, 0.1}) {
+      Lattice lat = map_fe_to_springs(m, fe_for(m)).lattice;
+      std::mt19937 rng(5);
+      std::uniform_real_distribution<double> uni(0, 1);
+      for (auto& st : lat.springs.state)
+        if (uni(rng) < broken_fraction) st = SpringState::broken;
+      const double scale = force_scale(lat);
+      for (double deg : {1.0, 30.0, 90.0, 180.0}) {
+        const double t = deg * M_PI / 180.0;
+        const int n = m.n_nodes();
+        std::vector<double> u(n), v(n), phi(n, t);
+        for (int a = 0; a < n; ++a) {
+          u[a] = std::cos(t) * m.x[a] - std::sin(t) * m.y[a] - m.x[a] + 0.37;
+          v[a] = std::sin(t) * m.x[a] + std::cos(t) * m.y[a] - m.y[a] - 1.25;
+        }
+        NodeFrameForceKernel k;
+        const Forces f = forces(k, lat, u, v, phi);
+        double worst = 0;
+        for (int a = 0; a < n; ++a) worst = std::max({worst, std::abs(f.u[a]), std::abs(f.v[a]), std::abs(f.phi[a])});
+        EXPECT_LT(worst / scale, 1e-10) << m.source << " " << deg << " deg, broken " << broken_fraction;
+        double strain = 0;
+        for (int s = 0; s < lat.n_springs(); ++s) {
+          double D[3];
+          node_frame_relative_displacement(lat, s, u.data(), v.data(), phi.data(), D);
+          strain = std::max(strain, std::hypot(D[0], D[1]) / lat.springs.length0[s]);
+        }
+        EXPECT_LT(strain, 1e-10) << m.source << " " << deg << " deg";
+      }
+    }
+}
+
+// The linear springs acting on global differences are not objective at finite angles, and
+// the Born model not even for small ones (the paper's Fig. 1): the contrast, measured.
+TEST(NodeFrameForces, GlobalDifferenceSpringsAndTheBornModelAreNotRotationInvariant) {
+  const TriMesh m = meshes()[0];
+  const Lattice lsma = map_fe_to_springs(m, fe_for(m)).lattice;
+  FeModel fe_cst = fe_for(m);
+  fe_cst.model = ElementModel::cst;
+  const Lattice born = born_lattice(map_fe_to_springs(m, fe_cst).lattice);
+  const int n = m.n_nodes();
+  for (double t : {1e-3, 30 * M_PI / 180}) {
+    std::vector<double> u(n), v(n), phi(n, t), zero(n, 0.0);
+    for (int a = 0; a < n; ++a) {
+      u[a] = std::cos(t) * m.x[a] - std::sin(t) * m.y[a] - m.x[a];
+      v[a] = std::sin(t) * m.x[a] + std::cos(t) * m.y[a] - m.y[a];
+    }
+    SpringForceKernel linear;
+    NodeFrameForceKernel frame;
+    auto worst = [&](const Forces& f) {
+      double w = 0;
+      for (int a = 0; a < n; ++a) w = std::max({w, std::abs(f.u[a]), std::abs(f.v[a]), std::abs(f.phi[a])});
+      return w;
+    };
+    const double f_born = worst(forces(linear, born, u, v, zero)) / force_scale(born);
+    const double f_linear = worst(forces(linear, lsma, u, v, phi)) / force_scale(lsma);
+    const double f_frame = worst(forces(frame, lsma, u, v, phi)) / force_scale(lsma);
+    EXPECT_GT(f_born, 0.05 * t) << "Born: spurious shear ~ k_s L theta";
+    EXPECT_LT(f_frame, 1e-12);
+    if (t > 0.1) EXPECT_GT(f_linear, 1e-3) << "global-difference LSMA at 30 degrees";
+    else EXPECT_LT(f_linear, 1e-5) << "global-difference LSMA is objective to first order";
+  }
+}
+
+}  // namespace
+}  // namespace lsma

@@ -17,6 +17,7 @@ add_executable(lsma_tests
   dynamics/test_explicit_dynamics.cpp
   dynamics/test_node_frame_forces.cpp
   verify/test_cantilever.cpp
+  verify/test_elastica.cpp
   examples/test_examples.cpp
 )
 target_link_libraries(lsma_tests PRIVATE lsma_lib GTest::gtest GTest::gtest_main)

@@ -4,5 +4,6 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 target_sources(lsma_lib PRIVATE
   ${CMAKE_CURRENT_BINARY_DIR}/paper_tables.cpp
   cantilever_study.cpp
+  elastica.cpp
   studies.cpp
 )

@@ -157,3 +157,65 @@ TEST(NodeFrameForces, GlobalDifferenceSpringsAndTheBornModelAreNotRotationInvari
 
 }  // namespace
 }  // namespace lsma
+
+#include "lsma/statics/newton_solver.hpp"
+#include "lsma/statics/static_solver.hpp"
+
+namespace lsma {
+namespace {
+
+TEST(NewtonSolver, DistanceTwoColouringSeparatesNeighboursOfNeighbours) {
+  const Lattice lat = map_fe_to_springs(meshes()[1], fe_for(meshes()[1])).lattice;
+  int colours = 0;
+  const std::vector<int> c = distance2_colouring(lat, &colours);
+  auto other = [&](int a, int k) {
+    const int s = lat.adjacency.slot[k] / 2;
+    return lat.springs.i[s] == a ? lat.springs.j[s] : lat.springs.i[s];
+  };
+  for (int a = 0; a < lat.n_nodes(); ++a)
+    for (int k = lat.adjacency.offset[a]; k < lat.adjacency.offset[a + 1]; ++k) {
+      const int b = other(a, k);
+      EXPECT_NE(c[a], c[b]);
+      for (int l = lat.adjacency.offset[b]; l < lat.adjacency.offset[b + 1]; ++l)
+        if (other(b, l) != a) {
+          EXPECT_NE(c[a], c[other(b, l)]);
+        }
+    }
+  EXPECT_LT(colours, 30);
+}
+
+// A small load on a stocky plate: Newton on the node-frame forces reaches the linear
+// static solution (the geometric nonlinearity is of second order in the load).
+TEST(NewtonSolver, SmallLoadReachesTheLinearStaticSolution) {
+  RectangleSpec r;
+  r.lx = 0.2;
+  r.ly = 0.1;
+  r.nx = 10;
+  r.ny = 5;
+  const TriMesh m = rectangle_mesh(r);
+  const FeModel fe = fe_for(m);
+  Lattice lat = map_fe_to_springs(m, fe).lattice;
+  BoundaryConditions bc(m.n_nodes());
+  for (int d = 0; d < 3; ++d) add_support(bc, m.node_groups.at("left"), d, 0.0);
+  add_total_load(bc, m.node_groups.at("right"), 1.0, -2.0, 0.0);
+  const StaticSolution s = solve_static(lat, bc);
+  ExternalForces ext = [&](const Lattice&, double* fx, double* fy, double* mz) {
+    for (int a = 0; a < m.n_nodes(); ++a) {
+      fx[a] += bc.fx[a];
+      fy[a] += bc.fy[a];
+      mz[a] += bc.moment[a];
+    }
+  };
+  const NewtonResult nr = solve_nonlinear_static(lat, bc.prescribed, ext, {});
+  ASSERT_TRUE(nr.converged) << nr.relative_residual;
+  EXPECT_LE(nr.iterations, 4);
+  double err = 0, scale = 0;
+  for (int a = 0; a < m.n_nodes(); ++a) {
+    err = std::max(err, std::abs(lat.nodes.v[a] - s.v[a]));
+    scale = std::max(scale, std::abs(s.v[a]));
+  }
+  EXPECT_LT(err / scale, 1e-6);
+}
+
+}  // namespace
+}  // namespace lsma

@@ -5,5 +5,6 @@ target_sources(lsma_lib PRIVATE
   ${CMAKE_CURRENT_BINARY_DIR}/paper_tables.cpp
   cantilever_study.cpp
   elastica.cpp
+  follower_study.cpp
   studies.cpp
 )

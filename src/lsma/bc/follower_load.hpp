@@ -1,0 +1,31 @@
+// Follower loads: a distributed load that stays normal to a deforming boundary. Each
+// boundary edge a->b (counter-clockwise, so that (e_y, -e_x)/|e| is its outward normal, e the
+// current edge vector x_b - x_a) carries q L0 along its current outward normal, q [N/m] per
+// unit reference length (q > 0 pulls outward). Half goes to each end; for a model with phi
+// the ends also get Allman's consistent moments M_b = -M_a = q L0 |e| / 12 (spec §3.2; the
+// moment of a normal line load on the quadratic normal displacement).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "lsma/lattice/lattice.hpp"
+#include "lsma/mesh/tri_mesh.hpp"
+
+namespace lsma {
+
+struct FollowerLoad {
+  std::vector<std::array<int, 2>> edges;  // boundary edges a->b, counter-clockwise
+  std::vector<double> length0;            // reference lengths [m]
+  double q = 0.0;                         // [N/m] per unit reference length (thickness included)
+  bool moments = true;                    // add the consistent end moments (models with phi)
+};
+
+/// The boundary edges whose both ends are in `nodes`; empty if none.
+FollowerLoad follower_load_on(const TriMesh& mesh, const std::vector<int>& nodes, double q, bool moments);
+
+/// Adds the load at displacement (u, v) to fx, fy, moment (node arrays).
+void add_follower_forces(const FollowerLoad& load, const NodeArrays& nodes, const double* u, const double* v,
+                         double scale, double* fx, double* fy, double* moment);
+
+}  // namespace lsma

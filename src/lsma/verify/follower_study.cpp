@@ -1,0 +1,171 @@
+#include "lsma/verify/follower_study.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "lsma/bc/follower_load.hpp"
+#include "lsma/core/error.hpp"
+#include "lsma/mapping/spring_mapping.hpp"
+#include "lsma/mesh/structured_mesh.hpp"
+#include "lsma/statics/newton_solver.hpp"
+#include "lsma/verify/elastica.hpp"
+
+namespace lsma {
+
+namespace {
+
+// §6.2 data: l = 10 m, h = 0.1 m, b = 1 m, E = 1.2e6 Pa, nu = 0.
+constexpr double l = 10.0, h = 0.1, b = 1.0, E = 1.2e6, nu = 0.0;
+constexpr double EI = E * b * h * h * h / 12.0;
+
+std::string fmt(const char* f, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+}  // namespace
+
+FollowerResult run_follower(const FollowerCase& c) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<double> levels = c.q0_levels;
+  if (levels.empty())
+    for (int k = 1; k <= 40; ++k) levels.push_back(k);
+  RectangleSpec rs;
+  rs.lx = l;
+  rs.ly = h;
+  rs.nx = c.nx;
+  rs.ny = c.ny;
+  rs.diagonal = c.diagonal;
+  const TriMesh mesh = rectangle_mesh(rs);
+  FeModel fe;
+  fe.model = ElementModel::lsma;
+  fe.plane = PlaneState::stress;
+  fe.thickness = b;
+  fe.region_material = {Material{"beam", E, nu, 1.0}};
+  Lattice lat = map_fe_to_springs(mesh, fe).lattice;
+  BoundaryConditions clamp(mesh.n_nodes());
+  for (int d = 0; d < 3; ++d) add_support(clamp, mesh.node_groups.at("left"), d, 0.0);
+  FollowerLoad load = follower_load_on(mesh, mesh.node_groups.at("top"), EI / (l * l * l), true);
+  const auto& tip = mesh.node_groups.at("right");
+  std::vector<int> axis;  // the mid-line row (ny even) or the bottom row
+  for (int i = 0; i <= c.nx; ++i) axis.push_back((c.ny % 2 == 0 ? c.ny / 2 : 0) * (c.nx + 1) + i);
+
+  const std::vector<ElasticaPoint> ref = follower_elastica(levels);
+  FollowerResult out;
+  out.nodes = lat.n_nodes();
+  out.springs = lat.n_springs();
+  double q_done = 0;
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const double q0 = levels[k];
+    // Newton from the previous level; a level that does not converge is split in halves.
+    NewtonResult nr;
+    double target = q0, from = q_done;
+    Lattice saved = lat;
+    int total_iterations = 0;
+    while (true) {
+      const double scale = target;
+      ExternalForces ext = [&](const Lattice& L, double* fx, double* fy, double* m) {
+        add_follower_forces(load, L.nodes, L.nodes.u.data(), L.nodes.v.data(), scale, fx, fy, m);
+      };
+      NewtonOptions opt;
+      opt.tolerance = 1e-10;
+      opt.max_iterations = 25;
+      nr = solve_nonlinear_static(lat, clamp.prescribed, ext, opt);
+      total_iterations += nr.iterations;
+      if (nr.converged && target == q0) break;
+      if (nr.converged) {  // reached an intermediate level: continue to q0
+        from = target;
+        saved = lat;
+        target = q0;
+        continue;
+      }
+      lat = saved;  // back off
+      target = 0.5 * (from + target);
+      if (target - from < 1e-3) throw SolveError("follower study: Newton failed near q0 = " + std::to_string(target));
+    }
+    q_done = q0;
+    FollowerRow r;
+    r.q0 = q0;
+    for (int a : tip) {
+      r.ux_over_l += lat.nodes.u[a] / l / tip.size();
+      r.uy_over_l += lat.nodes.v[a] / l / tip.size();
+      r.tip_rotation += lat.nodes.phi[a] / tip.size();
+    }
+    r.ref_ux_over_l = ref[k].tip_x - 1.0;
+    r.ref_uy_over_l = ref[k].tip_y;
+    r.ref_tip_rotation = ref[k].tip_rotation;
+    r.error_percent_of_l = 100 * std::max(std::abs(r.ux_over_l - r.ref_ux_over_l), std::abs(r.uy_over_l - r.ref_uy_over_l));
+    r.newton_iterations = total_iterations;
+    r.newton_residual = nr.relative_residual;
+    for (int a : axis) {
+      r.axis_x.push_back((lat.nodes.x0[a] + lat.nodes.u[a]) / l);
+      r.axis_y.push_back((lat.nodes.y0[a] + lat.nodes.v[a] - h / 2) / l);
+    }
+    out.rows.push_back(std::move(r));
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+StudyReport follower_study() {
+  FollowerCase c;
+  const FollowerResult res = run_follower(c);
+  std::vector<double> levels;
+  for (const auto& r : res.rows) levels.push_back(r.q0);
+  const std::vector<ElasticaPoint> ref = follower_elastica(levels, 2000, 0.25, 101);
+  nlohmann::json j;
+  j["case"] = "follower-load cantilever (paper 6.2)";
+  j["setup"] = {{"l", l}, {"h", h}, {"b", b}, {"E", E}, {"nu", nu}, {"plane", "stress"}, {"model", "lsma"},
+                {"cells", {c.nx, c.ny}}, {"diagonal", to_string(c.diagonal)}, {"nodes", res.nodes},
+                {"springs", res.springs}, {"spring_forces", "node-frame (objective)"},
+                {"solver", "Newton per load level, coloured finite-difference tangent, SparseLU"},
+                {"newton_tolerance", 1e-10}, {"seconds", res.seconds}};
+  double worst = 0;
+  for (std::size_t k = 0; k < res.rows.size(); ++k) {
+    const auto& r = res.rows[k];
+    worst = std::max(worst, r.error_percent_of_l);
+    nlohmann::json row = {{"q0", r.q0},
+                          {"ux_over_l", r.ux_over_l},
+                          {"uy_over_l", r.uy_over_l},
+                          {"tip_rotation", r.tip_rotation},
+                          {"elastica_ux_over_l", r.ref_ux_over_l},
+                          {"elastica_uy_over_l", r.ref_uy_over_l},
+                          {"elastica_tip_rotation", r.ref_tip_rotation},
+                          {"error_percent_of_l", r.error_percent_of_l},
+                          {"newton_iterations", r.newton_iterations},
+                          {"newton_relative_residual", r.newton_residual}};
+    if (static_cast<int>(r.q0) % 5 == 0 && r.q0 == std::floor(r.q0)) {
+      row["axis_x"] = r.axis_x;
+      row["axis_y"] = r.axis_y;
+      row["elastica_axis_x"] = ref[k].x;
+      row["elastica_axis_y"] = ref[k].y;
+    }
+    j["rows"].push_back(row);
+  }
+  j["max_error_percent_of_l"] = worst;
+
+  std::string md = "## Follower-load cantilever, large deflection (paper §6.2, Fig. 8)\n\n";
+  md += "l = 10 m, h = 0.1 m, b = 1 m, E = 1.2e6 Pa, nu = 0, plane stress; q = q0 EI/l^3 per unit length "
+        "on the top face, normal to it as it deforms; left end fixed in u, v, phi. Lattice: lsma, " +
+        std::to_string(c.nx) + " x " + std::to_string(c.ny) + " cells (" + to_string(c.diagonal) + "), " +
+        std::to_string(res.nodes) + " points, " + std::to_string(res.springs) +
+        " springs, node-frame spring forces. Newton per level to a relative force residual of 1e-10. "
+        "Reference: the inextensible elastica solved here by shooting (`verify/elastica.cpp`). Tip = mean over "
+        "the free end's lattice points.\n\n";
+  md += "| q0 | ux/l | elastica | uy/l | elastica | tip phi [rad] | elastica theta | error [% of l] | Newton its | residual |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : res.rows)
+    md += "| " + fmt("%.0f", r.q0) + " | " + fmt("%.4f", r.ux_over_l) + " | " + fmt("%.4f", r.ref_ux_over_l) + " | " +
+          fmt("%.4f", r.uy_over_l) + " | " + fmt("%.4f", r.ref_uy_over_l) + " | " + fmt("%.4f", r.tip_rotation) +
+          " | " + fmt("%.4f", r.ref_tip_rotation) + " | " + fmt("%.3f", r.error_percent_of_l) + " | " +
+          std::to_string(r.newton_iterations) + " | " + fmt("%.1e", r.newton_residual) + " |\n";
+  md += "\nLargest error over all levels: " + fmt("%.3f", worst) + " % of l (target: 1 %). Study time " +
+        fmt("%.1f", res.seconds) + " s.\n";
+  return {"follower", j.dump(1) + "\n", md};
+}
+
+}  // namespace lsma

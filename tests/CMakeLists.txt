@@ -16,6 +16,7 @@ add_executable(lsma_tests
   dynamics/test_time_function.cpp
   dynamics/test_explicit_dynamics.cpp
   verify/test_cantilever.cpp
+  verify/test_waves.cpp
   examples/test_examples.cpp
 )
 target_link_libraries(lsma_tests PRIVATE lsma_lib GTest::gtest GTest::gtest_main)

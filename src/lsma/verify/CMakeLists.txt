@@ -3,6 +3,8 @@ configure_file(paper_tables.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/paper_tables.cpp 
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/paper_tables.json)
 target_sources(lsma_lib PRIVATE
   ${CMAKE_CURRENT_BINARY_DIR}/paper_tables.cpp
+  arrival_picking.cpp
   cantilever_study.cpp
   studies.cpp
+  waves_study.cpp
 )

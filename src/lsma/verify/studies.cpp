@@ -5,12 +5,14 @@
 
 #include "lsma/core/error.hpp"
 #include "lsma/io/atomic_file.hpp"
+#include "lsma/verify/waves_study.hpp"
 
 namespace lsma {
 
 const std::vector<Study>& studies() {
   static const std::vector<Study> list = {
-      {"cantilever", "small-deflection cantilever, paper §6.1, Table 1", cantilever_study},
+      {"cantilever", "small-deflection cantilever, paper §6.1, Table 1", cantilever_study, nullptr},
+      {"waves", "P- and S-wave speeds and dispersion, paper §6.3, Table 2", waves_study, waves_after_write},
   };
   return list;
 }
@@ -33,6 +35,7 @@ void run_studies(const std::vector<std::string>& names, const std::string& out_d
     for (const auto& s : studies()) chosen.push_back(&s);
 
   OutputDir out(out_dir);
+  std::vector<std::pair<const Study*, StudyReport>> done;  // for the after_write hooks
   std::string report = "# lsma verification report\n\nlsma " LSMA_VERSION ". Produced by `lsma verify`.\n\n";
   for (const Study* s : chosen) {
     progress("verify: " + s->name + " (" + s->summary + ") ...");
@@ -45,9 +48,20 @@ void run_studies(const std::vector<std::string>& names, const std::string& out_d
     out.add(r.name + ".json", r.json);
     out.add(r.name + ".md", r.markdown);
     report += r.markdown + "\n(" + r.name + ": " + t + " s)\n\n";
+    done.emplace_back(s, r);
   }
   out.add("report.md", report);
   out.commit();
+  std::string notes;
+  for (const auto& [s, r] : done) {
+    if (!s->after_write) continue;
+    const std::string note = s->after_write(out_dir);
+    if (note.empty()) continue;
+    progress("verify: " + s->name + ": " + note);
+    write_file_atomically(out_dir + "/" + r.name + ".md", r.markdown + "\n" + note + "\n");
+    notes += note + "\n";
+  }
+  if (!notes.empty()) write_file_atomically(out_dir + "/report.md", report + notes);
 }
 
 }  // namespace lsma

@@ -1,0 +1,530 @@
+#include "lsma/verify/waves_study.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <functional>
+#include <limits>
+
+#include <omp.h>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "lsma/dynamics/explicit_dynamics.hpp"
+#include "lsma/mapping/spring_mapping.hpp"
+#include "lsma/mesh/structured_mesh.hpp"
+#include "lsma/verify/arrival_picking.hpp"
+#include "lsma/verify/paper_tables.hpp"
+
+namespace lsma {
+
+std::string to_string(WaveType w) { return w == WaveType::p ? "P" : "S"; }
+
+double theory_speed(const WaveMaterial& m, WaveType w) {
+  if (w == WaveType::p) return std::sqrt(m.E * (1 - m.nu) / (m.rho * (1 + m.nu) * (1 - 2 * m.nu)));
+  return std::sqrt(m.E / (2 * m.rho * (1 + m.nu)));
+}
+
+namespace {
+
+std::string fmt(const char* f, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+struct Strip {
+  int nx = 0, ny = 0;
+  TriMesh mesh;
+  Lattice lat;
+  int id(int i, int j) const { return j * (nx + 1) + i; }
+};
+
+/// nx x ny square cells of side h, alternating diagonals, plane strain, thickness 1 m.
+Strip make_strip(ElementModel model, const WaveMaterial& m, double h, int nx, int ny) {
+  Strip s;
+  s.nx = nx;
+  s.ny = ny;
+  RectangleSpec r;
+  r.lx = nx * h;
+  r.ly = ny * h;
+  r.nx = nx;
+  r.ny = ny;
+  r.diagonal = DiagonalPattern::alternating;
+  s.mesh = rectangle_mesh(r);
+  FeModel fe;
+  fe.model = model;
+  fe.plane = PlaneState::strain;
+  fe.thickness = 1.0;
+  fe.region_material = {Material{"table2", m.E, m.nu, m.rho}};
+  s.lat = map_fe_to_springs(s.mesh, fe).lattice;
+  return s;
+}
+
+struct Recording {
+  std::vector<double> s1, s2;  // receiver signals at t = k dt, k = 0..steps
+  double dt = 0;
+  int steps = 0;
+};
+
+/// Runs the enclosing scope's parallel regions on one thread, and restores the thread count
+/// after. The strips here are small (a few thousand springs): the step kernel's per-step
+/// parallel loops cost more than they save, and far more when the cores are shared
+/// (measured: 0.07 s on one thread against 14 s on two for the reduced test runs on a busy
+/// machine). The study runs two strips at a time instead.
+class SerialScope {
+ public:
+  SerialScope() : saved_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~SerialScope() { omp_set_num_threads(saved_); }
+  SerialScope(const SerialScope&) = delete;
+  SerialScope& operator=(const SerialScope&) = delete;
+
+ private:
+  int saved_;
+};
+
+/// Drives the left column's wave DOF with drive(t) (zero from drive_end on), holds the
+/// symmetry rows, and records the mean wave DOF of columns x1 and x2 until t_end.
+Recording simulate(Strip& s, WaveType w, int x1, int x2, double dt_safety,
+                   const std::function<double(double)>& drive, double drive_end, double t_end) {
+  const SerialScope serial;
+  Recording rec;
+  rec.dt = dt_safety * stable_time_step(s.lat).dt_limit;
+  const int dof = w == WaveType::p ? 0 : 1;
+  // The drive sampled at the step times: exact where the integrator reads it.
+  std::vector<double> tt, vv;
+  const int nk = static_cast<int>(std::ceil(drive_end / rec.dt)) + 2;
+  for (int k = 0; k <= nk; ++k) {
+    const double t = k * rec.dt;
+    tt.push_back(t);
+    vv.push_back(t < drive_end ? drive(t) : 0.0);
+  }
+  std::vector<PrescribedMotion> motions;
+  motions.push_back({PrescribedMotion::Kind::displacement, s.mesh.node_groups.at("left"), dof, 1.0,
+                     TimeFunction::table(tt, vv)});
+  std::vector<int> rows = s.mesh.node_groups.at("bottom");
+  const auto& top = s.mesh.node_groups.at("top");
+  rows.insert(rows.end(), top.begin(), top.end());
+  if (w == WaveType::p) {
+    motions.push_back({PrescribedMotion::Kind::displacement, rows, 1, 0.0, {}});
+    motions.push_back({PrescribedMotion::Kind::displacement, rows, 2, 0.0, {}});
+  } else {
+    motions.push_back({PrescribedMotion::Kind::displacement, rows, 0, 0.0, {}});
+  }
+  DynamicsOptions o;
+  o.dt = rec.dt;
+  ExplicitDynamics sim(s.lat, {}, motions, o);
+  const std::vector<double>& x = dof == 0 ? s.lat.nodes.u : s.lat.nodes.v;
+  auto mean_at = [&](int col) {
+    double sum = 0;
+    for (int j = 0; j <= s.ny; ++j) sum += x[s.id(col, j)];
+    return sum / (s.ny + 1);
+  };
+  rec.steps = static_cast<int>(std::ceil(t_end / rec.dt));
+  rec.s1.reserve(rec.steps + 1);
+  rec.s2.reserve(rec.steps + 1);
+  rec.s1.push_back(mean_at(x1));
+  rec.s2.push_back(mean_at(x2));
+  for (int k = 0; k < rec.steps; ++k) {
+    sim.step();
+    rec.s1.push_back(mean_at(x1));
+    rec.s2.push_back(mean_at(x2));
+  }
+  return rec;
+}
+
+double picked_delay(const Recording& r) {
+  return r.dt * cross_correlation_delay(r.s1, r.s2, 1, static_cast<int>(r.s2.size()) - 2);
+}
+
+constexpr double pulse_amplitude = 1e-6;  // [m]; the springs are linear, the value only scales
+
+}  // namespace
+
+WaveRun run_wave_pulse(ElementModel model, const WaveMaterial& m, WaveType w, const WaveGeometry& g) {
+  WaveRun r;
+  r.model = model;
+  r.material = m;
+  r.type = w;
+  r.geometry = g;
+  r.theory = theory_speed(m, w);
+  const double h = g.spacing, lambda = g.pulse_cells;  // in cells
+  r.x1_cells = static_cast<int>(std::lround(g.x1_pulses * lambda));
+  r.x2_cells = r.x1_cells + static_cast<int>(std::lround(g.separation_pulses * lambda));
+  // Right end: the echo reaches x2 at (2 nx - x2) h / c, one pulse length after t_end.
+  r.nx = r.x2_cells + static_cast<int>(std::lround(1.25 * lambda));
+  const double t_end = (r.x2_cells + 1.5 * lambda) * h / r.theory;
+  const double tau = lambda * h / r.theory;
+  Strip s = make_strip(model, m, h, r.nx, g.ny);
+  r.nodes = s.lat.n_nodes();
+  r.springs = s.lat.n_springs();
+  auto pulse = [tau](double t) {
+    const double q = std::sin(M_PI * t / tau);
+    return pulse_amplitude * q * q * q * q;
+  };
+  const Recording rec = simulate(s, w, r.x1_cells, r.x2_cells, g.dt_safety, pulse, tau, t_end);
+  r.dt = rec.dt;
+  r.steps = rec.steps;
+  r.courant = r.theory * r.dt / h;
+  r.delay = picked_delay(rec);
+  r.measured = (r.x2_cells - r.x1_cells) * h / r.delay;
+  r.error_percent = 100.0 * (r.measured - r.theory) / r.theory;
+  return r;
+}
+
+std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMaterial& m, WaveType w,
+                                              double spacing, int ny, const std::vector<double>& wavelengths_cells,
+                                              double dt, double inertia_scale) {
+  // A strip of 4 cells: the springs of cells 1 and 2 and of the vertical edges at columns 1
+  // and 2 are complete (both neighbouring cells exist); columns 1, 2 hold the unit cell's
+  // lattice points (period 2 cells, the period of the alternating diagonals), column 3 is
+  // column 1 one period on.
+  const Strip s = make_strip(model, m, spacing, 4, ny);
+  const double period = 2 * spacing;
+  const int nd = dofs_per_node(model);
+  const int wave_dof = w == WaveType::p ? 0 : 1;
+  auto col = [&](int n) { return n % (s.nx + 1); };
+  auto row = [&](int n) { return n / (s.nx + 1); };
+  auto unit = [&](int n) { return 2 * row(n) + (col(n) == 3 ? 0 : col(n) - 1); };
+  // Active DOFs of the unit cell: the symmetry rows hold v, phi (P) or u (S).
+  std::vector<int> index(3 * 2 * (ny + 1), -1);
+  std::vector<double> mass, xpos;
+  std::vector<int> dof_of;
+  for (int j = 0; j <= ny; ++j)
+    for (int c = 1; c <= 2; ++c) {
+      const int n = s.id(c, j), r = 2 * j + c - 1;
+      const bool edge = j == 0 || j == ny;
+      for (int k = 0; k < nd; ++k) {
+        const bool held = edge && (w == WaveType::p ? k != 0 : k == 0);
+        if (held) continue;
+        index[3 * r + k] = static_cast<int>(mass.size());
+        mass.push_back(k < 2 ? s.lat.nodes.mass[n] : inertia_scale * s.lat.nodes.inertia[n]);
+        xpos.push_back(s.mesh.x[n]);
+        dof_of.push_back(k);
+      }
+    }
+  const int N = static_cast<int>(mass.size());
+  const double c_theory = theory_speed(m, w);
+  std::vector<DispersionPoint> out;
+  for (double lc : wavelengths_cells) {
+    const double k = 2 * M_PI / (lc * spacing);
+    Eigen::MatrixXcd D = Eigen::MatrixXcd::Zero(N, N);
+    for (int sp = 0; sp < s.lat.n_springs(); ++sp) {
+      const int a = s.lat.springs.i[sp], b = s.lat.springs.j[sp];
+      const int ca = col(a), cb = col(b);
+      if (ca < 1 || ca > 3 || cb < 1 || cb > 3 || (ca == 3 && cb == 3)) continue;
+      const int ra = unit(a), rb = unit(b);
+      const std::complex<double> ph = std::polar(1.0, k * period * ((cb == 3) - (ca == 3)));
+      const double* S = &s.lat.springs.block[9 * static_cast<std::size_t>(sp)];
+      for (int p = 0; p < 3; ++p)
+        for (int q = 0; q < 3; ++q) {
+          const int ap = index[3 * ra + p], aq = index[3 * ra + q], bp = index[3 * rb + p], bq = index[3 * rb + q];
+          const double Spq = S[3 * p + q];
+          // f_a += S (d_b - d_a), f_b -= S^T (d_b - d_a)
+          if (ap >= 0 && aq >= 0) D(ap, aq) += Spq;
+          if (ap >= 0 && bq >= 0) D(ap, bq) -= Spq * ph;
+          if (bq >= 0 && bp >= 0) D(bq, bp) += Spq;  // (S^T)_qp
+          if (bq >= 0 && ap >= 0) D(bq, ap) -= Spq * std::conj(ph);
+        }
+    }
+    Eigen::VectorXd minv_sqrt(N);
+    for (int r = 0; r < N; ++r) minv_sqrt[r] = 1.0 / std::sqrt(mass[r]);
+    const Eigen::MatrixXcd A = minv_sqrt.asDiagonal() * (0.5 * (D + D.adjoint())) * minv_sqrt.asDiagonal();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es(A);
+    // The plane wave e^{ikx} in the wave DOF, in the M^{1/2}-scaled coordinates y = M^{1/2} x.
+    Eigen::VectorXcd pw = Eigen::VectorXcd::Zero(N);
+    for (int r = 0; r < N; ++r)
+      if (dof_of[r] == wave_dof) pw[r] = std::sqrt(mass[r]) * std::polar(1.0, k * xpos[r]);
+    pw.normalize();
+    int best = 0;
+    double best_p = -1;
+    for (int e = 0; e < N; ++e) {
+      const double p = std::norm(pw.dot(es.eigenvectors().col(e)));
+      if (p > best_p) {
+        best_p = p;
+        best = e;
+      }
+    }
+    double omega = std::sqrt(std::max(0.0, es.eigenvalues()[best]));
+    if (dt > 0) omega = 2.0 / dt * std::asin(std::min(1.0, omega * dt / 2.0));
+    DispersionPoint d;
+    d.wavelength_cells = lc;
+    d.phase_velocity = omega / k;
+    d.ratio = d.phase_velocity / c_theory;
+    out.push_back(d);
+  }
+  return out;
+}
+
+DispersionPoint tone_burst_point(ElementModel model, const WaveMaterial& m, WaveType w, double wavelength_cells,
+                                 int n_cycles, double spacing, int ny) {
+  const double c = theory_speed(m, w), h = spacing;
+  const double omega = 2 * M_PI * c / (wavelength_cells * h);
+  const double burst = n_cycles * wavelength_cells;  // burst length [cells]
+  const double tau = burst * h / c;
+  const int x1 = static_cast<int>(std::lround(0.75 * burst));
+  const int x2 = x1 + static_cast<int>(std::lround(2.0 * burst));
+  const int nx = x2 + static_cast<int>(std::lround(1.5 * burst));
+  const double t_end = (x2 + 2.0 * burst) * h / c;
+  Strip s = make_strip(model, m, h, nx, ny);
+  auto drive = [omega, tau](double t) {
+    const double wnd = std::sin(M_PI * t / tau);
+    return pulse_amplitude * wnd * wnd * std::sin(omega * t);
+  };
+  const Recording rec = simulate(s, w, x1, x2, 0.9, drive, tau, t_end);
+  // The whole number of periods: the one nearest the continuum delay (x2 - x1) / c, right
+  // while |c_phase / c - 1| < lambda / (2 (x2 - x1)) = 1 / (4 n_cycles) (6 % for 4 cycles).
+  // The cross-correlation delay is no reference here: it follows the group velocity.
+  const double delay = phase_delay(rec.s1, rec.s2, rec.dt, omega, (x2 - x1) * h / c);
+  DispersionPoint d;
+  d.phase_velocity = (x2 - x1) * h / delay;
+  d.wavelength_cells = 2 * M_PI * d.phase_velocity / omega / h;
+  d.ratio = d.phase_velocity / c;
+  d.dt = rec.dt;
+  return d;
+}
+
+namespace {
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+}  // namespace
+
+StudyReport waves_study() {
+  const auto& paper = paper_tables()["table2_waves"]["rows"];
+  const WaveGeometry g;
+  const ElementModel models[2] = {ElementModel::lsma, ElementModel::cst};
+  std::vector<WaveMaterial> mats;
+  for (const auto& p : paper) mats.push_back({p["E"].get<double>(), p["nu"].get<double>(), p["rho"].get<double>()});
+
+  const std::vector<double> burst_l = {8, 12, 16, 24, 32, 48};
+  // runs[material][model][type], type 0 = S, 1 = P; bursts[same][wavelength]. The runs are
+  // independent: two at a time (the step kernel inside runs serially then, since nested
+  // parallel regions are inactive); each result is the same whatever the thread count.
+  std::vector<std::array<std::array<WaveRun, 2>, 2>> runs(mats.size());
+  std::vector<std::array<std::array<std::vector<DispersionPoint>, 2>, 2>> bursts(mats.size());
+  for (auto& b : bursts)
+    for (auto& bm : b)
+      for (auto& bw : bm) bw.resize(burst_l.size());
+  const int n_mat = static_cast<int>(mats.size()), n_burst = static_cast<int>(burst_l.size());
+  // Pulse-length convergence: the first material, both models and waves.
+  const std::vector<int> conv_l = {10, 20, 40, 80, 160};
+  const int n_conv = static_cast<int>(conv_l.size());
+  std::vector<std::array<std::array<WaveRun, 2>, 2>> conv(conv_l.size());
+  const int per_combo = 1 + n_burst, n_main = n_mat * 4 * per_combo, n_jobs = n_main + 4 * n_conv;
+  std::vector<std::exception_ptr> failed(n_jobs);
+#pragma omp parallel for schedule(dynamic)
+  for (int job = 0; job < n_jobs; ++job) try {
+    if (job >= n_main) {
+      const int c = (job - n_main) / 4, mo = (job - n_main) / 2 % 2, ty = (job - n_main) % 2;
+      WaveGeometry q = g;
+      q.pulse_cells = conv_l[c];
+      conv[c][mo][ty] = run_wave_pulse(models[mo], mats[0], ty == 1 ? WaveType::p : WaveType::s, q);
+      continue;
+    }
+    const int combo = job / per_combo, which = job % per_combo;
+    const int i = combo / 4, mo = (combo / 2) % 2, ty = combo % 2;
+    const WaveType w = ty == 1 ? WaveType::p : WaveType::s;
+    if (which == 0)
+      runs[i][mo][ty] = run_wave_pulse(models[mo], mats[i], w, g);
+    else
+      bursts[i][mo][ty][which - 1] = tone_burst_point(models[mo], mats[i], w, burst_l[which - 1], 4, g.spacing, g.ny);
+  } catch (...) {
+    failed[job] = std::current_exception();
+  }
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+
+  // Dispersion: Bloch curves (semi-discrete and with each run's dt), tone-burst points.
+  std::vector<double> curve_l;
+  for (int k = 0; k <= 60; ++k) curve_l.push_back(4.0 * std::pow(100.0, k / 60.0));  // 4 .. 400 spacings
+  nlohmann::json curves = nlohmann::json::array(), points = nlohmann::json::array(), at_pulse = nlohmann::json::array();
+  for (std::size_t i = 0; i < mats.size(); ++i)
+    for (int mo = 0; mo < 2; ++mo)
+      for (WaveType w : {WaveType::s, WaveType::p}) {
+        const WaveRun& r = runs[i][mo][w == WaveType::p];
+        const auto semi = bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, curve_l);
+        const auto full = bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, curve_l, r.dt);
+        nlohmann::json c{{"model", to_string(models[mo])}, {"material", i}, {"nu", mats[i].nu},
+                         {"wave", to_string(w)}, {"dt", r.dt}, {"courant", r.courant}};
+        for (std::size_t k = 0; k < semi.size(); ++k) {
+          c["wavelength_cells"].push_back(semi[k].wavelength_cells);
+          c["ratio"].push_back(semi[k].ratio);
+          c["ratio_discrete"].push_back(full[k].ratio);
+        }
+        curves.push_back(c);
+        const double lp = g.pulse_cells;
+        at_pulse.push_back({{"model", to_string(models[mo])}, {"material", i}, {"wave", to_string(w)},
+                            {"wavelength_cells", lp},
+                            {"bloch_ratio", bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, {lp})[0].ratio},
+                            {"bloch_ratio_discrete",
+                             bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, {lp}, r.dt)[0].ratio},
+                            {"measured_ratio", r.measured / r.theory}});
+        for (int b = 0; b < n_burst; ++b) {
+          const double l = burst_l[b];
+          const DispersionPoint& d = bursts[i][mo][w == WaveType::p][b];
+          points.push_back({{"model", to_string(models[mo])}, {"material", i}, {"wave", to_string(w)},
+                            {"target_wavelength_cells", l}, {"wavelength_cells", d.wavelength_cells},
+                            {"phase_velocity", d.phase_velocity}, {"ratio", d.ratio},
+                            {"bloch_ratio_discrete",
+                             bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, {d.wavelength_cells}, d.dt)[0].ratio}});
+        }
+      }
+
+  nlohmann::json j;
+  j["case"] = "wave speeds (paper 6.3, Table 2)";
+  j["plane"] = "strain";
+  j["setup"] = {
+      {"spacing", g.spacing},
+      {"cells_across", g.ny},
+      {"diagonal", "alternating"},
+      {"thickness", 1.0},
+      {"pulse", "left column driven by d(t) = A sin^4(pi t / tau), 0 <= t <= tau; u for P, v for S"},
+      {"pulse_amplitude", pulse_amplitude},
+      {"pulse_cells", g.pulse_cells},
+      {"x1_cells", runs[0][0][0].x1_cells},
+      {"x2_cells", runs[0][0][0].x2_cells},
+      {"nx", runs[0][0][0].nx},
+      {"rows", "top and bottom rows are symmetry planes: v = phi = 0 (P), u = 0 (S)"},
+      {"receivers", "mean u (P) or v (S) of the lattice points of columns x1 and x2, every step"},
+      {"window", "0 to (x2 + 1.5 pulse lengths) / c_theory; the echo from the free right end (nx = x2 + 1.25 "
+                 "pulse lengths) reaches x2 one pulse length later"},
+      {"picking", "delay = argmax of the discrete cross-correlation of the two receiver signals, refined by a "
+                  "parabola through the three samples around the maximum; speed = (x2 - x1) / delay"},
+      {"dt", "0.9 x the Gershgorin stable limit"}};
+  double max_err[2] = {0, 0};
+  for (std::size_t i = 0; i < mats.size(); ++i)
+    for (int mo = 0; mo < 2; ++mo) {
+      const WaveRun& s = runs[i][mo][0];
+      const WaveRun& p = runs[i][mo][1];
+      max_err[mo] = std::max({max_err[mo], std::abs(s.error_percent), std::abs(p.error_percent)});
+      const auto& pr = paper[i];
+      const bool l = models[mo] == ElementModel::lsma;
+      j["rows"].push_back({{"model", to_string(models[mo])},
+                           {"E", mats[i].E},
+                           {"nu", mats[i].nu},
+                           {"rho", mats[i].rho},
+                           {"cs_theory", s.theory},
+                           {"cs_measured", s.measured},
+                           {"cs_error_percent", s.error_percent},
+                           {"cp_theory", p.theory},
+                           {"cp_measured", p.measured},
+                           {"cp_error_percent", p.error_percent},
+                           {"cs_paper", pr[l ? "cs_lsma" : "cs_no_angle"]},
+                           {"cs_paper_error_percent", pr[l ? "cs_lsma_error_percent" : "cs_no_angle_error_percent"]},
+                           {"cp_paper", pr[l ? "cp_lsma" : "cp_no_angle"]},
+                           {"cp_paper_error_percent", pr[l ? "cp_lsma_error_percent" : "cp_no_angle_error_percent"]},
+                           {"spacing", g.spacing},
+                           {"pulse_cells", g.pulse_cells},
+                           {"cs_pulse_wavelength", g.pulse_cells * g.spacing},
+                           {"cp_pulse_wavelength", g.pulse_cells * g.spacing},
+                           {"cs_pulse_duration", g.pulse_cells * g.spacing / s.theory},
+                           {"cp_pulse_duration", g.pulse_cells * g.spacing / p.theory},
+                           {"nx", p.nx},
+                           {"nodes", p.nodes},
+                           {"springs", p.springs},
+                           {"cs_dt", s.dt},
+                           {"cp_dt", p.dt},
+                           {"cs_courant", s.courant},
+                           {"cp_courant", p.courant},
+                           {"cs_steps", s.steps},
+                           {"cp_steps", p.steps}});
+    }
+  j["max_error_percent"] = {{"lsma", max_err[0]}, {"cst", max_err[1]}};
+  for (int c = 0; c < n_conv; ++c)
+    for (int mo = 0; mo < 2; ++mo)
+      for (int ty = 0; ty < 2; ++ty) {
+        const WaveRun& r = conv[c][mo][ty];
+        j["convergence"].push_back({{"model", to_string(models[mo])}, {"wave", to_string(r.type)},
+                                    {"E", mats[0].E}, {"nu", mats[0].nu}, {"rho", mats[0].rho},
+                                    {"pulse_cells", conv_l[c]}, {"nx", r.nx}, {"x1_cells", r.x1_cells},
+                                    {"x2_cells", r.x2_cells}, {"theory", r.theory}, {"measured", r.measured},
+                                    {"error_percent", r.error_percent}});
+      }
+  j["dispersion"] = {{"method", "Bloch analysis of the periodic strip (period 2 cells, lattice springs and lumped "
+                                "masses; ratio: semi-discrete, ratio_discrete: with the run's Beeman dt); points: "
+                                "4-cycle Hann tone bursts, phase of the carrier frequency at the two receivers"},
+                     {"pulse_cells", g.pulse_cells},
+                     {"curves", curves},
+                     {"points", points},
+                     {"at_pulse", at_pulse}};
+
+  // waves.md
+  std::string md = "## Wave speeds, plane strain (paper §6.3, Table 2)\n\n";
+  md += "Time-domain simulation of a pulse in a strip of " + std::to_string(runs[0][0][0].nx) + " x " +
+        std::to_string(g.ny) + " square cells (h = " + fmt("%g", g.spacing * 1e3) +
+        " mm, alternating diagonals, thickness 1 m); top and bottom rows are symmetry planes (v = phi = 0 for P, "
+        "u = 0 for S), so the lattice's plane wave is the exact solution. The left column follows "
+        "d(t) = A sin^4(pi t/tau), u for P and v for S, with tau = " + std::to_string(g.pulse_cells) +
+        " h / c (pulse length " + std::to_string(g.pulse_cells) + " spacings). Receivers: the mean u (P) or v (S) "
+        "of the columns x1 = " + std::to_string(runs[0][0][0].x1_cells) + " h and x2 = " +
+        std::to_string(runs[0][0][0].x2_cells) + " h. Arrival: the delay maximising the cross-correlation of the two "
+        "signals (parabolic refinement); speed = (x2 - x1) / delay. dt = 0.9 x the stable limit. Details: "
+        "docs/waves.md.\n\n";
+  for (int ty : {0, 1}) {
+    const char* name = ty == 0 ? "C_S" : "C_P";
+    const char* key = ty == 0 ? "cs" : "cp";
+    md += std::string(name) + " [m/s] (error %):\n\n";
+    md += "| E [GPa] | nu | rho [kg/m^3] | theory | paper LSMA | lsma | paper without angle spring | cst |\n";
+    md += "|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < mats.size(); ++i) {
+      const auto& pr = paper[i];
+      const WaveRun& a = runs[i][0][ty];
+      const WaveRun& b = runs[i][1][ty];
+      const std::string k(key);
+      md += "| " + fmt("%g", mats[i].E / 1e9) + " | " + fmt("%g", mats[i].nu) + " | " + fmt("%g", mats[i].rho) +
+            " | " + fmt("%.2f", a.theory) + " | " + fmt("%.2f", pr[k + "_lsma"].get<double>()) + " (" +
+            fmt("%.2f", pr[k + "_lsma_error_percent"].get<double>()) + ") | " + fmt("%.2f", a.measured) + " (" +
+            fmt("%+.3f", a.error_percent) + ") | " + fmt("%.2f", pr[k + "_no_angle"].get<double>()) + " (" +
+            fmt("%.2f", pr[k + "_no_angle_error_percent"].get<double>()) + ") | " + fmt("%.2f", b.measured) +
+            " (" + fmt("%+.3f", b.error_percent) + ") |\n";
+    }
+    md += "\n";
+  }
+  md += "Largest |error|: lsma " + fmt("%.3f", max_err[0]) + " %, cst " + fmt("%.3f", max_err[1]) +
+        " % (paper: 2.87 % LSMA, 4.16 % without angle spring). The paper's errors are unsigned; ours are "
+        "signed (measured - theory).\n\n";
+  md += "The measured speeds against the lattice's own dispersion at the pulse length (Bloch analysis, phase "
+        "velocity / theory, with the run's dt):\n\n";
+  md += "| model | E [GPa] | wave | Courant c dt/h | Bloch, semi-discrete | Bloch, with dt | measured |\n";
+  md += "|---|---|---|---|---|---|---|\n";
+  for (const auto& a : at_pulse) {
+    const std::size_t i = a["material"].get<std::size_t>();
+    const int mo = a["model"] == "lsma" ? 0 : 1;
+    const WaveRun& r = runs[i][mo][a["wave"] == "P"];
+    md += "| " + a["model"].get<std::string>() + " | " + fmt("%g", mats[i].E / 1e9) + " | " +
+          a["wave"].get<std::string>() + " | " + fmt("%.3f", r.courant) + " | " +
+          fmt("%.5f", a["bloch_ratio"].get<double>()) + " | " + fmt("%.5f", a["bloch_ratio_discrete"].get<double>()) +
+          " | " + fmt("%.5f", a["measured_ratio"].get<double>()) + " |\n";
+  }
+  md += "\nPulse length and error (E = " + fmt("%g", mats[0].E / 1e9) + " GPa, nu = " + fmt("%g", mats[0].nu) +
+        "; the strip, receivers and window scale with the pulse length), error % of the measured speed:\n\n";
+  md += "| pulse length / h | lsma C_S | lsma C_P | cst C_S | cst C_P |\n|---|---|---|---|---|\n";
+  for (int c = 0; c < n_conv; ++c)
+    md += "| " + std::to_string(conv_l[c]) + " | " + fmt("%+.3f", conv[c][0][0].error_percent) + " | " +
+          fmt("%+.3f", conv[c][0][1].error_percent) + " | " + fmt("%+.3f", conv[c][1][0].error_percent) + " | " +
+          fmt("%+.3f", conv[c][1][1].error_percent) + " |\n";
+  md += "\nDispersion (phase velocity / theory against wavelength / spacing, both models, P and S): "
+        "waves_dispersion.png, drawn by scripts/plot_waves.py from the \"dispersion\" section of waves.json.\n";
+  return {"waves", j.dump(2) + "\n", md};
+}
+
+std::string waves_after_write(const std::string& dir) {
+  const std::string script = std::string(LSMA_SOURCE_DIR) + "/scripts/plot_waves.py";
+  const std::string cmd = "/usr/bin/python3 " + shell_quote(script) + " " + shell_quote(dir) + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc == 0) return "";
+  return "waves_dispersion.png was not made: `/usr/bin/python3 scripts/plot_waves.py " + dir +
+         "` failed (it needs python3 with numpy and matplotlib: scripts/install-deps.sh).";
+}
+
+}  // namespace lsma

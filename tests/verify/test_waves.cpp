@@ -1,0 +1,142 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "lsma/verify/arrival_picking.hpp"
+#include "lsma/verify/waves_study.hpp"
+
+namespace lsma {
+namespace {
+
+const WaveMaterial aluminium{70e9, 0.33, 2700};  // Table 2, first row
+
+// A smooth pulse and its copy delayed by a known, non-integer number of samples.
+std::vector<double> gaussian_derivative(int n, double centre, double width) {
+  std::vector<double> s(n);
+  for (int k = 0; k < n; ++k) {
+    const double x = (k - centre) / width;
+    s[k] = -x * std::exp(-0.5 * x * x);
+  }
+  return s;
+}
+
+TEST(ArrivalPicking, CrossCorrelationRecoversAKnownFractionalDelay) {
+  for (double delay : {1.0, 37.3, 123.77, 401.5}) {
+    for (double width : {8.0, 25.0}) {
+      const auto a = gaussian_derivative(1200, 150.0, width);
+      const auto b = gaussian_derivative(1200, 150.0 + delay, width);
+      const double picked = cross_correlation_delay(a, b, 0, 1199);
+      // Parabolic refinement: the bias shrinks like (1/width)^2; 0.01 samples at width 8.
+      EXPECT_NEAR(picked, delay, width < 10 ? 1e-2 : 2e-3) << "delay " << delay << " width " << width;
+    }
+  }
+}
+
+TEST(ArrivalPicking, CrossCorrelationIgnoresAmplitudeAndSignOfTheDelay) {
+  const auto a = gaussian_derivative(800, 500.0, 12.0);
+  auto b = gaussian_derivative(800, 410.25, 12.0);
+  for (auto& x : b) x *= 0.3;
+  EXPECT_NEAR(cross_correlation_delay(a, b, -700, 700), -89.75, 1e-2);
+}
+
+TEST(ArrivalPicking, CrossCorrelationGivesNanWhenThePeakIsOutsideTheSearchedLags) {
+  const auto a = gaussian_derivative(400, 100.0, 10.0);
+  const auto b = gaussian_derivative(400, 250.0, 10.0);
+  EXPECT_TRUE(std::isnan(cross_correlation_delay(a, b, 0, 100)));
+  EXPECT_TRUE(std::isnan(cross_correlation_delay({}, b, 0, 100)));
+}
+
+TEST(ArrivalPicking, PhaseDelayOfAToneBurstTakesTheWholePeriodsFromTheReference) {
+  const double dt = 1e-3, omega = 2 * M_PI * 20.0;  // period 50 samples
+  const double shift = 0.1375;                      // s = 137.5 samples
+  auto burst = [&](double t0) {
+    std::vector<double> s(2000);
+    for (int k = 0; k < 2000; ++k) {
+      const double t = k * dt - t0;
+      const double w = t > 0 && t < 0.2 ? std::sin(M_PI * t / 0.2) : 0.0;
+      s[k] = w * w * std::sin(omega * t);
+    }
+    return s;
+  };
+  const auto a = burst(0.2), b = burst(0.2 + shift);
+  EXPECT_NEAR(phase_delay(a, b, dt, omega, shift + 0.01), shift, 1e-9);
+  EXPECT_NEAR(phase_delay(a, b, dt, omega, shift - 0.02), shift, 1e-9);
+}
+
+TEST(WaveSpeeds, TheoryIsThePlaneStrainFormula) {
+  // Table 2's theory column for the first material.
+  EXPECT_NEAR(theory_speed(aluminium, WaveType::p), 6197.82, 0.01);
+  EXPECT_NEAR(theory_speed(aluminium, WaveType::s), 3121.95, 0.01);
+}
+
+// A reduced pulse run (shorter pulse, shorter strip) of one material: both models, both
+// waves, within 0.5 % of the continuum speeds.
+TEST(WaveSpeeds, ReducedPulseRunsMeasureBothSpeedsOfBothModelsWithinHalfAPercent) {
+  WaveGeometry g;
+  g.pulse_cells = 40;
+  g.separation_pulses = 3.0;
+  for (ElementModel model : {ElementModel::lsma, ElementModel::cst})
+    for (WaveType w : {WaveType::p, WaveType::s}) {
+      const WaveRun r = run_wave_pulse(model, aluminium, w, g);
+      EXPECT_NEAR(r.measured, theory_speed(aluminium, w), 0.005 * theory_speed(aluminium, w))
+          << to_string(model) << " " << to_string(w);
+      EXPECT_EQ(r.x2_cells - r.x1_cells, 120);
+    }
+}
+
+// The lattice is consistent: its Bloch phase velocity tends to the continuum speed as the
+// wavelength grows, with the second-order error of a lumped-mass linear lattice.
+TEST(WaveDispersion, BlochPhaseVelocityTendsToTheoryAtLongWavelength) {
+  for (ElementModel model : {ElementModel::lsma, ElementModel::cst})
+    for (WaveType w : {WaveType::p, WaveType::s}) {
+      const auto d = bloch_dispersion(model, aluminium, w, 1e-3, 2, {25, 50, 100, 1000});
+      const double e25 = std::abs(d[0].ratio - 1), e50 = std::abs(d[1].ratio - 1), e100 = std::abs(d[2].ratio - 1);
+      EXPECT_LT(std::abs(d[3].ratio - 1), 1e-4) << to_string(model) << " " << to_string(w);
+      EXPECT_NEAR(e25 / e50, 4.0, 0.4) << to_string(model) << " " << to_string(w);
+      EXPECT_NEAR(e50 / e100, 4.0, 0.2) << to_string(model) << " " << to_string(w);
+      EXPECT_LT(d[2].ratio, 1.0) << "the lattice is slower than the continuum";
+    }
+}
+
+// The strip's mean mode is the unbounded lattice's plane wave: the Bloch curve does not
+// depend on how many cells the symmetry rows enclose.
+TEST(WaveDispersion, BlochCurveDoesNotDependOnTheCellsAcross) {
+  for (ElementModel model : {ElementModel::lsma, ElementModel::cst})
+    for (WaveType w : {WaveType::p, WaveType::s}) {
+      const auto a = bloch_dispersion(model, aluminium, w, 1e-3, 1, {6, 12, 40});
+      const auto b = bloch_dispersion(model, aluminium, w, 1e-3, 3, {6, 12, 40});
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k].ratio, b[k].ratio, 1e-10) << to_string(model) << to_string(w);
+    }
+}
+
+// For the P wave every lattice point lies on a symmetry line, so phi = 0 there, and Allman's
+// triangle with phi = 0 is the constant-strain triangle: both models give one P curve.
+TEST(WaveDispersion, PWaveBlochCurveOfLsmaEqualsCst) {
+  const auto a = bloch_dispersion(ElementModel::lsma, aluminium, WaveType::p, 1e-3, 2, {4, 8, 30, 120});
+  const auto b = bloch_dispersion(ElementModel::cst, aluminium, WaveType::p, 1e-3, 2, {4, 8, 30, 120});
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(a[k].ratio, b[k].ratio, 1e-12);
+}
+
+// A tone burst measures the phase velocity the Bloch analysis (with the time step) predicts.
+TEST(WaveDispersion, ToneBurstPhaseVelocityMatchesTheFullyDiscreteBlochCurve) {
+  for (ElementModel model : {ElementModel::lsma, ElementModel::cst})
+    for (WaveType w : {WaveType::p, WaveType::s}) {
+      const DispersionPoint p = tone_burst_point(model, aluminium, w, 12.0);
+      const auto b = bloch_dispersion(model, aluminium, w, 1e-3, 2, {p.wavelength_cells}, p.dt);
+      EXPECT_NEAR(p.ratio, b[0].ratio, 2e-4) << to_string(model) << " " << to_string(w);
+      EXPECT_LT(p.ratio, 0.999) << "at 12 spacings per wavelength the lattice is visibly dispersive";
+    }
+}
+
+// Without a readable waves.json (or without python3 and matplotlib) the figure hook reports
+// in one line instead of failing.
+TEST(WaveStudy, FigureHookSaysSoInOneLineWhenThePlotCannotBeMade) {
+  const std::string note = waves_after_write("/nonexistent/lsma-waves-test");
+  EXPECT_NE(note.find("waves_dispersion.png was not made"), std::string::npos) << note;
+  EXPECT_EQ(note.find('\n'), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lsma

@@ -18,6 +18,7 @@ add_executable(lsma_tests
   dynamics/test_node_frame_forces.cpp
   verify/test_cantilever.cpp
   verify/test_elastica.cpp
+  verify/test_waves.cpp
   examples/test_examples.cpp
 )
 target_link_libraries(lsma_tests PRIVATE lsma_lib GTest::gtest GTest::gtest_main)

@@ -1,6 +1,5 @@
 #include "lsma/run/dynamic_run.hpp"
 
-#include <omp.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -131,16 +130,7 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
                           lattice_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data()));
   r.seconds = seconds_since(t_start);
 
-  nlohmann::json j;
-  j["lsma_version"] = LSMA_VERSION;
-  j["deck"] = p.deck.path;
-  j["threads"] = omp_get_max_threads();
-  j["nodes"] = p.lattice.n_nodes();
-  j["springs"] = p.lattice.n_springs();
-  j["triangles"] = p.mesh.n_tris();
-  j["model"] = to_string(p.fe.model);
-  j["resolved_deck"] = p.deck.resolved();
-  j["mapping"] = {{"max_block_row_sum", p.max_block_row_sum}};
+  nlohmann::json j = summary_header(p);
   j["dynamics"] = {{"integrator", "Beeman"},
                    {"dt", r.dt},
                    {"dt_limit", r.dt_limit},

@@ -1,5 +1,7 @@
 #include "lsma/run/problem.hpp"
 
+#include <omp.h>
+
 #include <chrono>
 
 #include "lsma/mapping/spring_mapping.hpp"
@@ -61,6 +63,20 @@ const std::vector<int>& resolve_set(const SetRef& ref, const Deck& deck, const T
 }
 
 }  // namespace
+
+nlohmann::json summary_header(const Problem& p) {
+  nlohmann::json j;
+  j["lsma_version"] = LSMA_VERSION;
+  j["deck"] = p.deck.path;
+  j["threads"] = omp_get_max_threads();
+  j["nodes"] = p.lattice.n_nodes();
+  j["springs"] = p.lattice.n_springs();
+  j["triangles"] = p.mesh.n_tris();
+  j["model"] = to_string(p.fe.model);
+  j["resolved_deck"] = p.deck.resolved();
+  j["mapping"] = {{"max_block_row_sum", p.max_block_row_sum}};
+  return j;
+}
 
 TriMesh build_mesh(const Deck& deck) {
   if (deck.mesh.kind == MeshSpec::Kind::gmsh) return read_gmsh(deck.mesh.file);

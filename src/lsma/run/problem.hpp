@@ -33,6 +33,10 @@ struct Problem {
   PhaseTimes times;
 };
 
+/// The part of every run's summary.json that describes the problem: version, deck, threads,
+/// counts, model, the resolved deck and the mapping check.
+nlohmann::json summary_header(const Problem& p);
+
 /// Builds the mesh (generated or read), the lattice and the boundary conditions.
 Problem build_problem(const Deck& deck);
 

@@ -1,6 +1,5 @@
 #include "lsma/run/static_run.hpp"
 
-#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
@@ -40,16 +39,7 @@ StaticRun run_static(Problem& p) {
 }
 
 nlohmann::json run_summary(const Problem& p, const StaticRun& run) {
-  nlohmann::json j;
-  j["lsma_version"] = LSMA_VERSION;
-  j["deck"] = p.deck.path;
-  j["threads"] = omp_get_max_threads();
-  j["nodes"] = p.lattice.n_nodes();
-  j["springs"] = p.lattice.n_springs();
-  j["triangles"] = p.mesh.n_tris();
-  j["model"] = to_string(p.fe.model);
-  j["resolved_deck"] = p.deck.resolved();
-  j["mapping"] = {{"max_block_row_sum", p.max_block_row_sum}};
+  nlohmann::json j = summary_header(p);
   if (run.relaxation)
     j["solver"] = {{"kind", "dynamic relaxation"},
                    {"iterations", run.relaxation->iterations},

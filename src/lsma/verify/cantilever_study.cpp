@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lsma/verify/format.hpp"
+
 #include "lsma/run/problem.hpp"
 #include "lsma/run/static_run.hpp"
 #include "lsma/verify/paper_tables.hpp"
@@ -17,11 +19,6 @@ const int table1_lattices[5][2] = {{20, 2}, {100, 2}, {200, 2}, {200, 4}, {400, 
 
 std::string lattice_name(int mx, int my) { return std::to_string(mx) + "x" + std::to_string(my); }
 
-std::string fmt(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
 
 }  // namespace
 

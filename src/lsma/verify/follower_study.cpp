@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lsma/verify/format.hpp"
+
 #include "lsma/bc/follower_load.hpp"
 #include "lsma/core/error.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
@@ -21,11 +23,6 @@ namespace {
 constexpr double l = 10.0, h = 0.1, b = 1.0, E = 1.2e6, nu = 0.0;
 constexpr double EI = E * b * h * h * h / 12.0;
 
-std::string fmt(const char* f, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
 
 }  // namespace
 

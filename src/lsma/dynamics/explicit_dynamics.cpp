@@ -1,5 +1,6 @@
 #include "lsma/dynamics/explicit_dynamics.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -7,6 +8,13 @@
 #include "lsma/core/error.hpp"
 
 namespace lsma {
+
+namespace {
+// Node blocks of the velocity pass; the damping power is summed per block, and the blocks
+// in order, so that its value does not depend on the thread count.
+constexpr int node_block = 1024;
+int node_blocks(int n) { return (n + node_block - 1) / node_block; }
+}  // namespace
 
 ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
                                    std::vector<PrescribedMotion> motions, DynamicsOptions options)
@@ -28,6 +36,14 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
   m_ = {lat.nodes.mass.data(), lat.nodes.mass.data(), lat.nodes.inertia.data()};
   for (auto* arrays : {&vel_, &acc_, &acc_prev_, &fint_, &fext_, &fext_new_})
     for (auto& a : *arrays) a.assign(n, 0.0);
+  inv_mass_.assign(n, 0.0);
+  inv_inertia_.assign(n, 0.0);
+  for (int a = 0; a < n; ++a) {
+    inv_mass_[a] = 1.0 / lat.nodes.mass[a];
+    if (nd_ == 3) inv_inertia_[a] = 1.0 / lat.nodes.inertia[a];
+  }
+  inv_m_ = {inv_mass_.data(), inv_mass_.data(), inv_inertia_.data()};
+  damping_partial_.assign(3 * static_cast<std::size_t>(node_blocks(n)), 0.0);
   is_driven_.assign(3 * static_cast<std::size_t>(n), 0);
   for (int k = 0; k < static_cast<int>(motions_.size()); ++k)
     for (int a : motions_[k].nodes) {
@@ -65,8 +81,9 @@ double ExplicitDynamics::prescribed_value(const Driven& d, double t) const {
   return d.start + p.amplitude * (p.fn(t) - p.fn(0.0));
 }
 
+// Only the (node, DOF) pairs in loaded_ are ever non-zero in f: clearing them is enough.
 void ExplicitDynamics::external_forces(double t, std::array<std::vector<double>, 3>& f) const {
-  for (auto& c : f) std::fill(c.begin(), c.end(), 0.0);
+  for (const auto& [a, k] : loaded_) f[k][a] = 0.0;
   for (const auto& l : loads_) {
     const double s = l.fn(t);
     for (std::size_t k = 0; k < l.node.size(); ++k) {
@@ -112,49 +129,105 @@ void ExplicitDynamics::start() {
   initial_total_ = energy().total();
 }
 
+// Positions, all DOFs of a node in one pass (spec §7):
+//   x += v dt + (4 a - a_prev) dt^2 / 6.
+// Driven DOFs are moved too and then overwritten by step() with their histories: no branch.
+template <int ND>
+void ExplicitDynamics::move() {
+  const int n = lat_.n_nodes();
+  const double dt = dt_, c_x = dt * dt / 6.0;
+  double* __restrict xu = x_[0];
+  double* __restrict xv = x_[1];
+  double* __restrict xp = x_[2];
+  const double* __restrict vu = vel_[0].data();
+  const double* __restrict vv = vel_[1].data();
+  const double* __restrict vp = vel_[2].data();
+  const double* __restrict au = acc_[0].data();
+  const double* __restrict av = acc_[1].data();
+  const double* __restrict ap = acc_[2].data();
+  const double* __restrict pu = acc_prev_[0].data();
+  const double* __restrict pv = acc_prev_[1].data();
+  const double* __restrict pp = acc_prev_[2].data();
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    xu[i] += vu[i] * dt + (4.0 * au[i] - pu[i]) * c_x;
+    xv[i] += vv[i] * dt + (4.0 * av[i] - pv[i]) * c_x;
+    if constexpr (ND == 3) xp[i] += vp[i] * dt + (4.0 * ap[i] - pp[i]) * c_x;
+  }
+}
+
+// Beeman's velocity update of every free DOF, block by block of nodes:
+//   v_p = v + (3 a - a_prev) dt / 2,   a_new = (f_int + f_ext - alpha m v_p) / m,
+//   v  += (2 a_new + 5 a - a_prev) dt / 6,   a_prev = a,   a = a_new,
+// and, with damping, alpha m v^2 summed per DOF and block into damping_partial_ (the
+// blocks do not depend on the thread count, so neither does the damping power).
+template <int ND, bool Loads, bool Damping>
+void ExplicitDynamics::accelerate() {
+  const int n = lat_.n_nodes();
+  const int blocks = node_blocks(n);
+  const char* __restrict driven = is_driven_.data();
+  const double alpha = alpha_, c_pred = 0.5 * dt_, c_v = dt_ / 6.0;
+  double* __restrict partial = damping_partial_.data();
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < blocks; ++b) {
+    const int begin = b * node_block, end = std::min(n, begin + node_block);
+    for (int k = 0; k < ND; ++k) {
+      double* __restrict v = vel_[k].data();
+      double* __restrict a = acc_[k].data();
+      double* __restrict ap = acc_prev_[k].data();
+      const double* __restrict f = fint_[k].data();
+      const double* __restrict fx = fext_new_[k].data();
+      const double* __restrict m = m_[k];
+      const double* __restrict minv = inv_m_[k];
+      double power = 0;
+      for (int i = begin; i < end; ++i) {
+        if (driven[3 * static_cast<std::size_t>(i) + k]) continue;
+        double force = f[i];
+        if constexpr (Loads) force += fx[i];
+        if constexpr (Damping) force -= alpha * m[i] * (v[i] + (3.0 * a[i] - ap[i]) * c_pred);
+        const double a_new = force * minv[i];
+        const double v_new = v[i] + (2.0 * a_new + 5.0 * a[i] - ap[i]) * c_v;
+        v[i] = v_new;
+        ap[i] = a[i];
+        a[i] = a_new;
+        if constexpr (Damping) power += alpha * m[i] * v_new * v_new;
+      }
+      if constexpr (Damping) partial[static_cast<std::size_t>(k) * blocks + b] = power;
+    }
+  }
+}
+
 void ExplicitDynamics::step() {
   const int n = lat_.n_nodes();
   const double dt = dt_, t_new = time_ + dt;
-  const char* driven = is_driven_.data();
 
   // Work of loads and supports over the step needs the old positions of their DOFs.
   for (std::size_t r = 0; r < loaded_.size(); ++r) old_loaded_[r] = x_[loaded_[r].second][loaded_[r].first];
   for (std::size_t r = 0; r < driven_.size(); ++r) old_driven_[r] = x_[driven_[r].dof][driven_[r].node];
   double work = 0;
 
-  // 1. positions
-  for (int k = 0; k < nd_; ++k) {
-    double* x = x_[k];
-    const double* v = vel_[k].data();
-    const double* a = acc_[k].data();
-    const double* ap = acc_prev_[k].data();
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < n; ++i)
-      if (!driven[3 * static_cast<std::size_t>(i) + k]) x[i] += v[i] * dt + (4.0 * a[i] - ap[i]) * dt * dt / 6.0;
-  }
+  // 1. positions; driven DOFs follow their histories
+  if (nd_ == 3) move<3>(); else move<2>();
   for (const auto& d : driven_) x_[d.dof][d.node] = prescribed_value(d, t_new);
 
   // 2. forces at t + dt
   forces_at_current_position();
-  external_forces(t_new, fext_new_);
+  const bool loads = !loads_.empty(), damping = alpha_ > 0;
+  if (loads) external_forces(t_new, fext_new_);
 
-  // 3. accelerations and velocities (damping through the velocity predictor)
-  for (int k = 0; k < nd_; ++k) {
-    double* v = vel_[k].data();
-    double* a = acc_[k].data();
-    double* ap = acc_prev_[k].data();
-    const double* f = fint_[k].data();
-    const double* fe = fext_new_[k].data();
-    const double* m = m_[k];
-    const double alpha = alpha_;
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      if (driven[3 * static_cast<std::size_t>(i) + k]) continue;
-      const double v_pred = v[i] + (3.0 * a[i] - ap[i]) * dt / 2.0;
-      const double a_new = (f[i] + fe[i] - alpha * m[i] * v_pred) / m[i];
-      v[i] += (2.0 * a_new + 5.0 * a[i] - ap[i]) * dt / 6.0;
-      ap[i] = a[i];
-      a[i] = a_new;
+  // 3. accelerations and velocities (damping through the velocity predictor), and the
+  // damping power at t + dt
+  if (nd_ == 3) {
+    if (loads) {
+      if (damping) accelerate<3, true, true>(); else accelerate<3, true, false>();
+    } else {
+      if (damping) accelerate<3, false, true>(); else accelerate<3, false, false>();
+    }
+  } else {
+    if (loads) {
+      if (damping) accelerate<2, true, true>(); else accelerate<2, true, false>();
+    } else {
+      if (damping) accelerate<2, false, true>(); else accelerate<2, false, false>();
     }
   }
   std::swap(fext_, fext_new_);
@@ -181,11 +254,13 @@ void ExplicitDynamics::step() {
 
   // 5. damping dissipation, trapezoid in time of alpha m v^2
   if (alpha_ > 0) {
+    const int blocks = node_blocks(n);
     double power = 0;
-    for (int k = 0; k < nd_; ++k)
-      power += deterministic_sum(n, [&](int a) {
-        return driven[3 * static_cast<std::size_t>(a) + k] ? 0.0 : alpha_ * m_[k][a] * vel_[k][a] * vel_[k][a];
-      });
+    for (int k = 0; k < nd_; ++k) {
+      double p = 0;
+      for (int b = 0; b < blocks; ++b) p += damping_partial_[static_cast<std::size_t>(k) * blocks + b];
+      power += p;
+    }
     damping_dissipation_ += 0.5 * (damping_power_ + power) * dt;
     damping_power_ = power;
   }

@@ -86,6 +86,10 @@ class ExplicitDynamics {
   void external_forces(double t, std::array<std::vector<double>, 3>& f) const;
   void forces_at_current_position();
   double reaction(const Driven& d, double acceleration) const;
+  template <int ND>
+  void move();
+  template <int ND, bool Loads, bool Damping>
+  void accelerate();
 
   Lattice& lat_;
   std::vector<TimedLoad> loads_;
@@ -99,6 +103,9 @@ class ExplicitDynamics {
   SpringForceKernel kernel_;
   std::array<double*, 3> x_{};
   std::array<const double*, 3> m_{};
+  std::vector<double> inv_mass_, inv_inertia_;  // 1/m and 1/J, set up once
+  std::array<const double*, 3> inv_m_{};
+  std::vector<double> damping_partial_;  // per DOF and block of nodes, for the damping power
   std::array<std::vector<double>, 3> vel_, acc_, acc_prev_, fint_, fext_, fext_new_;
   std::vector<double> reaction_;  // per driven DOF, at the current time
   std::vector<std::pair<int, int>> loaded_;  // (node, dof) that some load acts on

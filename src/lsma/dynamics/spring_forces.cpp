@@ -1,54 +1,109 @@
 #include "lsma/dynamics/spring_forces.hpp"
 
+#include <cstddef>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace lsma {
 
-void SpringForceKernel::compute(const Lattice& lat, const double* __restrict u, const double* __restrict v,
-                                const double* __restrict phi, double* __restrict fu, double* __restrict fv,
-                                double* __restrict fphi) {
-  const int n = lat.n_nodes();
-  const int m = lat.n_springs();
-  slots_.resize(6 * static_cast<std::size_t>(m));
-  double* __restrict out = slots_.data();
-  const int* __restrict si = lat.springs.i.data();
-  const int* __restrict sj = lat.springs.j.data();
-  const double* __restrict block = lat.springs.block.data();
-  const SpringState* __restrict state = lat.springs.state.data();
-  const int* __restrict offset = lat.adjacency.offset.data();
-  const int* __restrict slot = lat.adjacency.slot.data();
+namespace {
 
-#pragma omp parallel
-  {
-#pragma omp for schedule(static)
-    for (int s = 0; s < m; ++s) {
-      double* o = out + 6 * static_cast<std::size_t>(s);
-      if (state[s] != SpringState::intact) {
-        for (int k = 0; k < 6; ++k) o[k] = 0.0;
-        continue;
-      }
-      const int i = si[s], j = sj[s];
-      const double* S = block + 9 * static_cast<std::size_t>(s);
-      const double d0 = u[j] - u[i], d1 = v[j] - v[i], d2 = phi[j] - phi[i];
-      o[0] = S[0] * d0 + S[1] * d1 + S[2] * d2;
-      o[1] = S[3] * d0 + S[4] * d1 + S[5] * d2;
-      o[2] = S[6] * d0 + S[7] * d1 + S[8] * d2;
-      o[3] = -(S[0] * d0 + S[3] * d1 + S[6] * d2);
-      o[4] = -(S[1] * d0 + S[4] * d1 + S[7] * d2);
-      o[5] = -(S[2] * d0 + S[5] * d1 + S[8] * d2);
-    }
-#pragma omp for schedule(static)
-    for (int a = 0; a < n; ++a) {
-      double x = 0.0, y = 0.0, z = 0.0;
-      for (int k = offset[a]; k < offset[a + 1]; ++k) {
-        const double* o = out + 3 * static_cast<std::size_t>(slot[k]);
-        x += o[0];
-        y += o[1];
-        z += o[2];
-      }
-      fu[a] = x;
-      fv[a] = y;
-      fphi[a] = z;
+struct SpringForceArrays {
+  explicit SpringForceArrays(const Lattice& lat)
+      : si(lat.springs.i.data()), sj(lat.springs.j.data()), block(lat.springs.block.data()),
+        state(lat.springs.state.data()), offset(lat.adjacency.offset.data()), slot(lat.adjacency.slot.data()) {}
+  const int* si;
+  const int* sj;
+  const double* block;
+  const SpringState* state;
+  const int* offset;
+  const int* slot;
+};
+
+// Forces on node a, summed over its slots in CSR order, reading each spring's block and the
+// displacement of its other end b:
+//   a = i:  f_a += S (d_b - d_a),      a = j:  f_a -= S^T (d_a - d_b).
+// With SSE2 (every x86-64) the (u, v) pair goes through one 2-lane register; each lane does
+// exactly the scalar operations in the scalar order (no FMA on this baseline), so both paths
+// give the same bits.
+void node_spring_forces(const SpringForceArrays& L, const double* __restrict u, const double* __restrict v,
+                               const double* __restrict phi, double* __restrict fu, double* __restrict fv,
+                               double* __restrict fphi, int a) {
+  const double pa = phi[a];
+  double z = 0.0;
+  const int end = L.offset[a + 1];
+#if defined(__SSE2__)
+  const __m128d da = _mm_set_pd(v[a], u[a]);
+  __m128d xy = _mm_setzero_pd();
+  for (int k = L.offset[a]; k < end; ++k) {
+    const int sl = L.slot[k];
+    const int s = sl >> 1;
+    if (L.state[s] != SpringState::intact) continue;
+    const double* S = L.block + 9 * static_cast<std::size_t>(s);
+    if (sl & 1) {  // a is node j: (x, y) -= d0 (S0, S1) + d1 (S3, S4) + d2 (S6, S7)
+      const int b = L.si[s];
+      const __m128d d = _mm_sub_pd(da, _mm_loadh_pd(_mm_load_sd(u + b), v + b));
+      const double d0 = _mm_cvtsd_f64(d), d2 = pa - phi[b];
+      const __m128d d1 = _mm_unpackhi_pd(d, d);
+      const __m128d t = _mm_add_pd(
+          _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(S), _mm_unpacklo_pd(d, d)), _mm_mul_pd(_mm_loadu_pd(S + 3), d1)),
+          _mm_mul_pd(_mm_loadu_pd(S + 6), _mm_set1_pd(d2)));
+      xy = _mm_sub_pd(xy, t);
+      z -= S[2] * d0 + S[5] * _mm_cvtsd_f64(d1) + S[8] * d2;
+    } else {  // a is node i: (x, y) += d0 (S0, S3) + d1 (S1, S4) + d2 (S2, S5)
+      const int b = L.sj[s];
+      const __m128d d = _mm_sub_pd(_mm_loadh_pd(_mm_load_sd(u + b), v + b), da);
+      const double d0 = _mm_cvtsd_f64(d), d2 = phi[b] - pa;
+      const __m128d d1 = _mm_unpackhi_pd(d, d);
+      const __m128d c0 = _mm_loadh_pd(_mm_load_sd(S), S + 3);
+      const __m128d c1 = _mm_loadh_pd(_mm_load_sd(S + 1), S + 4);
+      const __m128d c2 = _mm_loadh_pd(_mm_load_sd(S + 2), S + 5);
+      const __m128d t =
+          _mm_add_pd(_mm_add_pd(_mm_mul_pd(c0, _mm_unpacklo_pd(d, d)), _mm_mul_pd(c1, d1)), _mm_mul_pd(c2, _mm_set1_pd(d2)));
+      xy = _mm_add_pd(xy, t);
+      z += S[6] * d0 + S[7] * _mm_cvtsd_f64(d1) + S[8] * d2;
     }
   }
+  _mm_store_sd(fu + a, xy);
+  _mm_storeh_pd(fv + a, xy);
+#else
+  const double ua = u[a], va = v[a];
+  double x = 0.0, y = 0.0;
+  for (int k = L.offset[a]; k < end; ++k) {
+    const int sl = L.slot[k];
+    const int s = sl >> 1;
+    if (L.state[s] != SpringState::intact) continue;
+    const double* S = L.block + 9 * static_cast<std::size_t>(s);
+    if (sl & 1) {  // a is node j
+      const int b = L.si[s];
+      const double d0 = ua - u[b], d1 = va - v[b], d2 = pa - phi[b];
+      x -= S[0] * d0 + S[3] * d1 + S[6] * d2;
+      y -= S[1] * d0 + S[4] * d1 + S[7] * d2;
+      z -= S[2] * d0 + S[5] * d1 + S[8] * d2;
+    } else {  // a is node i
+      const int b = L.sj[s];
+      const double d0 = u[b] - ua, d1 = v[b] - va, d2 = phi[b] - pa;
+      x += S[0] * d0 + S[1] * d1 + S[2] * d2;
+      y += S[3] * d0 + S[4] * d1 + S[5] * d2;
+      z += S[6] * d0 + S[7] * d1 + S[8] * d2;
+    }
+  }
+  fu[a] = x;
+  fv[a] = y;
+#endif
+  fphi[a] = z;
+}
+
+}  // namespace
+
+void SpringForceKernel::compute(const Lattice& lat, const double* u, const double* v, const double* phi, double* fu,
+                                double* fv, double* fphi) {
+  const SpringForceArrays arrays(lat);
+  const int n = lat.n_nodes();
+#pragma omp parallel for schedule(static)
+  for (int a = 0; a < n; ++a) node_spring_forces(arrays, u, v, phi, fu, fv, fphi, a);
 }
 
 }  // namespace lsma

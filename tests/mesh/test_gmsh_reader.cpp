@@ -216,12 +216,18 @@ TEST(GmshReader, LeavesOutGroupsWithoutElements) {
 
 // ---- small hand-written meshes --------------------------------------------------------
 
-TEST(GmshReader, DropsNodeNoElementUses) {
+TEST(GmshReader, RefusesNodeNoElementUses) {
   std::string text = square22;
   text.replace(text.find("$Nodes\n4\n"), 9, "$Nodes\n5\n9 0.5 0.5 0\n");
-  const TriMesh m = read_gmsh(write_temp(text));
-  EXPECT_EQ(m.n_nodes(), 4);
-  EXPECT_FALSE(has_node_at(m, 0.5, 0.5));
+  const std::string path = write_temp(text);
+  try {
+    read_gmsh(path);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path + ":"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("node 9 is used by no element"), std::string::npos) << msg;
+  }
 }
 
 TEST(GmshReader, NumbersNodesInFileOrder) {

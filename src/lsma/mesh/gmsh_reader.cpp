@@ -418,9 +418,10 @@ class GmshReader {
   // Reads the nodes of one element of `type` (already checked) from the rest of its line
   // and files it under the physical groups `phys` of dimension `dim`.
   void add_element(int type, int dim, Fields& f, const int* phys, int n_phys) {
+    if (in_element_.size() < node_tag_.size()) in_element_.resize(node_tag_.size(), 0);
     if (type == 2) {
       FileTriangle t{{}, 0, src_.line()};
-      for (auto& v : t.node) v = element_node(f);
+      for (auto& v : t.node) in_element_[static_cast<std::size_t>(v = element_node(f))] = 1;
       if (n_phys > 1) {
         src_.fail("triangle is in " + (n_phys == 2 ? std::string("two") : std::to_string(n_phys)) +
                   " physical surfaces (" + group_label({dim, phys[0]}) + " and " +
@@ -433,6 +434,7 @@ class GmshReader {
     }
     for (int k = 0; k < nodes_per_element(type); ++k) {
       const int v = element_node(f);
+      in_element_[static_cast<std::size_t>(v)] = 1;
       for (int p = 0; p < n_phys; ++p) group_nodes_.push_back({{dim, phys[p]}, v, src_.line()});
     }
   }
@@ -553,9 +555,16 @@ class GmshReader {
     check_repeated_triangles();
     check_planar();
 
-    // Keep only the nodes triangles use, numbered in file order. The rest are not mesh
-    // points: Gmsh writes circle centres and other construction points (with a point
-    // element when nothing is physical, or with Mesh.SaveAll=1).
+    // A node that no element of any kind uses is a broken file (or a hand edit gone wrong).
+    in_element_.resize(node_tag_.size(), 0);
+    for (std::size_t i = 0; i < node_tag_.size(); ++i)
+      if (!in_element_[i])
+        src_.fail_at(node_line_[i], "node " + std::to_string(node_tag_[i]) +
+                                        " is used by no element (an unreferenced node)");
+    // Keep only the nodes triangles use, numbered in file order. The others are used only
+    // by point or line elements and are not mesh points: Gmsh writes circle centres and other
+    // construction points with a point element when nothing is physical, or with
+    // Mesh.SaveAll=1.
     std::vector<int> id(node_tag_.size(), -1);
     for (const FileTriangle& t : triangles_) {
       for (const int v : t.node) id[static_cast<std::size_t>(v)] = 0;
@@ -680,6 +689,7 @@ class GmshReader {
   std::vector<long long> node_tag_;
   std::vector<double> x_, y_, z_;
   std::vector<std::size_t> node_line_;
+  std::vector<char> in_element_;  // per node: used by some element of any type
   bool contiguous_ = true;
   std::vector<std::pair<long long, int>> sorted_tags_;
 

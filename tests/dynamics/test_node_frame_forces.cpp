@@ -199,7 +199,7 @@ TEST(NewtonSolver, SmallLoadReachesTheLinearStaticSolution) {
   for (int d = 0; d < 3; ++d) add_support(bc, m.node_groups.at("left"), d, 0.0);
   add_total_load(bc, m.node_groups.at("right"), 1.0, -2.0, 0.0);
   const StaticSolution s = solve_static(lat, bc);
-  ExternalForces ext = [&](const Lattice&, double* fx, double* fy, double* mz) {
+  ExternalForces ext = [&](const Lattice&, const Complex*, const Complex*, Complex* fx, Complex* fy, Complex* mz) {
     for (int a = 0; a < m.n_nodes(); ++a) {
       fx[a] += bc.fx[a];
       fy[a] += bc.fy[a];
@@ -215,6 +215,56 @@ TEST(NewtonSolver, SmallLoadReachesTheLinearStaticSolution) {
     scale = std::max(scale, std::abs(s.v[a]));
   }
   EXPECT_LT(err / scale, 1e-6);
+}
+
+}  // namespace
+}  // namespace lsma
+
+namespace lsma {
+namespace {
+
+// The slender cantilever of §6.2 (l/h = 100) under a tip force P l^2/EI = 0.1 (tip rotation
+// about 0.05 rad): with chord frames and the complex-step tangent, Newton converges in a few
+// iterations to the lattice's linear answer (the geometric nonlinearity is ~theta^2). With
+// frames turned by Allman's phi it does not converge at all at this load.
+TEST(NewtonSolver, SlenderCantileverWithChordFramesFollowsTheLinearLatticeAtModerateLoad) {
+  RectangleSpec r;
+  r.lx = 10.0;
+  r.ly = 0.1;
+  r.nx = 100;
+  r.ny = 2;
+  const TriMesh m = rectangle_mesh(r);
+  FeModel fe;
+  fe.model = ElementModel::lsma;
+  fe.plane = PlaneState::stress;
+  fe.thickness = 1.0;
+  fe.region_material = {Material{"beam", 1.2e6, 0.0, 1.0}};
+  const Lattice base = map_fe_to_springs(m, fe).lattice;
+  BoundaryConditions bc(m.n_nodes());
+  for (int d = 0; d < 3; ++d) add_support(bc, m.node_groups.at("left"), d, 0.0);
+  const double EI = 100.0, F = 0.1 * EI / 100.0;
+  add_total_load(bc, m.node_groups.at("right"), 0.0, F, 0.0);
+  const double v_linear = solve_static(base, bc).v[r.nx];
+  for (NodeFrame frame : {NodeFrame::chords, NodeFrame::phi}) {
+    Lattice lat = base;
+    NewtonResult nr;
+    for (double s : {0.5, 1.0}) {  // two load increments
+      ExternalForces ext = [&](const Lattice&, const Complex*, const Complex*, Complex*, Complex* fy, Complex*) {
+        for (int a : m.node_groups.at("right")) fy[a] += s * F / m.node_groups.at("right").size();
+      };
+      NewtonOptions o;
+      o.frame = frame;
+      nr = solve_nonlinear_static(lat, bc.prescribed, ext, o);
+    }
+    if (frame == NodeFrame::chords) {
+      ASSERT_TRUE(nr.converged) << nr.relative_residual;
+      EXPECT_LE(nr.iterations, 8);
+      EXPECT_NEAR(lat.nodes.v[r.nx], v_linear, 5e-3 * v_linear);
+    } else {
+      EXPECT_FALSE(nr.converged && std::abs(lat.nodes.v[r.nx] - v_linear) < 5e-3 * v_linear)
+          << "phi frames now work here: update docs/large_deformation.md";
+    }
+  }
 }
 
 }  // namespace

@@ -35,16 +35,18 @@ void NodeFrameForceKernel::compute(const Lattice& lat, const double* __restrict 
   const SpringState* __restrict state = lat.springs.state.data();
   const int* __restrict offset = lat.adjacency.offset.data();
   const int* __restrict slot = lat.adjacency.slot.data();
+  const NodeFrame frame = frame_;
 
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
     for (int a = 0; a < n; ++a) {
-      // cos(phi) - 1 = -2 sin^2(phi/2): with it, R^T e - X = d + (c - 1) e + ... has no
+      const double angle = frame == NodeFrame::chords ? chord_frame_angle(lat, a, u, v, phi[a]) : phi[a];
+      // cos - 1 = -2 sin^2(angle/2): with it, R^T e - X = d + (c - 1) e + ... has no
       // cancellation of the reference vector X against the (small) relative displacement d.
-      const double h = std::sin(0.5 * phi[a]);
+      const double h = std::sin(0.5 * angle);
       cs[2 * a] = -2.0 * h * h;
-      cs[2 * a + 1] = std::sin(phi[a]);
+      cs[2 * a + 1] = std::sin(angle);
     }
 #pragma omp for schedule(static)
     for (int s = 0; s < m; ++s) {

@@ -23,13 +23,25 @@
 
 namespace lsma {
 
+/// Which rotation turns a node's frame. phi: the node's own rotation (spec §8's candidate).
+/// chords: the best-fit rotation of the chords of the node's intact springs, the angle of
+/// the polar decomposition of F_a = sum_b e_ab X_ab^T / L_ab^2, atan2(F21 - F12, F11 + F22).
+/// Both are objective, and both give K d in the linear limit (any scalar frame angle per
+/// node does: its extra term omega_a sum_b S_ab (Y_ab, -X_ab, 0) vanishes at intact nodes).
+/// Allman's phi is a vertex rotation, not the material rotation, and its equal-rotation mode
+/// is soft: turning frames by it couples that mode into the response of slender bodies
+/// (docs/large_deformation.md); the chord frame leaves phi to the block S alone.
+enum class NodeFrame { phi, chords };
+
 class NodeFrameForceKernel {
  public:
+  explicit NodeFrameForceKernel(NodeFrame frame = NodeFrame::phi) : frame_(frame) {}
   /// Overwrites fu, fv, fphi (length n) with the internal forces at displacement (u, v, phi).
   void compute(const Lattice& lat, const double* u, const double* v, const double* phi, double* fu,
                double* fv, double* fphi);
 
  private:
+  NodeFrame frame_;
   std::vector<double> slots_;  // 3 per slot (2 s + side), length 6m
   std::vector<double> cs_;     // cos(phi) - 1 and sin(phi) per node, length 2n
 };
@@ -39,5 +51,105 @@ class NodeFrameForceKernel {
 /// breaking): normal strain D.n0 / L0, with n0 the reference direction.
 void node_frame_relative_displacement(const Lattice& lat, int s, const double* u, const double* v,
                                       const double* phi, double out[3]);
+
+}  // namespace lsma
+
+#include <cmath>
+#include <complex>
+#include <vector>
+
+namespace lsma {
+
+/// Reference implementation of the node-frame forces (serial, spring by spring, scatter),
+/// generic in the scalar so that it can be differentiated exactly by the complex step:
+/// with T = std::complex<double> and a perturbation i h of one DOF, Im(f) / h is the
+/// derivative to round-off (no subtraction). Same formula as NodeFrameForceKernel, written
+/// without the cos - 1 rewriting. Overwrites fu, fv, fphi (length n).
+inline double frame_atan2(double y, double x) { return std::atan2(y, x); }
+/// atan2 carried to first order in the imaginary parts (enough for the complex step).
+inline std::complex<double> frame_atan2(std::complex<double> y, std::complex<double> x) {
+  const double r2 = x.real() * x.real() + y.real() * y.real();
+  return {std::atan2(y.real(), x.real()), (x.real() * y.imag() - y.real() * x.imag()) / r2};
+}
+
+/// The frame angle of node a (NodeFrame::chords), generic in the scalar.
+template <class T>
+T chord_frame_angle(const Lattice& lat, int a, const T* u, const T* v, T fallback) {
+  T f11(0.0), f12(0.0), f21(0.0), f22(0.0);
+  double w = 0;
+  const auto& adj = lat.adjacency;
+  for (int k = adj.offset[a]; k < adj.offset[a + 1]; ++k) {
+    const int s = adj.slot[k] / 2;
+    if (lat.springs.state[s] != SpringState::intact) continue;
+    const int b = lat.springs.i[s] == a ? lat.springs.j[s] : lat.springs.i[s];
+    const double X = lat.nodes.x0[b] - lat.nodes.x0[a], Y = lat.nodes.y0[b] - lat.nodes.y0[a];
+    const double inv = 1.0 / (X * X + Y * Y);
+    const T dx = u[b] - u[a], dy = v[b] - v[a];
+    f11 += dx * (X * inv);
+    f12 += dx * (Y * inv);
+    f21 += dy * (X * inv);
+    f22 += dy * (Y * inv);
+    w += 1.0;
+  }
+  // sum X X^T / L^2 is symmetric with trace w: it adds only w to F11 + F22.
+  return w > 0 ? frame_atan2(f21 - f12, w + f11 + f22) : fallback;
+}
+
+template <class T>
+void node_frame_forces_generic(const Lattice& lat, const T* u, const T* v, const T* phi, T* fu, T* fv, T* fphi,
+                               NodeFrame frame = NodeFrame::phi) {
+  using std::cos;
+  using std::sin;
+  const int n = lat.n_nodes();
+  for (int a = 0; a < n; ++a) fu[a] = fv[a] = fphi[a] = T(0.0);
+  const auto& nd = lat.nodes;
+  std::vector<T> angle(phi, phi + n);
+  if (frame == NodeFrame::chords)
+    for (int a = 0; a < n; ++a) angle[a] = chord_frame_angle(lat, a, u, v, phi[a]);
+  for (int s = 0; s < lat.n_springs(); ++s) {
+    if (lat.springs.state[s] != SpringState::intact) continue;
+    const int i = lat.springs.i[s], j = lat.springs.j[s];
+    const double* S = &lat.springs.block[9 * static_cast<std::size_t>(s)];
+    const double X = nd.x0[j] - nd.x0[i], Y = nd.y0[j] - nd.y0[i];
+    const T ex = X + u[j] - u[i], ey = Y + v[j] - v[i], dphi = phi[j] - phi[i];
+    for (int end = 0; end < 2; ++end) {
+      const int a = end == 0 ? i : j;
+      const T c = cos(angle[a]), sn = sin(angle[a]);
+      const T d0 = c * ex + sn * ey - X, d1 = -sn * ex + c * ey - Y;
+      T g0, g1, g2;
+      if (end == 0) {
+        g0 = S[0] * d0 + S[1] * d1 + S[2] * dphi;
+        g1 = S[3] * d0 + S[4] * d1 + S[5] * dphi;
+        g2 = S[6] * d0 + S[7] * d1 + S[8] * dphi;
+      } else {
+        g0 = -(S[0] * d0 + S[3] * d1 + S[6] * dphi);
+        g1 = -(S[1] * d0 + S[4] * d1 + S[7] * dphi);
+        g2 = -(S[2] * d0 + S[5] * d1 + S[8] * dphi);
+      }
+      fu[a] += c * g0 - sn * g1;
+      fv[a] += sn * g0 + c * g1;
+      fphi[a] += g2;
+    }
+  }
+}
+
+/// Global-difference springs, generic in the scalar (for cst in the Newton solver).
+template <class T>
+void linear_forces_generic(const Lattice& lat, const T* u, const T* v, const T* phi, T* fu, T* fv, T* fphi) {
+  const int n = lat.n_nodes();
+  for (int a = 0; a < n; ++a) fu[a] = fv[a] = fphi[a] = T(0.0);
+  for (int s = 0; s < lat.n_springs(); ++s) {
+    if (lat.springs.state[s] != SpringState::intact) continue;
+    const int i = lat.springs.i[s], j = lat.springs.j[s];
+    const double* S = &lat.springs.block[9 * static_cast<std::size_t>(s)];
+    const T d0 = u[j] - u[i], d1 = v[j] - v[i], d2 = phi[j] - phi[i];
+    fu[i] += S[0] * d0 + S[1] * d1 + S[2] * d2;
+    fv[i] += S[3] * d0 + S[4] * d1 + S[5] * d2;
+    fphi[i] += S[6] * d0 + S[7] * d1 + S[8] * d2;
+    fu[j] -= S[0] * d0 + S[3] * d1 + S[6] * d2;
+    fv[j] -= S[1] * d0 + S[4] * d1 + S[7] * d2;
+    fphi[j] -= S[2] * d0 + S[5] * d1 + S[8] * d2;
+  }
+}
 
 }  // namespace lsma

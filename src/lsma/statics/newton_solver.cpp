@@ -42,24 +42,54 @@ std::vector<int> distance2_colouring(const Lattice& lat, int* n_colours) {
 
 namespace {
 
+// r = f_int + f_ext. Its value comes from the double kernels, written to avoid cancelling
+// the reference geometry against small displacements (the attainable residual of a slender
+// lattice depends on it); its derivatives come from the complex generic forms.
 struct Residual {
-  Lattice& lat;
+  const Lattice& lat;
   const ExternalForces& external;
+  std::vector<Complex> cu, cv, cphi, fu, fv, fphi;
+  std::vector<double> ru, rv, rphi;
   NodeFrameForceKernel frame;
   SpringForceKernel linear;
-  std::vector<double> fu, fv, fphi;
-  explicit Residual(Lattice& l, const ExternalForces& e)
-      : lat(l), external(e), fu(l.n_nodes()), fv(l.n_nodes()), fphi(l.n_nodes()) {}
-  // r = f_int + f_ext at the lattice's displacement, into fu, fv, fphi.
-  void evaluate() {
-    auto& nd = lat.nodes;
+  NodeFrame frame_kind;
+  Residual(const Lattice& l, const ExternalForces& e, NodeFrame f)
+      : lat(l), external(e), cu(l.n_nodes()), cv(l.n_nodes()), cphi(l.n_nodes()), fu(l.n_nodes()),
+        fv(l.n_nodes()), fphi(l.n_nodes()), ru(l.n_nodes()), rv(l.n_nodes()), rphi(l.n_nodes()), frame(f),
+        frame_kind(f) {}
+  void evaluate_value() {
+    const auto& nd = lat.nodes;
     if (has_rotation(lat.model))
-      frame.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), fu.data(), fv.data(), fphi.data());
+      frame.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(), rv.data(), rphi.data());
     else
-      linear.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), fu.data(), fv.data(), fphi.data());
-    if (external) external(lat, fu.data(), fv.data(), fphi.data());
+      linear.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(), rv.data(), rphi.data());
+    if (!external) return;
+    load_state();
+    for (int a = 0; a < lat.n_nodes(); ++a) fu[a] = fv[a] = fphi[a] = 0.0;
+    external(lat, cu.data(), cv.data(), fu.data(), fv.data(), fphi.data());
+    for (int a = 0; a < lat.n_nodes(); ++a) {
+      ru[a] += fu[a].real();
+      rv[a] += fv[a].real();
+      rphi[a] += fphi[a].real();
+    }
   }
-  double& r(int a, int k) { return k == 0 ? fu[a] : k == 1 ? fv[a] : fphi[a]; }
+  void load_state() {
+    for (int a = 0; a < lat.n_nodes(); ++a) {
+      cu[a] = lat.nodes.u[a];
+      cv[a] = lat.nodes.v[a];
+      cphi[a] = lat.nodes.phi[a];
+    }
+  }
+  void evaluate() {
+    if (has_rotation(lat.model))
+      node_frame_forces_generic(lat, cu.data(), cv.data(), cphi.data(), fu.data(), fv.data(), fphi.data(), frame_kind);
+    else
+      linear_forces_generic(lat, cu.data(), cv.data(), cphi.data(), fu.data(), fv.data(), fphi.data());
+    if (external) external(lat, cu.data(), cv.data(), fu.data(), fv.data(), fphi.data());
+  }
+  Complex& x(int a, int k) { return k == 0 ? cu[a] : k == 1 ? cv[a] : cphi[a]; }
+  double r(int a, int k) const { return k == 0 ? ru[a] : k == 1 ? rv[a] : rphi[a]; }
+  double dr(int a, int k) const { return (k == 0 ? fu[a] : k == 1 ? fv[a] : fphi[a]).imag(); }
 };
 
 }  // namespace
@@ -85,11 +115,9 @@ NewtonResult solve_nonlinear_static(Lattice& lat, const std::vector<PrescribedDo
   const std::vector<int> colour = distance2_colouring(lat, &n_colours);
   std::vector<std::vector<int>> by_colour(n_colours);  // setup only, not per iteration
   for (int a = 0; a < n; ++a) by_colour[colour[a]].push_back(a);
-  double h_len = 0;
-  for (double l : lat.springs.length0) h_len += l / lat.n_springs();
-  const double h[3] = {1e-6 * h_len, 1e-6 * h_len, 1e-6};  // FD steps: u, v [m], phi [rad]
+  const double h = 1e-30;  // complex step: no subtraction, so it can be tiny
 
-  Residual res(lat, external);
+  Residual res(lat, external, options.frame);
   auto free_norm = [&]() {
     double s = 0;
     for (int a = 0; a < n; ++a)
@@ -97,23 +125,23 @@ NewtonResult solve_nonlinear_static(Lattice& lat, const std::vector<PrescribedDo
         if (index[3 * a + k] >= 0) s += res.r(a, k) * res.r(a, k);
     return std::sqrt(s);
   };
+  auto evaluate_real = [&]() { res.evaluate_value(); };
   // Load scale: the external forces alone at the current state.
-  std::vector<double> ex(n, 0.0), ey(n, 0.0), em(n, 0.0);
-  if (external) external(lat, ex.data(), ey.data(), em.data());
   double scale = 0;
-  for (int a = 0; a < n; ++a)
-    for (int k = 0; k < nd; ++k)
-      if (index[3 * a + k] >= 0) {
-        const double f = k == 0 ? ex[a] : k == 1 ? ey[a] : em[a];
-        scale += f * f;
-      }
+  if (external) {
+    std::vector<Complex> zero(n), ex(n), ey(n), em(n);
+    res.load_state();
+    external(lat, res.cu.data(), res.cv.data(), ex.data(), ey.data(), em.data());
+    for (int a = 0; a < n; ++a)
+      for (int k = 0; k < nd; ++k)
+        if (index[3 * a + k] >= 0) scale += std::norm(k == 0 ? ex[a] : k == 1 ? ey[a] : em[a]);
+  }
   scale = std::sqrt(scale);
 
   NewtonResult out;
-  res.evaluate();
+  evaluate_real();
   if (scale == 0) scale = std::max(free_norm(), 1e-300);
   const auto& adj = lat.adjacency;
-  std::vector<double> plus_u(n), plus_v(n), plus_phi(n);
   double previous = 1e300;
   for (int it = 0;; ++it) {
     out.iterations = it;
@@ -129,28 +157,21 @@ NewtonResult solve_nonlinear_static(Lattice& lat, const std::vector<PrescribedDo
     for (int a = 0; a < n; ++a)
       for (int k = 0; k < nd; ++k)
         if (index[3 * a + k] >= 0) rhs[index[3 * a + k]] = res.r(a, k);
-    // Tangent T = -dr/dd by coloured central differences.
+    // Tangent T = -dr/dd by the complex step, one colour and DOF at a time.
     std::vector<Eigen::Triplet<double>> trip;
+    res.load_state();
     for (int c = 0; c < n_colours; ++c)
       for (int k = 0; k < nd; ++k) {
-        for (int a : by_colour[c]) x[k][a] += h[k];
+        for (int a : by_colour[c]) res.x(a, k) += Complex(0.0, h);
         res.evaluate();
-        plus_u = res.fu;
-        plus_v = res.fv;
-        plus_phi = res.fphi;
-        for (int a : by_colour[c]) x[k][a] -= 2 * h[k];
-        res.evaluate();
-        for (int a : by_colour[c]) x[k][a] += h[k];
+        for (int a : by_colour[c]) res.x(a, k) = res.x(a, k).real();
         for (int b : by_colour[c]) {
           const int col = index[3 * b + k];
           if (col < 0) continue;
           auto put = [&](int row_node) {
             for (int q = 0; q < nd; ++q) {
               const int row = index[3 * row_node + q];
-              if (row < 0) continue;
-              const double* P = q == 0 ? plus_u.data() : q == 1 ? plus_v.data() : plus_phi.data();
-              const double* M = q == 0 ? res.fu.data() : q == 1 ? res.fv.data() : res.fphi.data();
-              trip.emplace_back(row, col, -(P[row_node] - M[row_node]) / (2 * h[k]));
+              if (row >= 0) trip.emplace_back(row, col, -res.dr(row_node, q) / h);
             }
           };
           put(b);
@@ -160,6 +181,7 @@ NewtonResult solve_nonlinear_static(Lattice& lat, const std::vector<PrescribedDo
           }
         }
       }
+    evaluate_real();
     Eigen::SparseMatrix<double> T(n_free, n_free);
     T.setFromTriplets(trip.begin(), trip.end());
     Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
@@ -169,20 +191,14 @@ NewtonResult solve_nonlinear_static(Lattice& lat, const std::vector<PrescribedDo
       return out;  // lost: the caller may take a smaller load step
     }
     const Eigen::VectorXd step = lu.solve(rhs);  // T step = r  ->  d += step
-    // Backtracking line search on |r|: far from equilibrium (a large load increment on a
-    // slender, geometrically nonlinear lattice) the full step can overshoot.
-    const double r0 = free_norm();
-    double alpha = 1.0, taken = 0.0;
-    for (int tries = 0; tries < 12; ++tries) {
-      for (int a = 0; a < n; ++a)
-        for (int k = 0; k < nd; ++k)
-          if (index[3 * a + k] >= 0) x[k][a] += (alpha - taken) * step[index[3 * a + k]];
-      taken = alpha;
-      res.evaluate();
-      const double r1 = free_norm();
-      if (std::isfinite(r1) && (r1 < r0 || r1 < options.tolerance * scale)) break;
-      alpha *= 0.5;
-    }
+    // Full Newton steps: on a slender lattice the first step of a load increment raises |r|
+    // (it rotates fibres without shortening them, an axial residual of order EA theta^2)
+    // and the next removes it; a line search on |r| would refuse that step and crawl.
+    for (int a = 0; a < n; ++a)
+      for (int k = 0; k < nd; ++k)
+        if (index[3 * a + k] >= 0) x[k][a] += step[index[3 * a + k]];
+    evaluate_real();
+    const double taken = 1.0;
     double d2 = 0;
     for (int a = 0; a < n; ++a)
       for (int k = 0; k < nd; ++k)

@@ -1,21 +1,28 @@
 // Nonlinear static equilibrium of the lattice with objective (node-frame) spring forces and
 // configuration-dependent loads: Newton's method on r(d) = f_int(d) + f_ext(d) = 0 over the
-// free DOFs. The tangent -dr/dd is formed by central finite differences of r, one
-// evaluation pair per colour of a distance-2 colouring of the lattice graph and DOF (nodes
-// of one colour share no neighbour, so their columns do not overlap), and factored by
-// Eigen's SparseLU (the tangent is not symmetric). Costs O(colours x springs) per tangent.
+// free DOFs. The tangent -dr/dd is taken by the complex step, Im r(d + i h e) / h, exact to
+// round-off (a slender lattice's tangent has a condition number of 1e10 and more, so a
+// finite-difference tangent accurate to 1e-9 gives useless Newton directions), one complex
+// evaluation per colour of a distance-2 colouring of the lattice graph and DOF (nodes of one
+// colour share no neighbour, so their columns do not overlap), and factored by Eigen's
+// SparseLU (the tangent is not symmetric). Costs O(colours x springs) per tangent.
 #pragma once
 
+#include <complex>
 #include <functional>
 #include <vector>
 
 #include "lsma/bc/boundary_conditions.hpp"
+#include "lsma/dynamics/node_frame_forces.hpp"
 #include "lsma/lattice/lattice.hpp"
 
 namespace lsma {
 
-/// Adds the external forces at the lattice's current displacement to fx, fy, moment.
-using ExternalForces = std::function<void(const Lattice&, double* fx, double* fy, double* moment)>;
+/// Adds the external forces at displacement (u, v) (complex: the solver differentiates them
+/// by the complex step) to fx, fy, moment. Configuration-independent loads ignore u, v.
+using Complex = std::complex<double>;
+using ExternalForces = std::function<void(const Lattice&, const Complex* u, const Complex* v, Complex* fx,
+                                          Complex* fy, Complex* moment)>;
 
 /// Converged when |r|_free / |f_ext|_free < tolerance, or when the residual has reached its
 /// round-off floor: it stopped falling (a Newton step gained less than a factor 2) while
@@ -26,6 +33,7 @@ struct NewtonOptions {
   double tolerance = 1e-10;
   double floor_tolerance = 1e-6;
   int max_iterations = 30;
+  NodeFrame frame = NodeFrame::chords;  // frames of the node-frame forces (models with phi)
 };
 
 struct NewtonResult {

@@ -65,9 +65,8 @@ FollowerResult run_follower(const FollowerCase& c) {
     int total_iterations = 0;
     while (true) {
       const double scale = target;
-      ExternalForces ext = [&](const Lattice& L, double* fx, double* fy, double* m) {
-        add_follower_forces(load, L.nodes, L.nodes.u.data(), L.nodes.v.data(), scale, fx, fy, m);
-      };
+      ExternalForces ext = [&](const Lattice& L, const Complex* u, const Complex* v, Complex* fx, Complex* fy,
+                               Complex* m) { add_follower_forces(load, L.nodes, u, v, scale, fx, fy, m); };
       NewtonOptions opt;
       opt.tolerance = 1e-10;
       opt.max_iterations = 25;

@@ -1,10 +1,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <cstring>
-
-#include <Eigen/Dense>
 
 #include "dynamics_test_util.hpp"
 #include "lsma/core/error.hpp"
@@ -103,7 +102,9 @@ TEST(ExplicitDynamics, UndampedFreeVibrationConservesEnergyOverOneHundredThousan
       if (k % 97 == 0) worst = std::max(worst, std::abs(sim.energy().balance()) / e0);
     }
     EXPECT_LT(worst, 1e-5) << to_string(model);
-    EXPECT_GT(sim.time(), 20 * 2 * M_PI / std::sqrt(free_modes(p.lattice, p.mesh.node_groups.at("left")).omega2.minCoeff()))
+    EXPECT_GT(sim.time(),
+              20 * 2 * M_PI /
+                  std::sqrt(free_modes(p.lattice, p.mesh.node_groups.at("left")).omega2.minCoeff()))
         << "run should span many periods of the fundamental mode";
   }
 }
@@ -118,7 +119,8 @@ TEST(ExplicitDynamics, HalvingTheTimeStepShowsSecondOrderAccuracy) {
   const int mode = 1;
   const double omega = std::sqrt(fm.omega2[mode]);
   const double T = 2 * M_PI / omega;
-  const Eigen::VectorXd shape = 1e-4 * fm.shapes.col(mode) / fm.shapes.col(mode).cwiseAbs().maxCoeff();
+  const Eigen::VectorXd shape =
+      1e-4 * fm.shapes.col(mode) / fm.shapes.col(mode).cwiseAbs().maxCoeff();
   std::vector<double> errors;
   for (int steps : {400, 800, 1600}) {
     Lattice lat = p.lattice;
@@ -129,7 +131,8 @@ TEST(ExplicitDynamics, HalvingTheTimeStepShowsSecondOrderAccuracy) {
     for (int k = 0; k < steps; ++k) sim.step();
     double err = 0;
     for (std::size_t r = 0; r < fm.dofs.size(); ++r)
-      err = std::max(err, std::abs(*dof_ptr(lat, fm.dofs[r]) - shape[r] * std::cos(omega * sim.time())));
+      err = std::max(err,
+                     std::abs(*dof_ptr(lat, fm.dofs[r]) - shape[r] * std::cos(omega * sim.time())));
     errors.push_back(err);
   }
   const double order1 = std::log2(errors[0] / errors[1]), order2 = std::log2(errors[1] / errors[2]);
@@ -165,7 +168,8 @@ TEST(ExplicitDynamics, DampedVibrationLosesEnergyAndTheLedgerBalances) {
 TEST(ExplicitDynamics, WorkOfPrescribedVelocityAndLoadsBalancesTheEnergy) {
   auto p = steel_plate(ElementModel::lsma, 0.5, 0.05, 20, 2);
   std::vector<PrescribedMotion> m = clamp(p.mesh.node_groups.at("left"));
-  m.push_back({PrescribedMotion::Kind::velocity, p.mesh.node_groups.at("right"), 0, 0.05, TimeFunction::ramp(0.0, 2e-5)});
+  m.push_back({PrescribedMotion::Kind::velocity, p.mesh.node_groups.at("right"), 0, 0.05,
+               TimeFunction::ramp(0.0, 2e-5)});
   TimedLoad load;
   for (int a : p.mesh.node_groups.at("top")) {
     load.node.push_back(a);
@@ -179,7 +183,8 @@ TEST(ExplicitDynamics, WorkOfPrescribedVelocityAndLoadsBalancesTheEnergy) {
   const EnergyLedger e = sim.energy();
   EXPECT_GT(e.external_work, 0.0);
   EXPECT_LT(std::abs(e.balance()) / e.external_work, 1e-3);
-  EXPECT_NEAR(p.lattice.nodes.u[p.mesh.node_groups.at("right")[0]], 0.05 * (sim.time() - 1e-5), 1e-12);
+  EXPECT_NEAR(p.lattice.nodes.u[p.mesh.node_groups.at("right")[0]], 0.05 * (sim.time() - 1e-5),
+              1e-12);
 }
 
 TEST(ExplicitDynamics, ResultsAreBitIdenticalForOneAndTwoThreads) {
@@ -187,7 +192,8 @@ TEST(ExplicitDynamics, ResultsAreBitIdenticalForOneAndTwoThreads) {
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     auto p = steel_plate(ElementModel::lsma, 1.0, 0.5, 100, 50);
-    for (int a = 0; a < p.mesh.n_nodes(); ++a) p.lattice.nodes.v[a] = 1e-5 * std::sin(7 * p.mesh.x[a]) * p.mesh.y[a];
+    for (int a = 0; a < p.mesh.n_nodes(); ++a)
+      p.lattice.nodes.v[a] = 1e-5 * std::sin(7 * p.mesh.x[a]) * p.mesh.y[a];
     DynamicsOptions o;
     o.mass_damping = 10.0;
     ExplicitDynamics sim(p.lattice, {}, clamp(p.mesh.node_groups.at("left")), o);
@@ -201,7 +207,8 @@ TEST(ExplicitDynamics, ResultsAreBitIdenticalForOneAndTwoThreads) {
   }
   omp_set_num_threads(omp_get_num_procs());
   ASSERT_EQ(results[0].size(), results[1].size());
-  EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(double)),
+            0);
 }
 
 TEST(DynamicRelaxation, ReachesTheStaticSolution) {
@@ -215,11 +222,106 @@ TEST(DynamicRelaxation, ReachesTheStaticSolution) {
     ASSERT_TRUE(r.converged) << to_string(model) << " residual " << r.relative_residual;
     double err = 0, scale = 0;
     for (int a = 0; a < p.mesh.n_nodes(); ++a) {
-      err = std::max({err, std::abs(p.lattice.nodes.u[a] - s.u[a]), std::abs(p.lattice.nodes.v[a] - s.v[a])});
+      err = std::max(
+          {err, std::abs(p.lattice.nodes.u[a] - s.u[a]), std::abs(p.lattice.nodes.v[a] - s.v[a])});
       scale = std::max({scale, std::abs(s.u[a]), std::abs(s.v[a])});
     }
     EXPECT_LT(err / scale, 1e-6) << to_string(model) << " after " << r.iterations << " iterations";
   }
+}
+
+}  // namespace
+}  // namespace lsma
+
+namespace lsma {
+namespace {
+
+// Issue 4 (iii): a free body set spinning (one full turn over 1e4 steps) with the objective
+// node-frame forces keeps its energy and angular momentum. Both are measured here, not by
+// the ledger: energy = kinetic + the linear elastic energy of the displacement with the
+// body's best-fit rotation removed (objective); angular momentum about the centroid,
+// sum m (x v_y - y v_x) + J phi_dot.
+TEST(ExplicitDynamics, FreeSpinningBodyKeepsEnergyAndAngularMomentumWithNodeFrameForces) {
+  auto p = steel_plate(ElementModel::lsma, 0.1, 0.1, 8, 8);
+  const int n = p.mesh.n_nodes();
+  const auto& nd = p.lattice.nodes;
+  double mass = 0, cx = 0, cy = 0;
+  for (int a = 0; a < n; ++a) {
+    mass += nd.mass[a];
+    cx += nd.mass[a] * nd.x0[a];
+    cy += nd.mass[a] * nd.y0[a];
+  }
+  cx /= mass;
+  cy /= mass;
+  const Eigen::SparseMatrix<double> K = assemble_lattice_stiffness(p.lattice);
+  struct Drift {
+    double energy, momentum, turned;
+  };
+  auto spin = [&](SpringForceModel model) {
+    Lattice saved = p.lattice;
+    DynamicsOptions o;
+    o.forces = model;
+    ExplicitDynamics probe(p.lattice, {}, {}, o);
+    const double omega = 2 * M_PI / (1e4 * probe.dt());
+    ExplicitDynamics sim(p.lattice, {}, {}, o);
+    for (int a = 0; a < n; ++a) {
+      sim.set_velocity(a, 0, -omega * (nd.y0[a] - cy));
+      sim.set_velocity(a, 1, omega * (nd.x0[a] - cx));
+      sim.set_velocity(a, 2, omega);
+    }
+    auto measure = [&](double& energy, double& momentum) {
+      const auto &vu = sim.velocity(0), &vv = sim.velocity(1), &vp = sim.velocity(2);
+      double T = 0, Lz = 0, xc = 0, yc = 0;
+      for (int a = 0; a < n; ++a) {
+        xc += nd.mass[a] * (nd.x0[a] + nd.u[a]) / mass;
+        yc += nd.mass[a] * (nd.y0[a] + nd.v[a]) / mass;
+      }
+      double s11 = 0, s12 = 0, s21 = 0, s22 = 0;  // sum m (x - xc)(X - Xc)^T: best-fit rotation
+      for (int a = 0; a < n; ++a) {
+        const double x = nd.x0[a] + nd.u[a] - xc, y = nd.y0[a] + nd.v[a] - yc;
+        const double X = nd.x0[a] - cx, Y = nd.y0[a] - cy;
+        T += 0.5 * nd.mass[a] * (vu[a] * vu[a] + vv[a] * vv[a]) +
+             0.5 * nd.inertia[a] * vp[a] * vp[a];
+        Lz += nd.mass[a] * (x * vv[a] - y * vu[a]) + nd.inertia[a] * vp[a];
+        s11 += nd.mass[a] * x * X;
+        s12 += nd.mass[a] * x * Y;
+        s21 += nd.mass[a] * y * X;
+        s22 += nd.mass[a] * y * Y;
+      }
+      const double th = std::atan2(s21 - s12, s11 + s22);
+      Eigen::VectorXd d(3 * n);
+      for (int a = 0; a < n; ++a) {
+        const double x = nd.x0[a] + nd.u[a] - xc, y = nd.y0[a] + nd.v[a] - yc;
+        d[3 * a] = std::cos(th) * x + std::sin(th) * y - (nd.x0[a] - cx);
+        d[3 * a + 1] = -std::sin(th) * x + std::cos(th) * y - (nd.y0[a] - cy);
+        d[3 * a + 2] = nd.phi[a] - th;
+      }
+      energy = T + 0.5 * d.dot(K * d);
+      momentum = Lz;
+    };
+    double e0, l0, e, l;
+    measure(e0, l0);
+    double worst_e = 0, worst_l = 0;
+    for (int k = 1; k <= 10000; ++k) {
+      sim.step();
+      if (k % 100 == 0) {
+        measure(e, l);
+        worst_e = std::max(worst_e, std::abs(e - e0) / e0);
+        worst_l = std::max(worst_l, std::abs(l - l0) / std::abs(l0));
+      }
+    }
+    double turned = 0;  // the body did turn once: phi follows
+    for (int a = 0; a < n; ++a) turned += nd.phi[a] / n;
+    p.lattice = saved;
+    return Drift{worst_e, worst_l, turned};
+  };
+  const Drift frame = spin(SpringForceModel::node_frame);
+  EXPECT_NEAR(frame.turned, 2 * M_PI, 0.05);
+  EXPECT_LT(frame.energy, 1e-6);
+  EXPECT_LT(frame.momentum, 1e-6);
+  // The linear springs on global differences are not objective: the same spin strains them.
+  const Drift linear = spin(SpringForceModel::linear);
+  EXPECT_GT(linear.energy, 1e-2);
 }
 
 }  // namespace

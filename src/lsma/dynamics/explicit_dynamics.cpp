@@ -18,7 +18,12 @@ int node_blocks(int n) { return (n + node_block - 1) / node_block; }
 
 ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
                                    std::vector<PrescribedMotion> motions, DynamicsOptions options)
-    : lat_(lat), loads_(std::move(loads)), motions_(std::move(motions)), alpha_(options.mass_damping) {
+    : lat_(lat),
+      loads_(std::move(loads)),
+      motions_(std::move(motions)),
+      alpha_(options.mass_damping),
+      force_model_(options.forces),
+      frame_kernel_(options.frame) {
   const int n = lat.n_nodes();
   nd_ = dofs_per_node(lat.model);
   bound_ = stable_time_step(lat);
@@ -95,7 +100,10 @@ void ExplicitDynamics::external_forces(double t, std::array<std::vector<double>,
 }
 
 void ExplicitDynamics::forces_at_current_position() {
-  kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(), fint_[2].data());
+  if (force_model_ == SpringForceModel::node_frame && has_rotation(lat_.model))
+    frame_kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(), fint_[2].data());
+  else
+    kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(), fint_[2].data());
 }
 
 // The force the support exerts so that the DOF follows its history: m a = f_int + f_ext + R.

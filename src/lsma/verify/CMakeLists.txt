@@ -7,6 +7,8 @@ target_sources(lsma_lib PRIVATE
   cantilever_study.cpp
   elastica.cpp
   follower_study.cpp
+  plot_script.cpp
+  rotation_study.cpp
   studies.cpp
   waves_study.cpp
 )

@@ -5,6 +5,7 @@
 
 #include "lsma/core/error.hpp"
 #include "lsma/io/atomic_file.hpp"
+#include "lsma/verify/rotation_study.hpp"
 #include "lsma/verify/waves_study.hpp"
 
 namespace lsma {
@@ -13,6 +14,8 @@ const std::vector<Study>& studies() {
   static const std::vector<Study> list = {
       {"cantilever", "small-deflection cantilever, paper §6.1, Table 1", cantilever_study, nullptr},
       {"waves", "P- and S-wave speeds and dispersion, paper §6.3, Table 2", waves_study, waves_after_write},
+      {"rotation", "spurious forces under rigid rotation, paper Fig. 1, spec §8", rotation_study,
+       rotation_after_write},
   };
   return list;
 }

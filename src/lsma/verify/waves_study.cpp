@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lsma/dynamics/explicit_dynamics.hpp"
+#include "lsma/verify/plot_script.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/structured_mesh.hpp"
 #include "lsma/verify/arrival_picking.hpp"
@@ -289,15 +290,6 @@ DispersionPoint tone_burst_point(ElementModel model, const WaveMaterial& m, Wave
   return d;
 }
 
-namespace {
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-}  // namespace
 
 StudyReport waves_study() {
   const auto& paper = paper_tables()["table2_waves"]["rows"];
@@ -519,12 +511,7 @@ StudyReport waves_study() {
 }
 
 std::string waves_after_write(const std::string& dir) {
-  const std::string script = std::string(LSMA_SOURCE_DIR) + "/scripts/plot_waves.py";
-  const std::string cmd = "/usr/bin/python3 " + shell_quote(script) + " " + shell_quote(dir) + " >/dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  if (rc == 0) return "";
-  return "waves_dispersion.png was not made: `/usr/bin/python3 scripts/plot_waves.py " + dir +
-         "` failed (it needs python3 with numpy and matplotlib: scripts/install-deps.sh).";
+  return run_plot_script("plot_waves.py", dir, "waves_dispersion.png");
 }
 
 }  // namespace lsma

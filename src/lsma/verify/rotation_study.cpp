@@ -1,0 +1,117 @@
+#include "lsma/verify/rotation_study.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "lsma/dynamics/node_frame_forces.hpp"
+#include "lsma/dynamics/spring_forces.hpp"
+#include "lsma/mapping/born_model.hpp"
+#include "lsma/mapping/spring_mapping.hpp"
+#include "lsma/mesh/structured_mesh.hpp"
+#include "lsma/verify/format.hpp"
+#include "lsma/verify/plot_script.hpp"
+
+namespace lsma {
+
+namespace {
+
+// Largest nodal force over |S| L0 of the stiffest spring: a spurious force of 1 is what a
+// unit strain of that spring would give.
+double force_scale(const Lattice& lat) {
+  double s = 0;
+  for (int k = 0; k < lat.n_springs(); ++k) {
+    double norm = 0;
+    for (int c = 0; c < 9; ++c) norm += lat.springs.block[9 * k + c] * lat.springs.block[9 * k + c];
+    s = std::max(s, std::sqrt(norm) * lat.springs.length0[k]);
+  }
+  return s;
+}
+
+template <class Kernel>
+double spurious(Kernel& kernel, const Lattice& lat, double theta, bool rotate_phi) {
+  const int n = lat.n_nodes();
+  std::vector<double> u(n), v(n), phi(n, rotate_phi ? theta : 0.0), fu(n), fv(n), fp(n);
+  for (int a = 0; a < n; ++a) {
+    const double x = lat.nodes.x0[a], y = lat.nodes.y0[a];
+    u[a] = std::cos(theta) * x - std::sin(theta) * y - x;
+    v[a] = std::sin(theta) * x + std::cos(theta) * y - y;
+  }
+  kernel.compute(lat, u.data(), v.data(), phi.data(), fu.data(), fv.data(), fp.data());
+  double w = 0;
+  for (int a = 0; a < n; ++a) w = std::max({w, std::abs(fu[a]), std::abs(fv[a]), std::abs(fp[a])});
+  return w / force_scale(lat);
+}
+
+}  // namespace
+
+StudyReport rotation_study() {
+  RectangleSpec r;
+  r.x0 = -0.5;
+  r.y0 = -0.25;
+  r.lx = 1.0;
+  r.ly = 0.5;
+  r.nx = 20;
+  r.ny = 10;
+  r.diagonal = DiagonalPattern::alternating;
+  const TriMesh mesh = rectangle_mesh(r);
+  FeModel fe;
+  fe.plane = PlaneState::strain;
+  fe.thickness = 1.0;
+  fe.region_material = {Material{"rock", 50e9, 0.25, 2600}};
+  fe.model = ElementModel::lsma;
+  const Lattice lsma = map_fe_to_springs(mesh, fe).lattice;
+  fe.model = ElementModel::cst;
+  const Lattice born = born_lattice(map_fe_to_springs(mesh, fe).lattice);
+  const std::vector<double> degrees = {0.01, 0.1, 1, 5, 10, 30, 60, 90, 120, 150, 180};
+
+  nlohmann::json j;
+  j["case"] = "rigid rotation of a 20 x 10 lattice (paper Fig. 1, spec 8)";
+  j["measure"] = "max nodal force / (|S| L0 of the stiffest spring)";
+  std::string md = "## Rigid rotation: spurious forces (paper Fig. 1, spec §8)\n\n";
+  md += "A 1 m x 0.5 m lattice (20 x 10 cells, alternating diagonals, plane strain, E = 50 GPa, nu = 0.25) "
+        "turned rigidly by theta (u = (R - I) X; phi = theta where the model has phi). Entry: the largest nodal "
+        "force over |S| L0 of the stiffest spring (the force of a unit strain). Broken: 10 % of the springs, "
+        "at random (seed 7).\n\n";
+  md += "| theta [deg] | Born | LSMA, global differences | LSMA node frame (phi) | LSMA node frame (chords) | "
+        "Born, broken | LSMA global, broken | node frame (chords), broken |\n|---|---|---|---|---|---|---|---|\n";
+  for (bool broken : {false, true}) {
+    Lattice L = lsma, B = born;
+    if (broken) {
+      std::mt19937 rng(7);
+      std::uniform_real_distribution<double> uni(0, 1);
+      for (int s = 0; s < L.n_springs(); ++s)
+        if (uni(rng) < 0.1) L.springs.state[s] = B.springs.state[s] = SpringState::broken;
+    }
+    for (double deg : degrees) {
+      const double t = deg * M_PI / 180;
+      SpringForceKernel linear;
+      NodeFrameForceKernel by_phi(NodeFrame::phi), by_chords(NodeFrame::chords);
+      j[broken ? "broken" : "intact"].push_back({{"theta_deg", deg},
+                                                 {"born", spurious(linear, B, t, false)},
+                                                 {"lsma_global", spurious(linear, L, t, true)},
+                                                 {"node_frame_phi", spurious(by_phi, L, t, true)},
+                                                 {"node_frame_chords", spurious(by_chords, L, t, true)}});
+    }
+  }
+  for (std::size_t k = 0; k < degrees.size(); ++k) {
+    const auto& a = j["intact"][k];
+    const auto& b = j["broken"][k];
+    md += "| " + fmt("%g", degrees[k]) + " | " + fmt("%.2e", a["born"].get<double>()) + " | " +
+          fmt("%.2e", a["lsma_global"].get<double>()) + " | " + fmt("%.1e", a["node_frame_phi"].get<double>()) + " | " +
+          fmt("%.1e", a["node_frame_chords"].get<double>()) + " | " + fmt("%.2e", b["born"].get<double>()) + " | " +
+          fmt("%.2e", b["lsma_global"].get<double>()) + " | " + fmt("%.1e", b["node_frame_chords"].get<double>()) + " |\n";
+  }
+  md += "\nThe Born model's spurious shear grows like theta from the smallest angle (Fig. 1: a shear spring cannot "
+        "tell a rotation from a shear); the linear LSMA springs are rotation invariant to first order in an intact "
+        "lattice (their error grows like theta^2) but not once springs are broken; the node-frame forces stay at "
+        "round-off at every angle, intact or broken. Figure: rotation.png.\n";
+  return {"rotation", j.dump(1) + "\n", md};
+}
+
+std::string rotation_after_write(const std::string& dir) {
+  return run_plot_script("plot_rotation.py", dir, "rotation.png");
+}
+
+}  // namespace lsma

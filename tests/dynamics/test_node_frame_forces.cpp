@@ -269,3 +269,67 @@ TEST(NewtonSolver, SlenderCantileverWithChordFramesFollowsTheLinearLatticeAtMode
 
 }  // namespace
 }  // namespace lsma
+
+namespace lsma {
+namespace {
+
+// Where a construction has a potential, its forces are minus the gradient of it (central
+// differences): the linear LSMA springs (U = 1/2 d^T K d, K the FE stiffness) and the Born
+// springs (U = 1/2 sum k_n (D.n0)^2 + k_s (D.s0)^2 on global differences D).
+TEST(SpringForces, ForcesAreMinusTheGradientOfTheEnergyWhereThereIsOne) {
+  const TriMesh m = test::distorted_two_material_mesh(6);
+  const FeModel fe = test::fe_model(ElementModel::lsma);
+  const Lattice lsma = map_fe_to_springs(m, fe).lattice;
+  FeModel fe_cst = fe;
+  fe_cst.model = ElementModel::cst;
+  const Lattice born = born_lattice(map_fe_to_springs(m, fe_cst).lattice);
+  const Eigen::SparseMatrix<double> K = assemble_fe_stiffness(m, fe);
+  const int n = m.n_nodes();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uni(-1e-4, 1e-4);
+  std::vector<double> d(3 * n);
+  for (auto& x : d) x = uni(rng);
+  auto energy_lsma = [&](const std::vector<double>& x) {
+    const Eigen::Map<const Eigen::VectorXd> v(x.data(), 3 * n);
+    return 0.5 * v.dot(K * v);
+  };
+  auto energy_born = [&](const std::vector<double>& x) {
+    double e = 0;
+    for (int s = 0; s < born.n_springs(); ++s) {
+      const int i = born.springs.i[s], j = born.springs.j[s];
+      const double* S = &born.springs.block[9 * s];
+      const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1];
+      e += 0.5 * (dx * (S[0] * dx + S[1] * dy) + dy * (S[3] * dx + S[4] * dy));
+    }
+    return e;
+  };
+  for (int which = 0; which < 2; ++which) {
+    const Lattice& lat = which == 0 ? lsma : born;
+    std::vector<double> u(n), v(n), phi(n, 0.0), fu(n), fv(n), fp(n);
+    for (int a = 0; a < n; ++a) {
+      u[a] = d[3 * a];
+      v[a] = d[3 * a + 1];
+      if (which == 0) phi[a] = d[3 * a + 2];
+    }
+    SpringForceKernel k;
+    k.compute(lat, u.data(), v.data(), phi.data(), fu.data(), fv.data(), fp.data());
+    double worst = 0, scale = 0;
+    for (int g = 0; g < 3 * n; ++g) {
+      if (which == 1 && g % 3 == 2) continue;
+      std::vector<double> p = d, q = d;
+      if (which == 1)
+        for (int a = 0; a < n; ++a) p[3 * a + 2] = q[3 * a + 2] = 0.0;
+      const double h = 1e-7;
+      p[g] += h;
+      q[g] -= h;
+      const double grad = which == 0 ? (energy_lsma(p) - energy_lsma(q)) / (2 * h) : (energy_born(p) - energy_born(q)) / (2 * h);
+      const double f = g % 3 == 0 ? fu[g / 3] : g % 3 == 1 ? fv[g / 3] : fp[g / 3];
+      worst = std::max(worst, std::abs(f + grad));
+      scale = std::max(scale, std::abs(grad));
+    }
+    EXPECT_LT(worst / scale, 1e-6) << (which == 0 ? "lsma" : "born");
+  }
+}
+
+}  // namespace
+}  // namespace lsma

@@ -333,3 +333,72 @@ TEST(SpringForces, ForcesAreMinusTheGradientOfTheEnergyWhereThereIsOne) {
 
 }  // namespace
 }  // namespace lsma
+
+#include "lsma/dynamics/element_corotated_forces.hpp"
+
+namespace lsma {
+namespace {
+
+// Element co-rotation: linear limit K d (central differences), no force under a rigid
+// rotation of any angle, and each triangle's forces balance (the total force of the whole
+// lattice vanishes at any deformed state, with large rotation gradients).
+TEST(ElementCorotatedForces, LinearLimitRigidRotationsAndBalance) {
+  for (const TriMesh& m : meshes()) {
+    const FeModel fe = fe_for(m);
+    const Lattice lat = map_fe_to_springs(m, fe).lattice;
+    const ElementBlocks eb = element_blocks(m, fe);
+    const int n = m.n_nodes();
+    std::mt19937_64 rng(4);
+    std::uniform_real_distribution<double> uni(-1, 1);
+    Eigen::VectorXd d(3 * n);
+    for (int a = 0; a < n; ++a) d.segment<3>(3 * a) << uni(rng), uni(rng), uni(rng);
+    const Eigen::VectorXd Kd = assemble_fe_stiffness(m, fe) * d;
+    const double eps = 1e-6;  // third-order terms ~ (eps d / L)^2: 1e-10 for L ~ 0.1
+    std::vector<double> u(n), v(n), phi(n), fu(n), fv(n), fp(n);
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(3 * n);
+    for (double sign : {1.0, -1.0}) {
+      for (int a = 0; a < n; ++a) {
+        u[a] = sign * eps * d[3 * a];
+        v[a] = sign * eps * d[3 * a + 1];
+        phi[a] = sign * eps * d[3 * a + 2];
+      }
+      element_corotated_forces(eb, lat.nodes, u.data(), v.data(), phi.data(), fu.data(), fv.data(), fp.data());
+      for (int a = 0; a < n; ++a) f.segment<3>(3 * a) += sign / (2 * eps) * Eigen::Vector3d(fu[a], fv[a], fp[a]);
+    }
+    EXPECT_LT((f + Kd).norm() / Kd.norm(), 1e-9) << m.source;
+
+    const double scale = force_scale(lat);
+    for (double deg : {30.0, 180.0}) {
+      const double t = deg * M_PI / 180;
+      for (int a = 0; a < n; ++a) {
+        u[a] = std::cos(t) * m.x[a] - std::sin(t) * m.y[a] - m.x[a];
+        v[a] = std::sin(t) * m.x[a] + std::cos(t) * m.y[a] - m.y[a];
+        phi[a] = t;
+      }
+      element_corotated_forces(eb, lat.nodes, u.data(), v.data(), phi.data(), fu.data(), fv.data(), fp.data());
+      double worst = 0;
+      for (int a = 0; a < n; ++a) worst = std::max({worst, std::abs(fu[a]), std::abs(fv[a]), std::abs(fp[a])});
+      EXPECT_LT(worst / scale, 1e-10) << m.source << " " << deg;
+    }
+    // A bend of 90 degrees over the body's length plus noise: the net force stays zero.
+    double xmin = 1e300, xmax = -1e300;
+    for (double x : m.x) xmin = std::min(xmin, x), xmax = std::max(xmax, x);
+    double total_x = 0, total_y = 0, scale_f = 0;
+    for (int a = 0; a < n; ++a) {
+      const double t = 0.5 * M_PI * (m.x[a] - xmin) / (xmax - xmin);
+      u[a] = std::cos(t) * m.x[a] - std::sin(t) * m.y[a] - m.x[a] + 1e-3 * uni(rng);
+      v[a] = std::sin(t) * m.x[a] + std::cos(t) * m.y[a] - m.y[a] + 1e-3 * uni(rng);
+      phi[a] = t;
+    }
+    element_corotated_forces(eb, lat.nodes, u.data(), v.data(), phi.data(), fu.data(), fv.data(), fp.data());
+    for (int a = 0; a < n; ++a) {
+      total_x += fu[a];
+      total_y += fv[a];
+      scale_f = std::max({scale_f, std::abs(fu[a]), std::abs(fv[a])});
+    }
+    EXPECT_LT(std::hypot(total_x, total_y) / scale_f, 1e-10) << m.source;
+  }
+}
+
+}  // namespace
+}  // namespace lsma

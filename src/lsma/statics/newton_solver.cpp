@@ -53,13 +53,16 @@ struct Residual {
   NodeFrameForceKernel frame;
   SpringForceKernel linear;
   NodeFrame frame_kind;
-  Residual(const Lattice& l, const ExternalForces& e, NodeFrame f)
+  const ElementBlocks* elements;
+  Residual(const Lattice& l, const ExternalForces& e, NodeFrame f, const ElementBlocks* eb)
       : lat(l), external(e), cu(l.n_nodes()), cv(l.n_nodes()), cphi(l.n_nodes()), fu(l.n_nodes()),
         fv(l.n_nodes()), fphi(l.n_nodes()), ru(l.n_nodes()), rv(l.n_nodes()), rphi(l.n_nodes()), frame(f),
-        frame_kind(f) {}
+        frame_kind(f), elements(eb) {}
   void evaluate_value() {
     const auto& nd = lat.nodes;
-    if (has_rotation(lat.model))
+    if (elements)
+      element_corotated_forces(*elements, nd, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(), rv.data(), rphi.data());
+    else if (has_rotation(lat.model))
       frame.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(), rv.data(), rphi.data());
     else
       linear.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(), rv.data(), rphi.data());
@@ -81,7 +84,9 @@ struct Residual {
     }
   }
   void evaluate() {
-    if (has_rotation(lat.model))
+    if (elements)
+      element_corotated_forces(*elements, lat.nodes, cu.data(), cv.data(), cphi.data(), fu.data(), fv.data(), fphi.data());
+    else if (has_rotation(lat.model))
       node_frame_forces_generic(lat, cu.data(), cv.data(), cphi.data(), fu.data(), fv.data(), fphi.data(), frame_kind);
     else
       linear_forces_generic(lat, cu.data(), cv.data(), cphi.data(), fu.data(), fv.data(), fphi.data());
@@ -117,7 +122,7 @@ NewtonResult solve_nonlinear_static(Lattice& lat, const std::vector<PrescribedDo
   for (int a = 0; a < n; ++a) by_colour[colour[a]].push_back(a);
   const double h = 1e-30;  // complex step: no subtraction, so it can be tiny
 
-  Residual res(lat, external, options.frame);
+  Residual res(lat, external, options.frame, options.elements);
   auto free_norm = [&]() {
     double s = 0;
     for (int a = 0; a < n; ++a)

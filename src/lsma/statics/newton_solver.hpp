@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "lsma/bc/boundary_conditions.hpp"
+#include "lsma/dynamics/element_corotated_forces.hpp"
 #include "lsma/dynamics/node_frame_forces.hpp"
 #include "lsma/lattice/lattice.hpp"
 
@@ -34,6 +35,8 @@ struct NewtonOptions {
   double floor_tolerance = 1e-6;
   int max_iterations = 30;
   NodeFrame frame = NodeFrame::chords;  // frames of the node-frame forces (models with phi)
+  // If set, the forces are the element co-rotated ones of these blocks instead.
+  const ElementBlocks* elements = nullptr;
 };
 
 struct NewtonResult {

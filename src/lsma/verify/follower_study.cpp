@@ -10,10 +10,12 @@
 
 #include "lsma/bc/follower_load.hpp"
 #include "lsma/core/error.hpp"
+#include "lsma/dynamics/element_corotated_forces.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/structured_mesh.hpp"
 #include "lsma/statics/newton_solver.hpp"
 #include "lsma/verify/elastica.hpp"
+#include "lsma/verify/plot_script.hpp"
 
 namespace lsma {
 
@@ -44,6 +46,7 @@ FollowerResult run_follower(const FollowerCase& c) {
   fe.thickness = b;
   fe.region_material = {Material{"beam", E, nu, 1.0}};
   Lattice lat = map_fe_to_springs(mesh, fe).lattice;
+  const ElementBlocks elements = element_blocks(mesh, fe);
   BoundaryConditions clamp(mesh.n_nodes());
   for (int d = 0; d < 3; ++d) add_support(clamp, mesh.node_groups.at("left"), d, 0.0);
   FollowerLoad load = follower_load_on(mesh, mesh.node_groups.at("top"), EI / (l * l * l), true);
@@ -55,7 +58,7 @@ FollowerResult run_follower(const FollowerCase& c) {
   FollowerResult out;
   out.nodes = lat.n_nodes();
   out.springs = lat.n_springs();
-  double q_done = 0;
+  double q_done = 0, previous_theta = 0;
   for (std::size_t k = 0; k < levels.size(); ++k) {
     const double q0 = levels[k];
     // Newton from the previous level; a level that does not converge is split in halves.
@@ -70,6 +73,7 @@ FollowerResult run_follower(const FollowerCase& c) {
       NewtonOptions opt;
       opt.tolerance = 1e-10;
       opt.max_iterations = 25;
+      opt.elements = &elements;
       nr = solve_nonlinear_static(lat, clamp.prescribed, ext, opt);
       total_iterations += nr.iterations;
       if (nr.converged && target == q0) break;
@@ -89,7 +93,15 @@ FollowerResult run_follower(const FollowerCase& c) {
     for (int a : tip) {
       r.ux_over_l += lat.nodes.u[a] / l / tip.size();
       r.uy_over_l += lat.nodes.v[a] / l / tip.size();
-      r.tip_rotation += lat.nodes.phi[a] / tip.size();
+      r.tip_phi += lat.nodes.phi[a] / tip.size();
+    }
+    {  // the end section's rotation from positions: its bottom-to-top vector turned by -90 deg
+      const int bot = tip.front(), top = tip.back();
+      const double tx = lat.nodes.x0[top] + lat.nodes.u[top] - lat.nodes.x0[bot] - lat.nodes.u[bot];
+      const double ty = lat.nodes.y0[top] + lat.nodes.v[top] - lat.nodes.y0[bot] - lat.nodes.v[bot];
+      double theta = std::atan2(-tx, ty);
+      theta += 2 * M_PI * std::round((previous_theta - theta) / (2 * M_PI));  // continuous past pi
+      r.tip_rotation = previous_theta = theta;
     }
     r.ref_ux_over_l = ref[k].tip_x - 1.0;
     r.ref_uy_over_l = ref[k].tip_y;
@@ -107,6 +119,10 @@ FollowerResult run_follower(const FollowerCase& c) {
   return out;
 }
 
+std::string follower_after_write(const std::string& dir) {
+  return run_plot_script("plot_follower.py", dir, "follower.png");
+}
+
 StudyReport follower_study() {
   FollowerCase c;
   const FollowerResult res = run_follower(c);
@@ -117,7 +133,7 @@ StudyReport follower_study() {
   j["case"] = "follower-load cantilever (paper 6.2)";
   j["setup"] = {{"l", l}, {"h", h}, {"b", b}, {"E", E}, {"nu", nu}, {"plane", "stress"}, {"model", "lsma"},
                 {"cells", {c.nx, c.ny}}, {"diagonal", to_string(c.diagonal)}, {"nodes", res.nodes},
-                {"springs", res.springs}, {"spring_forces", "node-frame (objective)"},
+                {"springs", res.springs}, {"spring_forces", "element co-rotated (objective)"},
                 {"solver", "Newton per load level, coloured finite-difference tangent, SparseLU"},
                 {"newton_tolerance", 1e-10}, {"seconds", res.seconds}};
   double worst = 0;
@@ -128,6 +144,7 @@ StudyReport follower_study() {
                           {"ux_over_l", r.ux_over_l},
                           {"uy_over_l", r.uy_over_l},
                           {"tip_rotation", r.tip_rotation},
+                          {"tip_phi", r.tip_phi},
                           {"elastica_ux_over_l", r.ref_ux_over_l},
                           {"elastica_uy_over_l", r.ref_uy_over_l},
                           {"elastica_tip_rotation", r.ref_tip_rotation},
@@ -150,9 +167,11 @@ StudyReport follower_study() {
         std::to_string(c.nx) + " x " + std::to_string(c.ny) + " cells (" + to_string(c.diagonal) + "), " +
         std::to_string(res.nodes) + " points, " + std::to_string(res.springs) +
         " springs, node-frame spring forces. Newton per level to a relative force residual of 1e-10. "
-        "Reference: the inextensible elastica solved here by shooting (`verify/elastica.cpp`). Tip = mean over "
-        "the free end's lattice points.\n\n";
-  md += "| q0 | ux/l | elastica | uy/l | elastica | tip phi [rad] | elastica theta | error [% of l] | Newton its | residual |\n";
+        "Reference: the inextensible elastica solved here by shooting (`verify/elastica.cpp`). Tip displacement = "
+        "mean over the free end's lattice points; tip rotation = the end section's rotation from its corner "
+        "positions (the mean nodal phi, in the JSON as tip_phi, overshoots it: Allman's phi is a vertex "
+        "rotation).\n\n";
+  md += "| q0 | ux/l | elastica | uy/l | elastica | tip rotation [rad] | elastica theta | error [% of l] | Newton its | residual |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : res.rows)
     md += "| " + fmt("%.0f", r.q0) + " | " + fmt("%.4f", r.ux_over_l) + " | " + fmt("%.4f", r.ref_ux_over_l) + " | " +
@@ -160,7 +179,7 @@ StudyReport follower_study() {
           " | " + fmt("%.4f", r.ref_tip_rotation) + " | " + fmt("%.3f", r.error_percent_of_l) + " | " +
           std::to_string(r.newton_iterations) + " | " + fmt("%.1e", r.newton_residual) + " |\n";
   md += "\nLargest error over all levels: " + fmt("%.3f", worst) + " % of l (target: 1 %). Study time " +
-        fmt("%.1f", res.seconds) + " s.\n";
+        fmt("%.1f", res.seconds) + " s. Figure: follower.png.\n";
   return {"follower", j.dump(1) + "\n", md};
 }
 

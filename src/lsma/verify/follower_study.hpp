@@ -3,6 +3,7 @@
 // the project (verify/elastica.hpp). Quasi-static load stepping, Newton per level.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "lsma/verify/cantilever_study.hpp"
@@ -17,7 +18,9 @@ struct FollowerCase {
 
 struct FollowerRow {
   double q0 = 0;
-  double ux_over_l = 0, uy_over_l = 0, tip_rotation = 0;  // lattice: mean over the free end
+  double ux_over_l = 0, uy_over_l = 0;  // lattice: mean over the free end
+  double tip_rotation = 0;              // the end section's rotation from its corner positions [rad]
+  double tip_phi = 0;                   // mean nodal phi at the free end [rad]
   double ref_ux_over_l = 0, ref_uy_over_l = 0, ref_tip_rotation = 0;
   double error_percent_of_l = 0;  // max(|ux - ref|, |uy - ref|) / l * 100
   int newton_iterations = 0;
@@ -34,5 +37,6 @@ struct FollowerResult {
 FollowerResult run_follower(const FollowerCase& c);
 
 StudyReport follower_study();
+std::string follower_after_write(const std::string& dir);
 
 }  // namespace lsma

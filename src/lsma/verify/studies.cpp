@@ -5,6 +5,7 @@
 
 #include "lsma/core/error.hpp"
 #include "lsma/io/atomic_file.hpp"
+#include "lsma/verify/follower_study.hpp"
 #include "lsma/verify/rotation_study.hpp"
 #include "lsma/verify/waves_study.hpp"
 
@@ -16,6 +17,8 @@ const std::vector<Study>& studies() {
       {"waves", "P- and S-wave speeds and dispersion, paper §6.3, Table 2", waves_study, waves_after_write},
       {"rotation", "spurious forces under rigid rotation, paper Fig. 1, spec §8", rotation_study,
        rotation_after_write},
+      {"follower", "large-deflection cantilever under a follower load, paper §6.2, Fig. 8", follower_study,
+       follower_after_write},
   };
   return list;
 }

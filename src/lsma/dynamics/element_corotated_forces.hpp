@@ -1,0 +1,75 @@
+// Element co-rotation of the spring forces (spec §8's other classic route). A spring's block
+// is the sum of its two triangles' blocks, S_ab = -(K^e1_ab + K^e2_ab); here each triangle
+// keeps its own blocks and measures its springs' relative displacements in its own frame,
+// turned by the rotation omega_e of the polar decomposition of its deformation gradient:
+//   D_ab = R(omega_e)^T (x_b - x_a) - (X_b - X_a),  dphi_ab = phi_b - phi_a,
+//   f_a += R(omega_e) sum_{b in e, b != a} S^e_ab [D_ab ; dphi_ab],  S^e_ab = -K^e_ab.
+// Each triangle's forces are K_e times its co-rotated displacements turned by one rotation,
+// so they balance (force and moment) element by element; a rigid motion gives D = 0; and the
+// linear limit is K d (each K_e annihilates a rigid rotation about any of its corners).
+// The price: 54 values per triangle (about twice the spring blocks), and a frame that a
+// crack through the triangle smears.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <complex>
+#include <vector>
+
+#include "lsma/dynamics/node_frame_forces.hpp"
+#include "lsma/fem/fe_assembly.hpp"
+#include "lsma/lattice/lattice.hpp"
+#include "lsma/mesh/tri_mesh.hpp"
+
+namespace lsma {
+
+struct ElementBlocks {
+  std::vector<std::array<int, 3>> tri;  // corners, counter-clockwise
+  std::vector<double> block;            // 6 blocks of 9 per triangle: S^e_ab for (a, b) = (0,1),(0,2),(1,0),(1,2),(2,0),(2,1)
+};
+
+ElementBlocks element_blocks(const TriMesh& mesh, const FeModel& fe);
+
+/// Co-rotated element forces, generic in the scalar (complex step). Overwrites the outputs.
+template <class T>
+void element_corotated_forces(const ElementBlocks& eb, const NodeArrays& nodes, const T* u, const T* v,
+                              const T* phi, T* fu, T* fv, T* fphi) {
+  using std::cos;
+  using std::sin;
+  const int n = nodes.size();
+  for (int a = 0; a < n; ++a) fu[a] = fv[a] = fphi[a] = T(0.0);
+  static constexpr int pairs[6][2] = {{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}};
+  for (std::size_t e = 0; e < eb.tri.size(); ++e) {
+    const auto& t = eb.tri[e];
+    // Deformation gradient F = [x1 - x0, x2 - x0] [X1 - X0, X2 - X0]^-1; its rotation angle.
+    const double A11 = nodes.x0[t[1]] - nodes.x0[t[0]], A12 = nodes.x0[t[2]] - nodes.x0[t[0]];
+    const double A21 = nodes.y0[t[1]] - nodes.y0[t[0]], A22 = nodes.y0[t[2]] - nodes.y0[t[0]];
+    const double det = A11 * A22 - A12 * A21;
+    const double I11 = A22 / det, I12 = -A12 / det, I21 = -A21 / det, I22 = A11 / det;
+    const T b11 = A11 + u[t[1]] - u[t[0]], b12 = A12 + u[t[2]] - u[t[0]];
+    const T b21 = A21 + v[t[1]] - v[t[0]], b22 = A22 + v[t[2]] - v[t[0]];
+    const T F11 = b11 * I11 + b12 * I21, F12 = b11 * I12 + b12 * I22;
+    const T F21 = b21 * I11 + b22 * I21, F22 = b21 * I12 + b22 * I22;
+    const T omega = frame_atan2(F21 - F12, F11 + F22);
+    const T c = cos(omega), s = sin(omega);
+    T g[3][3] = {};
+    for (int k = 0; k < 6; ++k) {
+      const int a = pairs[k][0], b = pairs[k][1];
+      const int na = t[a], nb = t[b];
+      const double X = nodes.x0[nb] - nodes.x0[na], Y = nodes.y0[nb] - nodes.y0[na];
+      const T ex = X + u[nb] - u[na], ey = Y + v[nb] - v[na];
+      const T d0 = c * ex + s * ey - X, d1 = -s * ex + c * ey - Y, d2 = phi[nb] - phi[na];
+      const double* S = &eb.block[54 * e + 9 * k];
+      g[a][0] += S[0] * d0 + S[1] * d1 + S[2] * d2;
+      g[a][1] += S[3] * d0 + S[4] * d1 + S[5] * d2;
+      g[a][2] += S[6] * d0 + S[7] * d1 + S[8] * d2;
+    }
+    for (int a = 0; a < 3; ++a) {
+      fu[t[a]] += c * g[a][0] - s * g[a][1];
+      fv[t[a]] += s * g[a][0] + c * g[a][1];
+      fphi[t[a]] += g[a][2];
+    }
+  }
+}
+
+}  // namespace lsma

@@ -241,7 +241,7 @@ namespace {
 // the ledger: energy = kinetic + the linear elastic energy of the displacement with the
 // body's best-fit rotation removed (objective); angular momentum about the centroid,
 // sum m (x v_y - y v_x) + J phi_dot.
-TEST(ExplicitDynamics, FreeSpinningBodyKeepsEnergyAndAngularMomentumWithNodeFrameForces) {
+TEST(ExplicitDynamics, FreeSpinningBodyKeepsEnergyAndAngularMomentumWithObjectiveForces) {
   auto p = steel_plate(ElementModel::lsma, 0.1, 0.1, 8, 8);
   const int n = p.mesh.n_nodes();
   const auto& nd = p.lattice.nodes;
@@ -257,10 +257,17 @@ TEST(ExplicitDynamics, FreeSpinningBodyKeepsEnergyAndAngularMomentumWithNodeFram
   struct Drift {
     double energy, momentum, turned;
   };
+  FeModel fe;
+  fe.model = ElementModel::lsma;
+  fe.plane = PlaneState::stress;
+  fe.thickness = 0.01;
+  fe.region_material = {Material{"steel", 210e9, 0.3, 7800}};
+  const ElementBlocks eb = element_blocks(p.mesh, fe, p.lattice);
   auto spin = [&](SpringForceModel model) {
     Lattice saved = p.lattice;
     DynamicsOptions o;
     o.forces = model;
+    o.elements = &eb;
     ExplicitDynamics probe(p.lattice, {}, {}, o);
     const double omega = 2 * M_PI / (1e4 * probe.dt());
     ExplicitDynamics sim(p.lattice, {}, {}, o);
@@ -319,6 +326,10 @@ TEST(ExplicitDynamics, FreeSpinningBodyKeepsEnergyAndAngularMomentumWithNodeFram
   EXPECT_NEAR(frame.turned, 2 * M_PI, 0.05);
   EXPECT_LT(frame.energy, 1e-6);
   EXPECT_LT(frame.momentum, 1e-6);
+  const Drift element = spin(SpringForceModel::element_corotated);
+  EXPECT_NEAR(element.turned, 2 * M_PI, 0.05);
+  EXPECT_LT(element.energy, 1e-6);
+  EXPECT_LT(element.momentum, 1e-6);
   // The linear springs on global differences are not objective: the same spin strains them.
   const Drift linear = spin(SpringForceModel::linear);
   EXPECT_GT(linear.energy, 1e-2);

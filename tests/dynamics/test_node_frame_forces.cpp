@@ -346,7 +346,7 @@ TEST(ElementCorotatedForces, LinearLimitRigidRotationsAndBalance) {
   for (const TriMesh& m : meshes()) {
     const FeModel fe = fe_for(m);
     const Lattice lat = map_fe_to_springs(m, fe).lattice;
-    const ElementBlocks eb = element_blocks(m, fe);
+    ElementBlocks eb = element_blocks(m, fe, lat);
     const int n = m.n_nodes();
     std::mt19937_64 rng(4);
     std::uniform_real_distribution<double> uni(-1, 1);
@@ -368,7 +368,13 @@ TEST(ElementCorotatedForces, LinearLimitRigidRotationsAndBalance) {
     EXPECT_LT((f + Kd).norm() / Kd.norm(), 1e-9) << m.source;
 
     const double scale = force_scale(lat);
-    for (double deg : {30.0, 180.0}) {
+    Lattice cracked = lat;  // 10 % of the springs broken
+    std::mt19937 pick(5);
+    for (auto& st : cracked.springs.state)
+      if (std::uniform_real_distribution<double>(0, 1)(pick) < 0.1) st = SpringState::broken;
+    for (const Lattice* L : {&lat, static_cast<const Lattice*>(&cracked)})
+    for (double deg : {1.0, 30.0, 90.0, 180.0}) {
+      sync_broken_edges(eb, *L);
       const double t = deg * M_PI / 180;
       for (int a = 0; a < n; ++a) {
         u[a] = std::cos(t) * m.x[a] - std::sin(t) * m.y[a] - m.x[a];
@@ -378,8 +384,9 @@ TEST(ElementCorotatedForces, LinearLimitRigidRotationsAndBalance) {
       element_corotated_forces(eb, lat.nodes, u.data(), v.data(), phi.data(), fu.data(), fv.data(), fp.data());
       double worst = 0;
       for (int a = 0; a < n; ++a) worst = std::max({worst, std::abs(fu[a]), std::abs(fv[a]), std::abs(fp[a])});
-      EXPECT_LT(worst / scale, 1e-10) << m.source << " " << deg;
+      EXPECT_LT(worst / scale, 1e-10) << m.source << " " << deg << (L == &cracked ? " broken" : " intact");
     }
+    sync_broken_edges(eb, lat);
     // A bend of 90 degrees over the body's length plus noise: the net force stays zero.
     double xmin = 1e300, xmax = -1e300;
     for (double x : m.x) xmin = std::min(xmin, x), xmax = std::max(xmax, x);

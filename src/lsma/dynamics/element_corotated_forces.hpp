@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <vector>
 
 #include "lsma/dynamics/node_frame_forces.hpp"
@@ -26,9 +27,16 @@ namespace lsma {
 struct ElementBlocks {
   std::vector<std::array<int, 3>> tri;  // corners, counter-clockwise
   std::vector<double> block;            // 6 blocks of 9 per triangle: S^e_ab for (a, b) = (0,1),(0,2),(1,0),(1,2),(2,0),(2,1)
+  std::vector<std::array<int, 3>> spring;  // lattice spring of edge (0,1), (1,2), (2,0) per triangle
+  std::vector<std::uint8_t> broken;        // per triangle and edge (3 per triangle): 1 = the spring is broken
 };
 
-ElementBlocks element_blocks(const TriMesh& mesh, const FeModel& fe);
+/// The triangles' blocks and their edges' springs in `lat` (the lattice mapped from the same
+/// mesh; springs sorted by (i, j) as map_fe_to_springs makes them).
+ElementBlocks element_blocks(const TriMesh& mesh, const FeModel& fe, const Lattice& lat);
+
+/// Copies the springs' states into the triangles' edge flags (after a break pass).
+void sync_broken_edges(ElementBlocks& eb, const Lattice& lat);
 
 /// Co-rotated element forces, generic in the scalar (complex step). Overwrites the outputs.
 template <class T>
@@ -39,6 +47,7 @@ void element_corotated_forces(const ElementBlocks& eb, const NodeArrays& nodes, 
   const int n = nodes.size();
   for (int a = 0; a < n; ++a) fu[a] = fv[a] = fphi[a] = T(0.0);
   static constexpr int pairs[6][2] = {{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}};
+  static constexpr int edge_of_pair[6] = {0, 2, 0, 1, 2, 1};  // edges (0,1), (1,2), (2,0)
   for (std::size_t e = 0; e < eb.tri.size(); ++e) {
     const auto& t = eb.tri[e];
     // Deformation gradient F = [x1 - x0, x2 - x0] [X1 - X0, X2 - X0]^-1; its rotation angle.
@@ -55,6 +64,7 @@ void element_corotated_forces(const ElementBlocks& eb, const NodeArrays& nodes, 
     T g[3][3] = {};
     for (int k = 0; k < 6; ++k) {
       const int a = pairs[k][0], b = pairs[k][1];
+      if (eb.broken[3 * e + edge_of_pair[k]]) continue;  // a broken spring carries nothing
       const int na = t[a], nb = t[b];
       const double X = nodes.x0[nb] - nodes.x0[na], Y = nodes.y0[nb] - nodes.y0[na];
       const T ex = X + u[nb] - u[na], ey = Y + v[nb] - v[na];

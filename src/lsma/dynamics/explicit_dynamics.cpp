@@ -23,7 +23,10 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
       motions_(std::move(motions)),
       alpha_(options.mass_damping),
       force_model_(options.forces),
-      frame_kernel_(options.frame) {
+      frame_kernel_(options.frame),
+      elements_(options.elements) {
+  if (force_model_ == SpringForceModel::element_corotated && !elements_)
+    throw InputError("dynamics: element co-rotated forces need the triangles' blocks (DynamicsOptions::elements)");
   const int n = lat.n_nodes();
   nd_ = dofs_per_node(lat.model);
   bound_ = stable_time_step(lat);
@@ -100,7 +103,10 @@ void ExplicitDynamics::external_forces(double t, std::array<std::vector<double>,
 }
 
 void ExplicitDynamics::forces_at_current_position() {
-  if (force_model_ == SpringForceModel::node_frame && has_rotation(lat_.model))
+  if (force_model_ == SpringForceModel::element_corotated)
+    element_corotated_forces(*elements_, lat_.nodes, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(),
+                             fint_[2].data());
+  else if (force_model_ == SpringForceModel::node_frame && has_rotation(lat_.model))
     frame_kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(), fint_[2].data());
   else
     kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(), fint_[2].data());

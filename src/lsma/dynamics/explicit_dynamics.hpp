@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "lsma/dynamics/element_corotated_forces.hpp"
 #include "lsma/dynamics/node_frame_forces.hpp"
 #include "lsma/dynamics/spring_forces.hpp"
 #include "lsma/dynamics/stable_time_step.hpp"
@@ -23,16 +24,18 @@
 namespace lsma {
 
 /// Which spring forces drive the motion: the linear springs on global displacement
-/// differences (exact small-displacement model, the paper's), or the objective node-frame
-/// forces (docs/large_deformation.md) for large rotations. The energy ledger's elastic term
-/// is -1/2 f . d, exact for the linear springs only.
-enum class SpringForceModel { linear, node_frame };
+/// differences (exact small-displacement model, the paper's), or an objective construction
+/// for large rotations (docs/large_deformation.md): node frames, or element co-rotation
+/// (serial for now; needs DynamicsOptions::elements). The energy ledger's elastic term is
+/// -1/2 f . d, exact for the linear springs only.
+enum class SpringForceModel { linear, node_frame, element_corotated };
 
 struct DynamicsOptions {
   double dt = 0.0;            // [s]; 0 = default_dt_safety * the stable limit
   double mass_damping = 0.0;  // alpha [1/s] of f_d = -alpha m v (and -alpha J omega)
   SpringForceModel forces = SpringForceModel::linear;
   NodeFrame frame = NodeFrame::chords;  // for node_frame forces
+  const ElementBlocks* elements = nullptr;  // for element_corotated forces
 };
 
 /// Energies at one time [J]. balance = kinetic + elastic + damping - external - initial
@@ -94,6 +97,7 @@ class ExplicitDynamics {
   SpringForceKernel kernel_;
   SpringForceModel force_model_ = SpringForceModel::linear;
   NodeFrameForceKernel frame_kernel_;
+  const ElementBlocks* elements_ = nullptr;
   std::array<double*, 3> x_{};
   std::array<const double*, 3> m_{};
   std::vector<double> inv_mass_, inv_inertia_;  // 1/m and 1/J, set up once

@@ -46,7 +46,7 @@ FollowerResult run_follower(const FollowerCase& c) {
   fe.thickness = b;
   fe.region_material = {Material{"beam", E, nu, 1.0}};
   Lattice lat = map_fe_to_springs(mesh, fe).lattice;
-  const ElementBlocks elements = element_blocks(mesh, fe);
+  const ElementBlocks elements = element_blocks(mesh, fe, lat);
   BoundaryConditions clamp(mesh.n_nodes());
   for (int d = 0; d < 3; ++d) add_support(clamp, mesh.node_groups.at("left"), d, 0.0);
   FollowerLoad load = follower_load_on(mesh, mesh.node_groups.at("top"), EI / (l * l * l), true);

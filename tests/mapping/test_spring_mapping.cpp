@@ -121,3 +121,45 @@ TEST(SpringMapping, SpringForcesEqualFeStiffnessTimesDeltaOnUnstructuredGmshMesh
 
 }  // namespace
 }  // namespace lsma
+
+#include "lsma/core/error.hpp"
+#include "lsma/io/deck.hpp"
+#include "lsma/run/problem.hpp"
+#include "lsma/run/static_run.hpp"
+
+namespace lsma {
+namespace {
+
+// element = "born" in a deck: the cst springs' normal and shear stiffness on global
+// differences. It is not the FE model (the audit residual is not round-off) and it keeps
+// k_n and k_s of the cst springs -- some of which are negative, so its stiffness can be
+// indefinite: the static solve says so rather than returning a meaningless answer.
+TEST(BornModel, DeckOptionGivesNormalAndShearSpringsThatAreNotTheFeModel) {
+  const std::string deck =
+      "[model]\nelement = \"born\"\nplane = \"strain\"\n[[material]]\nE = 1e9\nnu = 0.25\n"
+      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [6, 3]\n"
+      "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\"]\n[[load]]\nset = \"right\"\nfx = 1e3\n"
+      "[[probe]]\nname = \"ux\"\nset = \"right\"\nquantity = \"u\"\n";
+  Problem born = build_problem(parse_deck(deck, "born.toml"));
+  Deck as_cst = parse_deck(deck, "born.toml");
+  as_cst.model = ElementModel::cst;
+  const Problem cst = build_problem(as_cst);
+  EXPECT_GT(lattice_force_residual(born.mesh, born.fe, born.lattice, 1), 1e-3);
+  for (int s = 0; s < born.lattice.n_springs(); ++s) {
+    const auto kb = spring_frame_stiffness(born.lattice, s), kc = spring_frame_stiffness(cst.lattice, s);
+    EXPECT_NEAR(kb.k_n, kc.k_n, 1e-9 * std::abs(kc.k_n));
+    EXPECT_NEAR(kb.k_s, kc.k_s, 1e-9 * (std::abs(kc.k_n) + std::abs(kc.k_s)));
+  }
+  bool negative_shear = false;
+  for (int s = 0; s < cst.lattice.n_springs(); ++s) negative_shear |= spring_frame_stiffness(cst.lattice, s).k_s < 0;
+  ASSERT_TRUE(negative_shear);
+  try {
+    run_static(born);
+    FAIL() << "expected a SolveError";
+  } catch (const SolveError& e) {
+    EXPECT_NE(std::string(e.what()).find("not positive definite"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lsma

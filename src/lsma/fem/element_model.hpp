@@ -1,6 +1,8 @@
 // Which element the lattice is mapped from. "lsma" is the paper's model (Allman's 9-DOF
 // triangle, springs with normal, shear and angle stiffness); "cst" is the paper's baseline
-// "without angle spring" (constant-strain triangle, no phi).
+// "without angle spring" (constant-strain triangle, no phi); "born" keeps only the normal
+// and shear stiffness of the cst springs, on global displacement differences (the Born
+// model of the paper's §6.2 and Fig. 1: not rotation invariant, not the FE model).
 #pragma once
 
 #include <optional>
@@ -11,18 +13,18 @@
 
 namespace lsma {
 
-enum class ElementModel { lsma, cst };
+enum class ElementModel { lsma, cst, born };
 
 std::string to_string(ElementModel m);
 std::optional<ElementModel> parse_element_model(std::string_view name);
 
-/// Active DOFs per node in the FE model: 3 (u, v, phi) for lsma, 2 (u, v) for cst.
+/// Active DOFs per node in the FE model: 3 (u, v, phi) for lsma, 2 (u, v) for cst and born.
 int dofs_per_node(ElementModel m);
 /// Whether phi is a degree of freedom of the model.
 inline bool has_rotation(ElementModel m) { return dofs_per_node(m) == 3; }
 
 /// Element stiffness in the lattice's uniform layout of 3 DOFs per node (u, v, phi);
-/// for cst the phi rows and columns are zero.
+/// for cst (and born, which is read off it) the phi rows and columns are zero.
 Matrix9d element_stiffness_3dof(ElementModel m, const Corners& c, const Eigen::Matrix3d& D,
                                 double thickness);
 

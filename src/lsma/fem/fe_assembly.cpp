@@ -12,7 +12,7 @@ Eigen::SparseMatrix<double> assemble_fe_stiffness(const TriMesh& mesh, const FeM
     const Eigen::Matrix3d D = elasticity_matrix(mat.E, mat.nu, fe.plane);
     Corners c;
     for (int k = 0; k < 3; ++k) c[k] = {mesh.x[t[k]], mesh.y[t[k]]};
-    if (fe.model == ElementModel::cst) {
+    if (!has_rotation(fe.model)) {
       const Matrix6d k6 = cst_stiffness(c, D, fe.thickness);
       for (int a = 0; a < 6; ++a)
         for (int b = 0; b < 6; ++b)

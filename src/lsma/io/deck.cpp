@@ -76,7 +76,7 @@ std::string num(double x) {
 void read_model(const TomlTable& root, Deck& deck) {
   const auto t = root.table("model");
   if (!t) return;  // all defaults
-  if (auto e = t->choice("element", {"lsma", "cst"})) deck.model = *parse_element_model(*e);
+  if (auto e = t->choice("element", {"lsma", "cst", "born"})) deck.model = *parse_element_model(*e);
   if (auto p = t->choice("plane", {"stress", "strain"}))
     deck.plane = *p == "stress" ? PlaneState::stress : PlaneState::strain;
   deck.thickness = t->number("thickness", deck.thickness);
@@ -271,8 +271,8 @@ void read_loads(const TomlTable& root, Deck& deck) {
       l.fx = t.number("fx", 0.0);
       l.fy = t.number("fy", 0.0);
       l.moment = t.number("moment", 0.0);
-      if (l.moment != 0.0 && deck.model == ElementModel::cst)
-        t.fail("moment", "the cst model has no rotation DOF to carry a moment");
+      if (l.moment != 0.0 && !has_rotation(deck.model))
+        t.fail("moment", "the " + to_string(deck.model) + " model has no rotation DOF to carry a moment");
     }
     l.time = read_time_function(t);
     t.finish();
@@ -312,8 +312,8 @@ void read_motions(const TomlTable& root, Deck& deck) {
     const auto dof = t.choice("dof", {"u", "v", "phi"});
     if (!dof) t.fail("dof", "missing (\"u\", \"v\" or \"phi\")");
     m.dof = *dof == "u" ? 0 : *dof == "v" ? 1 : 2;
-    if (m.dof == 2 && deck.model == ElementModel::cst)
-      t.fail("dof", "the cst model has no rotation DOF to drive");
+    if (m.dof == 2 && !has_rotation(deck.model))
+      t.fail("dof", "the " + to_string(deck.model) + " model has no rotation DOF to drive");
     const std::string kind = t.choice("kind", {"displacement", "velocity"}).value_or("velocity");
     m.kind = kind == "displacement" ? MotionSpec::Kind::displacement : MotionSpec::Kind::velocity;
     m.value = t.required_number("value");

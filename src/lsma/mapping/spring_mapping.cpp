@@ -1,5 +1,7 @@
 #include "lsma/mapping/spring_mapping.hpp"
 
+#include "lsma/mapping/born_model.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -93,6 +95,7 @@ MappingResult map_fe_to_springs(const TriMesh& mesh, const FeModel& fe) {
       out.max_block_row_sum = std::max(out.max_block_row_sum, (diag[a] - sum_s[a]).norm() / scale);
   }
   lat.build_adjacency();
+  if (fe.model == ElementModel::born) lat = born_lattice(lat);  // normal and shear only
   return out;
 }
 

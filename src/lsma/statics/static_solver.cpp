@@ -143,6 +143,11 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc) {
   // connected to nothing) shows as a pivot at round-off level.
   const Eigen::VectorXd piv = ldlt.vectorD();
   const double pmax = piv.cwiseAbs().maxCoeff();
+  if (piv.minCoeff() < -1e-13 * pmax)
+    throw SolveError("the stiffness is not positive definite: a pivot is negative (" +
+                     std::to_string(piv.minCoeff() / pmax) +
+                     " of the largest); some springs have negative stiffness (the born model's shear "
+                     "springs read off the cst mapping can)");
   if (piv.minCoeff() <= 1e-13 * pmax)
     throw SolveError("singular stiffness: a pivot vanished (" + std::to_string(piv.minCoeff() / pmax) +
                      " of the largest); is every part of the lattice connected to a support?");

@@ -385,6 +385,7 @@ TEST(ElementCorotatedForces, LinearLimitRigidRotationsAndBalance) {
       double worst = 0;
       for (int a = 0; a < n; ++a) worst = std::max({worst, std::abs(fu[a]), std::abs(fv[a]), std::abs(fp[a])});
       EXPECT_LT(worst / scale, 1e-10) << m.source << " " << deg << (L == &cracked ? " broken" : " intact");
+      EXPECT_LT(max_corotated_edge_strain(eb, lat.nodes, u.data(), v.data()), 1e-10) << m.source << " " << deg;
     }
     sync_broken_edges(eb, lat);
     // A bend of 90 degrees over the body's length plus noise: the net force stays zero.

@@ -35,6 +35,11 @@ struct ElementBlocks {
 /// mesh; springs sorted by (i, j) as map_fe_to_springs makes them).
 ElementBlocks element_blocks(const TriMesh& mesh, const FeModel& fe, const Lattice& lat);
 
+/// The largest co-rotated relative displacement |D| / L0 over the triangles' intact edges:
+/// the strain the construction sees (zero under any rigid motion).
+double max_corotated_edge_strain(const ElementBlocks& eb, const NodeArrays& nodes, const double* u,
+                                 const double* v);
+
 /// Copies the springs' states into the triangles' edge flags (after a break pass).
 void sync_broken_edges(ElementBlocks& eb, const Lattice& lat);
 

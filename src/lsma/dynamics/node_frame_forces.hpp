@@ -133,23 +133,4 @@ void node_frame_forces_generic(const Lattice& lat, const T* u, const T* v, const
   }
 }
 
-/// Global-difference springs, generic in the scalar (for cst in the Newton solver).
-template <class T>
-void linear_forces_generic(const Lattice& lat, const T* u, const T* v, const T* phi, T* fu, T* fv, T* fphi) {
-  const int n = lat.n_nodes();
-  for (int a = 0; a < n; ++a) fu[a] = fv[a] = fphi[a] = T(0.0);
-  for (int s = 0; s < lat.n_springs(); ++s) {
-    if (lat.springs.state[s] != SpringState::intact) continue;
-    const int i = lat.springs.i[s], j = lat.springs.j[s];
-    const double* S = &lat.springs.block[9 * static_cast<std::size_t>(s)];
-    const T d0 = u[j] - u[i], d1 = v[j] - v[i], d2 = phi[j] - phi[i];
-    fu[i] += S[0] * d0 + S[1] * d1 + S[2] * d2;
-    fv[i] += S[3] * d0 + S[4] * d1 + S[5] * d2;
-    fphi[i] += S[6] * d0 + S[7] * d1 + S[8] * d2;
-    fu[j] -= S[0] * d0 + S[3] * d1 + S[6] * d2;
-    fv[j] -= S[1] * d0 + S[4] * d1 + S[7] * d2;
-    fphi[j] -= S[2] * d0 + S[5] * d1 + S[8] * d2;
-  }
-}
-
 }  // namespace lsma

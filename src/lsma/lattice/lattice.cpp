@@ -51,23 +51,7 @@ SpringFrameStiffness spring_frame_stiffness(const Lattice& lat, int s) {
 
 void linear_spring_forces(const Lattice& lat, const double* u, const double* v,
                           const double* phi, double* fu, double* fv, double* fphi) {
-  const int n = lat.n_nodes();
-  std::fill(fu, fu + n, 0.0);
-  std::fill(fv, fv + n, 0.0);
-  std::fill(fphi, fphi + n, 0.0);
-  const auto& sp = lat.springs;
-  for (int s = 0; s < sp.size(); ++s) {
-    if (sp.state[s] != SpringState::intact) continue;
-    const int i = sp.i[s], j = sp.j[s];
-    const double* S = &sp.block[9 * static_cast<std::size_t>(s)];
-    const double d0 = u[j] - u[i], d1 = v[j] - v[i], d2 = phi[j] - phi[i];
-    fu[i] += S[0] * d0 + S[1] * d1 + S[2] * d2;
-    fv[i] += S[3] * d0 + S[4] * d1 + S[5] * d2;
-    fphi[i] += S[6] * d0 + S[7] * d1 + S[8] * d2;
-    fu[j] -= S[0] * d0 + S[3] * d1 + S[6] * d2;
-    fv[j] -= S[1] * d0 + S[4] * d1 + S[7] * d2;
-    fphi[j] -= S[2] * d0 + S[5] * d1 + S[8] * d2;
-  }
+  linear_forces_generic(lat, u, v, phi, fu, fv, fphi);
 }
 
 }  // namespace lsma

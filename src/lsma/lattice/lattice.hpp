@@ -74,8 +74,29 @@ SpringFrameStiffness spring_frame_stiffness(const Lattice& lat, int s);
 
 /// Small-displacement internal forces of the spring network, f = sum_s S (d_j - d_i) as
 /// above; equals -K d of the FE model for an intact lattice (spec §4). Inputs and outputs
-/// are node arrays of length n; outputs are overwritten.
+/// are node arrays of length n; outputs are overwritten. The serial reference; the step
+/// kernel is dynamics/spring_forces.
 void linear_spring_forces(const Lattice& lat, const double* u, const double* v,
                           const double* phi, double* fu, double* fv, double* fphi);
+
+/// The same, generic in the scalar (the Newton solver differentiates it by the complex step).
+template <class T>
+void linear_forces_generic(const Lattice& lat, const T* u, const T* v, const T* phi, T* fu, T* fv, T* fphi) {
+  const int n = lat.n_nodes();
+  for (int a = 0; a < n; ++a) fu[a] = fv[a] = fphi[a] = T(0.0);
+  for (int s = 0; s < lat.n_springs(); ++s) {
+    if (lat.springs.state[s] != SpringState::intact) continue;
+    const int i = lat.springs.i[s], j = lat.springs.j[s];
+    const double* S = &lat.springs.block[9 * static_cast<std::size_t>(s)];
+    const T d0 = u[j] - u[i], d1 = v[j] - v[i], d2 = phi[j] - phi[i];
+    fu[i] += S[0] * d0 + S[1] * d1 + S[2] * d2;
+    fv[i] += S[3] * d0 + S[4] * d1 + S[5] * d2;
+    fphi[i] += S[6] * d0 + S[7] * d1 + S[8] * d2;
+    fu[j] -= S[0] * d0 + S[3] * d1 + S[6] * d2;
+    fv[j] -= S[1] * d0 + S[4] * d1 + S[7] * d2;
+    fphi[j] -= S[2] * d0 + S[5] * d1 + S[8] * d2;
+  }
+}
+
 
 }  // namespace lsma

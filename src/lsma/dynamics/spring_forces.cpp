@@ -1,8 +1,11 @@
 #include "lsma/dynamics/spring_forces.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdlib>
 #include <string_view>
+
+#include <omp.h>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -165,6 +168,84 @@ __attribute__((target("avx2,fma"))) void spring_forces_avx2(const SpringForceArr
   for (int a = 0; a < n; ++a) node_spring_forces_avx2(L, u, v, phi, fu, fv, fphi, a);
 }
 
+// j-side term of spring s at its node j, D = d_j - d_i:  S^T (-D) = -(sum_r D_r row r), the
+// same bits as node_spring_forces_avx2's t at node j (negation is exact), subtracted from j's
+// entry of the ring (4 lanes per node).
+__attribute__((target("avx2,fma"))) inline void subtract_j_side(double* __restrict entry, __m256d s0, __m256d s1,
+                                                                  __m256d s2, double du, double dv, double dp) {
+  __m256d t = _mm256_mul_pd(s0, _mm256_set1_pd(du));
+  t = _mm256_fmadd_pd(s1, _mm256_set1_pd(dv), t);
+  t = _mm256_fmadd_pd(s2, _mm256_set1_pd(dp), t);
+  _mm256_storeu_pd(entry, _mm256_sub_pd(_mm256_loadu_pd(entry), t));
+}
+
+// The same forces as spring_forces_avx2, bit for bit, with each spring visited once instead
+// of from both ends. Needs the springs sorted by i (adjacency.first_as_i) and i < j. Nodes
+// are swept in order; node a's springs as node i are contiguous: their i-side terms go to
+// a's registers, their j-side terms to a ring of per-node accumulators (`ring_size` > the
+// largest j - i, so a ring stays in L1/L2), which node j reads when its turn comes. Node j
+// receives its j-side terms in increasing spring id and its i-side terms are summed as in
+// node_spring_forces_avx2, so the bits are those of the node loop.
+// Threads: thread t owns nodes [begin, end) and writes only their forces. The springs of the
+// `span` nodes before `begin` that reach into [begin, end) are computed again by thread t
+// first (their j-side terms only), so every node's sum has the one order it has on one
+// thread: the results do not depend on the thread count.
+__attribute__((target("avx2,fma"))) void spring_sweep_avx2(const SpringForceArrays& L, const int* __restrict first,
+                                                           int span, const double* __restrict u,
+                                                           const double* __restrict v, const double* __restrict phi,
+                                                           double* __restrict fu, double* __restrict fv,
+                                                           double* __restrict fphi, int n, double* rings,
+                                                           int ring_size) {
+#pragma omp parallel
+  {
+    const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+    const int begin = static_cast<int>(static_cast<long long>(n) * t / threads);
+    const int end = static_cast<int>(static_cast<long long>(n) * (t + 1) / threads);
+    double* __restrict ring = rings + 4 * static_cast<std::size_t>(ring_size) * t;
+    const int mask = ring_size - 1;
+    const __m256i first3 = _mm256_set_epi64x(0, -1, -1, -1);
+    for (int a = std::max(0, begin - span); a < begin; ++a) {
+      const double ua = u[a], va = v[a], pa = phi[a];
+      for (int s = first[a]; s < first[a + 1]; ++s) {
+        const int b = L.sj[s];
+        if (b < begin || b >= end || L.state[s] != SpringState::intact) continue;
+        const double* S = L.block + 9 * static_cast<std::size_t>(s);
+        subtract_j_side(ring + 4 * (b & mask), _mm256_loadu_pd(S), _mm256_loadu_pd(S + 3),
+                        _mm256_maskload_pd(S + 6, first3), u[b] - ua, v[b] - va, phi[b] - pa);
+      }
+    }
+    for (int a = begin; a < end; ++a) {
+      const double ua = u[a], va = v[a], pa = phi[a];
+      __m256d r0 = _mm256_setzero_pd(), r1 = _mm256_setzero_pd(), r2 = _mm256_setzero_pd();
+      for (int s = first[a]; s < first[a + 1]; ++s) {
+        if (L.state[s] != SpringState::intact) continue;
+        const int b = L.sj[s];
+        const double* S = L.block + 9 * static_cast<std::size_t>(s);
+        const __m256d s0 = _mm256_loadu_pd(S), s1 = _mm256_loadu_pd(S + 3);
+        const __m256d s2 = _mm256_maskload_pd(S + 6, first3);  // no read past the last block
+        const double du = u[b] - ua, dv = v[b] - va, dp = phi[b] - pa;
+        const __m256d d = _mm256_set_pd(0.0, dp, dv, du);
+        r0 = _mm256_fmadd_pd(s0, d, r0);
+        r1 = _mm256_fmadd_pd(s1, d, r1);
+        r2 = _mm256_fmadd_pd(s2, d, r2);
+        if (b < end) subtract_j_side(ring + 4 * (b & mask), s0, s1, s2, du, dv, dp);
+      }
+      // as at the end of node_spring_forces_avx2, with fj = a's ring entry
+      double* entry = ring + 4 * (a & mask);
+      const __m256d fj = _mm256_loadu_pd(entry);
+      _mm256_storeu_pd(entry, _mm256_setzero_pd());  // free for node a + ring_size
+      const __m256d h01 = _mm256_hadd_pd(r0, r1);
+      const __m256d h2 = _mm256_hadd_pd(r2, r2);
+      const __m128d xy = _mm_add_pd(_mm256_castpd256_pd128(h01), _mm256_extractf128_pd(h01, 1));
+      const double z = _mm_cvtsd_f64(_mm256_castpd256_pd128(h2)) + _mm_cvtsd_f64(_mm256_extractf128_pd(h2, 1));
+      const __m128d f = _mm_add_pd(xy, _mm256_castpd256_pd128(fj));
+      _mm_store_sd(fu + a, f);
+      _mm_storeh_pd(fv + a, f);
+      fphi[a] = z + _mm_cvtsd_f64(_mm256_extractf128_pd(fj, 1));
+    }
+  }
+}
+
 // LSMA_KERNEL=sse2 in the environment keeps the SSE2 path on an AVX2 machine, e.g. to get
 // the same bits as on a CPU without AVX2 (docs/dynamics.md, "Determinism").
 bool cpu_has_avx2_fma() {
@@ -226,7 +307,20 @@ void SpringForceKernel::compute(const Lattice& lat, const double* u, const doubl
     return;
   }
 #if defined(LSMA_SPRING_FORCES_AVX2)
-  if (instructions_ == KernelInstructions::best && cpu_has_avx2_fma()) {
+  if (instructions_ != KernelInstructions::sse2 && cpu_has_avx2_fma()) {
+    const auto& adj = lat.adjacency;
+    if (instructions_ == KernelInstructions::best && !adj.first_as_i.empty() && adj.max_span < max_sweep_span) {
+      int ring_size = 1;
+      while (ring_size <= adj.max_span) ring_size *= 2;
+      const std::size_t needed = 4 * static_cast<std::size_t>(ring_size) * omp_get_max_threads();
+      if (ring_size != ring_size_ || rings_.size() < needed) {  // only when the lattice or thread count grows
+        ring_size_ = ring_size;
+        rings_.assign(needed, 0.0);
+      }
+      spring_sweep_avx2(arrays, adj.first_as_i.data(), adj.max_span, u, v, phi, fu, fv, fphi, n, rings_.data(),
+                        ring_size_);
+      return;
+    }
     spring_forces_avx2(arrays, u, v, phi, fu, fv, fphi, n);
     return;
   }

@@ -1,11 +1,17 @@
 // The step kernel: internal forces of the spring network (spec §4, Eq. 20),
 //   f_i += S (d_j - d_i),   f_j -= S^T (d_j - d_i),   d = (u, v, phi),
-// for every intact spring; for opt the node-frame form of lattice.hpp (linear_spring_forces). One pass over the nodes, parallel (OpenMP) with no races and no
-// atomics: each node sums the forces of its springs in the CSR order of
-// NodeSpringAdjacency, reading the blocks and the other ends' displacements, and writes only
-// its own forces. Every node's sum is taken in one fixed order, so results are bit-identical
-// for any thread count. No allocation, no virtual call, no buffer (docs/performance.md).
+// for every intact spring; for opt the node-frame form of lattice.hpp (linear_spring_forces).
+// Parallel (OpenMP) with no races and no atomics; each thread writes only its own nodes'
+// forces, and every node's sum is taken in one fixed order, so results are bit-identical for
+// any thread count. No allocation per call (after the first), no virtual call.
+// Two loops give the same bits (docs/performance.md):
+//  - node loop: each node sums its springs in the CSR order of NodeSpringAdjacency, reading
+//    each block from both ends;
+//  - spring sweep (AVX2, springs sorted by i, the default where possible): each spring once,
+//    its j-side term parked in a small ring of per-node sums until node j's turn.
 #pragma once
+
+#include <vector>
 
 #include "lsma/lattice/lattice.hpp"
 
@@ -15,7 +21,9 @@ namespace lsma {
 /// (checked once at run time; LSMA_KERNEL=sse2 in the environment declines them), else
 /// SSE2. The two paths agree to round-off, not bit for bit; each is bit-identical for any
 /// thread count.
-enum class KernelInstructions { best, sse2 };
+/// `avx2_node_loop`: AVX2 + FMA in the node-by-node loop even where the spring sweep could
+/// run (the sweep gives the same bits; tests compare the two).
+enum class KernelInstructions { best, avx2_node_loop, sse2 };
 
 class SpringForceKernel {
  public:
@@ -28,8 +36,14 @@ class SpringForceKernel {
   void compute(const Lattice& lat, const double* u, const double* v, const double* phi, double* fu,
                double* fv, double* fphi);
 
+  /// The spring sweep needs a ring of 4 doubles per node of the largest spring span, per
+  /// thread; beyond this span (a mesh far from banded) the node loop runs instead.
+  static constexpr int max_sweep_span = 1 << 16;
+
  private:
   KernelInstructions instructions_;
+  std::vector<double> rings_;  // the sweep's per-thread rings, zero between calls
+  int ring_size_ = 0;
 };
 
 }  // namespace lsma

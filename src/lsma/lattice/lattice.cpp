@@ -34,6 +34,16 @@ void Lattice::build_adjacency() {
     adjacency.slot[fill[springs.i[s]]++] = 2 * s;
     adjacency.slot[fill[springs.j[s]]++] = 2 * s + 1;
   }
+  adjacency.max_span = 0;
+  for (int s = 0; s < m; ++s) adjacency.max_span = std::max(adjacency.max_span, springs.j[s] - springs.i[s]);
+  adjacency.first_as_i.clear();
+  bool i_before_j = true;
+  for (int s = 0; s < m; ++s) i_before_j = i_before_j && springs.i[s] < springs.j[s];
+  if (i_before_j && std::is_sorted(springs.i.begin(), springs.i.end())) {
+    adjacency.first_as_i.assign(n + 1, 0);
+    for (int s = 0; s < m; ++s) ++adjacency.first_as_i[springs.i[s] + 1];
+    for (int a = 0; a < n; ++a) adjacency.first_as_i[a + 1] += adjacency.first_as_i[a];
+  }
 }
 
 SpringFrameStiffness spring_frame_stiffness(const Lattice& lat, int s) {

@@ -51,6 +51,12 @@ struct SpringArrays {
 struct NodeSpringAdjacency {
   std::vector<int> offset;  // length n + 1
   std::vector<int> slot;    // length 2m
+  // When the springs are sorted by their node i and every i < j (every lattice of
+  // map_fe_to_springs: sorted (i, j)), node a's springs as node i are the contiguous ids
+  // first_as_i[a] .. first_as_i[a+1]) and the step kernel can sweep the springs once in id
+  // order (dynamics/spring_forces.cpp). Empty otherwise.
+  std::vector<int> first_as_i;  // length n + 1, or 0
+  int max_span = 0;             // max over springs of j - i: how far ahead a spring reaches
 };
 
 struct Lattice {

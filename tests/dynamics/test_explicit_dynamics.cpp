@@ -163,22 +163,33 @@ TEST(ExplicitDynamics, DampedVibrationLosesEnergyAndTheLedgerBalances) {
   EXPECT_LT(std::abs(e.balance()) / e0, 1e-4);
 }
 
+// The bar below: clamped on the left, its right end pulled at 0.05 m/s (ramped on over
+// 20 us), 50 N (and `moment`) on each top node, ramped on over 50 us.
+struct PulledBar {
+  std::vector<PrescribedMotion> motions;
+  TimedLoad load;
+};
+PulledBar pulled_bar(const test::SmallLattice& p, double moment) {
+  PulledBar b;
+  b.motions = clamp(p.mesh.node_groups.at("left"));
+  b.motions.push_back({PrescribedMotion::Kind::velocity, p.mesh.node_groups.at("right"), 0, 0.05,
+                       TimeFunction::ramp(0.0, 2e-5)});
+  for (int a : p.mesh.node_groups.at("top")) {
+    b.load.node.push_back(a);
+    b.load.fx.push_back(0.0);
+    b.load.fy.push_back(50.0);
+    b.load.moment.push_back(moment);
+  }
+  b.load.fn = TimeFunction::ramp(0.0, 5e-5);
+  return b;
+}
+
 // A bar pulled at one end at constant velocity, with a tip load ramped on: the work of the
 // driven end (its reaction) and of the load goes into kinetic and elastic energy.
 TEST(ExplicitDynamics, WorkOfPrescribedVelocityAndLoadsBalancesTheEnergy) {
   auto p = steel_plate(ElementModel::lsma, 0.5, 0.05, 20, 2);
-  std::vector<PrescribedMotion> m = clamp(p.mesh.node_groups.at("left"));
-  m.push_back({PrescribedMotion::Kind::velocity, p.mesh.node_groups.at("right"), 0, 0.05,
-               TimeFunction::ramp(0.0, 2e-5)});
-  TimedLoad load;
-  for (int a : p.mesh.node_groups.at("top")) {
-    load.node.push_back(a);
-    load.fx.push_back(0.0);
-    load.fy.push_back(50.0);
-    load.moment.push_back(0.0);
-  }
-  load.fn = TimeFunction::ramp(0.0, 5e-5);
-  ExplicitDynamics sim(p.lattice, {load}, m, {});
+  const PulledBar bar = pulled_bar(p, 0.0);
+  ExplicitDynamics sim(p.lattice, {bar.load}, bar.motions, {});
   for (int k = 0; k < 20000; ++k) sim.step();
   const EnergyLedger e = sim.energy();
   EXPECT_GT(e.external_work, 0.0);
@@ -187,28 +198,80 @@ TEST(ExplicitDynamics, WorkOfPrescribedVelocityAndLoadsBalancesTheEnergy) {
               1e-12);
 }
 
+// Damped (Beeman's full state) and undamped (the lean form) runs.
 TEST(ExplicitDynamics, ResultsAreBitIdenticalForOneAndTwoThreads) {
-  std::vector<std::vector<double>> results;
-  for (int threads : {1, 2}) {
-    omp_set_num_threads(threads);
-    auto p = steel_plate(ElementModel::lsma, 1.0, 0.5, 100, 50);
-    for (int a = 0; a < p.mesh.n_nodes(); ++a)
-      p.lattice.nodes.v[a] = 1e-5 * std::sin(7 * p.mesh.x[a]) * p.mesh.y[a];
-    DynamicsOptions o;
-    o.mass_damping = 10.0;
-    ExplicitDynamics sim(p.lattice, {}, clamp(p.mesh.node_groups.at("left")), o);
-    for (int k = 0; k < 200; ++k) sim.step();
-    std::vector<double> r = p.lattice.nodes.u;
-    r.insert(r.end(), p.lattice.nodes.phi.begin(), p.lattice.nodes.phi.end());
-    const EnergyLedger e = sim.energy();
-    r.push_back(e.total());
-    r.push_back(e.damping_dissipation);
-    results.push_back(r);
+  for (double damping : {10.0, 0.0}) {
+    std::vector<std::vector<double>> results;
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      auto p = steel_plate(ElementModel::lsma, 1.0, 0.5, 100, 50);
+      DynamicsOptions o;
+      o.mass_damping = damping;
+      for (int a = 0; a < p.mesh.n_nodes(); ++a)
+        p.lattice.nodes.v[a] = 1e-5 * std::sin(7 * p.mesh.x[a]) * p.mesh.y[a];
+      ExplicitDynamics sim(p.lattice, {}, clamp(p.mesh.node_groups.at("left")), o);
+      for (int k = 0; k < 200; ++k) sim.step();
+      std::vector<double> r = p.lattice.nodes.u;
+      r.insert(r.end(), p.lattice.nodes.phi.begin(), p.lattice.nodes.phi.end());
+      r.insert(r.end(), sim.velocity(1).begin(), sim.velocity(1).end());
+      const EnergyLedger e = sim.energy();
+      r.push_back(e.total());
+      r.push_back(e.damping_dissipation);
+      results.push_back(r);
+    }
+    omp_set_num_threads(omp_get_num_procs());
+    ASSERT_EQ(results[0].size(), results[1].size());
+    EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(double)), 0)
+        << "damping " << damping;
   }
-  omp_set_num_threads(omp_get_num_procs());
-  ASSERT_EQ(results[0].size(), results[1].size());
-  EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(double)),
-            0);
+}
+
+// The lean form (drift velocity w, velocities formed on demand) is Beeman's scheme rewritten
+// exactly: with loads, a prescribed velocity, clamps and an initial velocity field, it
+// follows the full-state run to round-off, positions, velocities and the energy ledger.
+TEST(ExplicitDynamics, LeanFormFollowsBeemansFullStateToRoundOff) {
+  for (auto model : {ElementModel::lsma, ElementModel::cst}) {
+    struct Run {
+      std::vector<double> u, v, phi, vel_v, vel_phi;
+      EnergyLedger e;
+    };
+    std::vector<Run> runs;
+    for (bool full : {true, false}) {
+      auto p = steel_plate(model, 0.5, 0.05, 20, 2);
+      const PulledBar bar = pulled_bar(p, has_rotation(model) ? 1e-2 : 0.0);
+      DynamicsOptions o;
+      o.full_beeman_state = full;
+      ExplicitDynamics sim(p.lattice, {bar.load}, bar.motions, o);
+      for (int a = 0; a < p.mesh.n_nodes(); ++a) sim.set_velocity(a, 1, 0.01 * std::sin(9 * p.mesh.x[a]));
+      Run r;
+      for (int k = 0; k < 3000; ++k) {
+        sim.step();
+        if (k == 1500) r.e = sim.energy();  // forming velocities mid-run must not disturb it
+      }
+      r.e = sim.energy();
+      r.u = p.lattice.nodes.u, r.v = p.lattice.nodes.v, r.phi = p.lattice.nodes.phi;
+      r.vel_v = sim.velocity(1), r.vel_phi = sim.velocity(2);
+      runs.push_back(r);
+    }
+    auto rel_diff = [](const std::vector<double>& a, const std::vector<double>& b) {
+      double d = 0, s = 0;
+      for (std::size_t k = 0; k < a.size(); ++k) d = std::max(d, std::abs(a[k] - b[k])), s = std::max(s, std::abs(a[k]));
+      return s > 0 ? d / s : d;
+    };
+    const Run &full = runs[0], &lean = runs[1];
+    EXPECT_LT(rel_diff(full.u, lean.u), 1e-11) << to_string(model);
+    EXPECT_LT(rel_diff(full.v, lean.v), 1e-11) << to_string(model);
+    EXPECT_LT(rel_diff(full.vel_v, lean.vel_v), 1e-10) << to_string(model);
+    if (has_rotation(model)) {
+      EXPECT_LT(rel_diff(full.phi, lean.phi), 1e-11) << to_string(model);
+      EXPECT_LT(rel_diff(full.vel_phi, lean.vel_phi), 1e-10) << to_string(model);
+    }
+    EXPECT_GT(full.e.external_work, 0.0);
+    EXPECT_NEAR(lean.e.kinetic_translational, full.e.kinetic_translational, 1e-10 * full.e.external_work);
+    EXPECT_NEAR(lean.e.elastic, full.e.elastic, 1e-10 * full.e.external_work);
+    EXPECT_NEAR(lean.e.external_work, full.e.external_work, 1e-10 * full.e.external_work);
+    EXPECT_NEAR(lean.e.balance(), full.e.balance(), 1e-10 * full.e.external_work);
+  }
 }
 
 TEST(DynamicRelaxation, ReachesTheStaticSolution) {

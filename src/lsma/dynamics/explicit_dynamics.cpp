@@ -46,8 +46,14 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
   dt_ = options.dt > 0 ? options.dt : default_dt_safety * bound_.dt_limit;
   x_ = {lat.nodes.u.data(), lat.nodes.v.data(), lat.nodes.phi.data()};
   m_ = {lat.nodes.mass.data(), lat.nodes.mass.data(), lat.nodes.inertia.data()};
-  for (auto* arrays : {&vel_, &acc_, &acc_prev_, &fint_, &fint_after_, &fext_, &fext_new_})
+  lean_ = alpha_ == 0 && !fracture_ && !options.full_beeman_state;
+  for (auto* arrays : {&vel_, &fint_, &fint_other_, &fext_, &fext_new_})
     for (auto& a : *arrays) a.assign(n, 0.0);
+  if (lean_)
+    for (auto& a : drift_) a.assign(n, 0.0);
+  else
+    for (auto* arrays : {&acc_, &acc_prev_})
+      for (auto& a : *arrays) a.assign(n, 0.0);
   inv_mass_.assign(n, 0.0);
   inv_inertia_.assign(n, 0.0);
   for (int a = 0; a < n; ++a) {
@@ -133,7 +139,14 @@ void ExplicitDynamics::start() {
   }
   forces_at_current_position();
   external_forces(0.0, fext_);
-  for (int k = 0; k < nd_; ++k)
+  if (lean_) {  // w(0) = v(0) + a(0) dt / 2, as Beeman's start a(-dt) = a(0) gives
+    for (int k = 0; k < nd_; ++k)
+      for (int a = 0; a < n; ++a) drift_[k][a] = vel_[k][a] + (fint_[k][a] + fext_[k][a]) * inv_m_[k][a] * (0.5 * dt_);
+    fint_other_ = fint_;  // the forces "before" t = 0, for v(t) = ... + a(t - dt) dt / 6
+    fext_new_ = fext_;
+    velocities_current_ = true;
+  }
+  for (int k = 0; k < nd_ && !lean_; ++k)
     for (int a = 0; a < n; ++a) {
       if (is_driven_[3 * static_cast<std::size_t>(a) + k]) continue;
       acc_[k][a] = (fint_[k][a] + fext_[k][a] - alpha_ * m_[k][a] * vel_[k][a]) / m_[k][a];
@@ -216,6 +229,71 @@ void ExplicitDynamics::accelerate() {
   }
 }
 
+// Lean form, positions: x += w dt. Driven DOFs are moved too and then overwritten by step().
+template <int ND>
+void ExplicitDynamics::drift() {
+  const int n = lat_.n_nodes();
+  const double dt = dt_;
+  double* __restrict xu = x_[0];
+  double* __restrict xv = x_[1];
+  double* __restrict xp = x_[2];
+  const double* __restrict wu = drift_[0].data();
+  const double* __restrict wv = drift_[1].data();
+  const double* __restrict wp = drift_[2].data();
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    xu[i] += wu[i] * dt;
+    xv[i] += wv[i] * dt;
+    if constexpr (ND == 3) xp[i] += wp[i] * dt;
+  }
+}
+
+// Lean form, drift velocities: w += a(t+dt) dt with a = (f_int + f_ext) / m, at every DOF (a
+// driven DOF's w is never read: its position and velocity follow its history).
+template <int ND, bool Loads>
+void ExplicitDynamics::kick() {
+  const int n = lat_.n_nodes();
+  const double dt = dt_;
+  double* __restrict w[3] = {drift_[0].data(), drift_[1].data(), drift_[2].data()};
+  const double* __restrict f[3] = {fint_[0].data(), fint_[1].data(), fint_[2].data()};
+  const double* __restrict fx[3] = {fext_new_[0].data(), fext_new_[1].data(), fext_new_[2].data()};
+  const double* __restrict minv = inv_mass_.data();
+  const double* __restrict jinv = inv_inertia_.data();
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < ND; ++k) {
+      double force = f[k][i];
+      if constexpr (Loads) force += fx[k][i];
+      w[k][i] += force * (k < 2 ? minv[i] : jinv[i]) * dt;
+    }
+  }
+}
+
+// Lean form: v(t) = w(t) - 2/3 a(t) dt + 1/6 a(t - dt) dt at the free DOFs, a(t) from this
+// step's forces (fint_, fext_), a(t - dt) from the previous step's (fint_other_, fext_new_),
+// each formed exactly as kick() formed it. Driven DOFs keep the velocity step() gave them.
+void ExplicitDynamics::form_velocities() const {
+  if (!lean_ || velocities_current_) return;
+  const int n = lat_.n_nodes();
+  const double c_now = 2.0 / 3.0 * dt_, c_before = dt_ / 6.0;
+  for (int k = 0; k < nd_; ++k) {
+    const double* minv = inv_m_[k];
+#pragma omp parallel for schedule(static)
+    for (int a = 0; a < n; ++a) {
+      if (is_driven_[3 * static_cast<std::size_t>(a) + k]) continue;
+      const double now = (fint_[k][a] + fext_[k][a]) * minv[a];
+      const double before = (fint_other_[k][a] + fext_new_[k][a]) * minv[a];
+      vel_[k][a] = drift_[k][a] - c_now * now + c_before * before;
+    }
+  }
+  velocities_current_ = true;
+}
+
+const std::vector<double>& ExplicitDynamics::velocity(int dof) const {
+  form_velocities();
+  return vel_[dof];
+}
+
 // After a break: the forces after it take over. Where they changed, Beeman's history
 // restarts as at t = 0 (a_prev = a): extrapolating a(t) and a(t - dt) across the jump would
 // put an O(dt) error into the energy with every break. Supports' reactions follow.
@@ -223,18 +301,18 @@ void ExplicitDynamics::restart_after_break() {
   const int n = lat_.n_nodes();
   for (std::size_t r = 0; r < driven_.size(); ++r) {
     const Driven& d = driven_[r];
-    reaction_[r] += fint_[d.dof][d.node] - fint_after_[d.dof][d.node];
+    reaction_[r] += fint_[d.dof][d.node] - fint_other_[d.dof][d.node];
   }
   for (int k = 0; k < nd_; ++k) {
     const double* f_old = fint_[k].data();
-    const double* f_new = fint_after_[k].data();
+    const double* f_new = fint_other_[k].data();
     for (int a = 0; a < n; ++a) {
       if (f_old[a] == f_new[a] || is_driven_[3 * static_cast<std::size_t>(a) + k]) continue;
       const double force = f_new[a] + fext_[k][a] - alpha_ * m_[k][a] * vel_[k][a];
       acc_[k][a] = acc_prev_[k][a] = force * inv_m_[k][a];
     }
   }
-  std::swap(fint_, fint_after_);
+  std::swap(fint_, fint_other_);
 }
 
 void ExplicitDynamics::step() {
@@ -247,21 +325,26 @@ void ExplicitDynamics::step() {
   double work = 0;
 
   // 1. positions; driven DOFs follow their histories
-  if (nd_ == 3) move<3>(); else move<2>();
+  if (lean_) {
+    if (nd_ == 3) drift<3>(); else drift<2>();
+    std::swap(fint_, fint_other_);  // fint_other_: the forces at t, for v(t + dt)
+  } else {
+    if (nd_ == 3) move<3>(); else move<2>();
+  }
   for (const auto& d : driven_) x_[d.dof][d.node] = prescribed_value(d, t_new);
 
   // 2. forces at t + dt. Springs strained past their threshold break at t + dt, after the
   // step's motion: the velocity update and the supports' work over the step use the forces
-  // before the break, the next step those after it (fint_after_); the elastic energy that
+  // before the break, the next step those after it (fint_other_); the elastic energy that
   // the break releases goes to the fracture term of the ledger.
   forces_at_current_position();
   const bool broke = fracture_ && fracture_->break_pass(lat_, x_[0], x_[1], x_[2], t_new, steps_ + 1) > 0;
   if (broke) {
     const double before = elastic_energy();
-    std::swap(fint_, fint_after_);
+    std::swap(fint_, fint_other_);
     forces_at_current_position();
     fracture_dissipation_ -= elastic_energy();
-    std::swap(fint_, fint_after_);  // fint_: before the break, as the step needs
+    std::swap(fint_, fint_other_);  // fint_: before the break, as the step needs
     fracture_dissipation_ += before;
   }
   const bool loads = !loads_.empty(), damping = alpha_ > 0;
@@ -269,7 +352,14 @@ void ExplicitDynamics::step() {
 
   // 3. accelerations and velocities (damping through the velocity predictor), and the
   // damping power at t + dt
-  if (nd_ == 3) {
+  if (lean_) {
+    if (nd_ == 3) {
+      if (loads) kick<3, true>(); else kick<3, false>();
+    } else {
+      if (loads) kick<2, true>(); else kick<2, false>();
+    }
+    velocities_current_ = false;
+  } else if (nd_ == 3) {
     if (loads) {
       if (damping) accelerate<3, true, true>(); else accelerate<3, true, false>();
     } else {
@@ -338,6 +428,7 @@ double ExplicitDynamics::elastic_energy() const {
 }
 
 EnergyLedger ExplicitDynamics::energy() const {
+  form_velocities();
   const int n = lat_.n_nodes();
   EnergyLedger e;
   e.time = time_;

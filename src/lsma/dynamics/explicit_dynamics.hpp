@@ -5,6 +5,12 @@
 // a = f / m for u, v and a = M / J for phi. Mass-proportional damping f_d = -alpha m v
 // needs v(t+dt) before it is known: it is evaluated with the predictor
 //   v_p = v(t) + (3 a(t) - a(t-dt)) dt / 2.
+// Without damping or fracture the same scheme runs in its lean form: with the drift velocity
+//   w(t) = v(t) + (4 a(t) - a(t-dt)) dt / 6,
+// Beeman's two updates are exactly  x(t+dt) = x(t) + w(t) dt,  w(t+dt) = w(t) + a(t+dt) dt,
+// and v(t+dt) = w(t+dt) - 2/3 a(t+dt) dt + 1/6 a(t) dt is formed only when asked for (from
+// this and the previous step's forces). Same positions and velocities up to round-off, and
+// the step streams 2 arrays per DOF instead of 4 (docs/dynamics.md, docs/performance.md).
 // Loads scale with time functions; node sets can follow prescribed displacement or velocity
 // histories. The energy ledger (kinetic, elastic, external work, damping) is kept as the run
 // goes. Setup (time step, masks, load lists) happens once; step() only reads prepared data.
@@ -41,6 +47,9 @@ struct DynamicsOptions {
   /// Spring breaking (fracture/): a break pass after the positions of every step, contact
   /// of broken springs, and the released energy in the ledger. Not owned.
   Fracture* fracture = nullptr;
+  /// Keep Beeman's state (v, a, a_prev) also where the lean form would do (no damping, no
+  /// fracture); tests compare the two forms.
+  bool full_beeman_state = false;
 };
 
 /// Energies at one time [J]. balance = kinetic + elastic + damping + fracture - external -
@@ -79,7 +88,7 @@ class ExplicitDynamics {
   double dt() const { return dt_; }
   const TimeStepBound& bound() const { return bound_; }
   EnergyLedger energy() const;
-  const std::vector<double>& velocity(int dof) const { return vel_[dof]; }
+  const std::vector<double>& velocity(int dof) const;
   const std::vector<double>& internal_force(int dof) const { return fint_[dof]; }
 
  private:
@@ -98,6 +107,11 @@ class ExplicitDynamics {
   void move();
   template <int ND, bool Loads, bool Damping>
   void accelerate();
+  template <int ND>
+  void drift();
+  template <int ND, bool Loads>
+  void kick();
+  void form_velocities() const;
 
   Lattice& lat_;
   std::vector<TimedLoad> loads_;
@@ -118,8 +132,16 @@ class ExplicitDynamics {
   std::vector<double> inv_mass_, inv_inertia_;  // 1/m and 1/J, set up once
   std::array<const double*, 3> inv_m_{};
   std::vector<double> damping_partial_;  // per DOF and block of nodes, for the damping power
-  std::array<std::vector<double>, 3> vel_, acc_, acc_prev_, fint_, fext_, fext_new_;
-  std::array<std::vector<double>, 3> fint_after_;  // internal forces after a step's breaks
+  // The lean form (no damping, no fracture): drift_ holds w, acc_ and acc_prev_ stay empty,
+  // vel_ of the free DOFs is formed from w and the forces when asked for.
+  bool lean_ = false;
+  mutable bool velocities_current_ = true;
+  std::array<std::vector<double>, 3> drift_;
+  mutable std::array<std::vector<double>, 3> vel_;
+  std::array<std::vector<double>, 3> acc_, acc_prev_, fint_, fext_, fext_new_;
+  // The second internal-force buffer: with fracture, the forces after a step's breaks; in the
+  // lean form, the previous step's forces (for v).
+  std::array<std::vector<double>, 3> fint_other_;
   std::vector<double> reaction_;  // per driven DOF, at the current time
   std::vector<std::pair<int, int>> loaded_;  // (node, dof) that some load acts on
   std::vector<double> old_loaded_, old_driven_;  // positions at the start of a step

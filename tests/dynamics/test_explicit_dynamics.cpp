@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "dynamics_test_util.hpp"
@@ -102,6 +103,7 @@ TEST(ExplicitDynamics, UndampedFreeVibrationConservesEnergyOverOneHundredThousan
       if (k % 97 == 0) worst = std::max(worst, std::abs(sim.energy().balance()) / e0);
     }
     EXPECT_LT(worst, 1e-5) << to_string(model);
+    std::printf("%s: worst |balance| / E0 over 1e5 steps %.2e\n", to_string(model).c_str(), worst);
     EXPECT_GT(sim.time(),
               20 * 2 * M_PI /
                   std::sqrt(free_modes(p.lattice, p.mesh.node_groups.at("left")).omega2.minCoeff()))
@@ -136,6 +138,7 @@ TEST(ExplicitDynamics, HalvingTheTimeStepShowsSecondOrderAccuracy) {
     errors.push_back(err);
   }
   const double order1 = std::log2(errors[0] / errors[1]), order2 = std::log2(errors[1] / errors[2]);
+  std::printf("observed order %.3f, %.3f\n", order1, order2);
   EXPECT_NEAR(order1, 2.0, 0.1);
   EXPECT_NEAR(order2, 2.0, 0.1);
 }
@@ -161,6 +164,7 @@ TEST(ExplicitDynamics, DampedVibrationLosesEnergyAndTheLedgerBalances) {
   EXPECT_LT(e.total(), 0.5 * e0);
   EXPECT_GT(e.damping_dissipation, 0.5 * e0);
   EXPECT_LT(std::abs(e.balance()) / e0, 1e-4);
+  std::printf("damped: energy left %.2e of E0, |balance| %.2e of E0\n", e.total() / e0, std::abs(e.balance()) / e0);
 }
 
 // The bar below: clamped on the left, its right end pulled at 0.05 m/s (ramped on over
@@ -194,6 +198,7 @@ TEST(ExplicitDynamics, WorkOfPrescribedVelocityAndLoadsBalancesTheEnergy) {
   const EnergyLedger e = sim.energy();
   EXPECT_GT(e.external_work, 0.0);
   EXPECT_LT(std::abs(e.balance()) / e.external_work, 1e-3);
+  std::printf("driven end and load: |balance| %.2e of the external work\n", std::abs(e.balance()) / e.external_work);
   EXPECT_NEAR(p.lattice.nodes.u[p.mesh.node_groups.at("right")[0]], 0.05 * (sim.time() - 1e-5),
               1e-12);
 }
@@ -271,6 +276,9 @@ TEST(ExplicitDynamics, LeanFormFollowsBeemansFullStateToRoundOff) {
     EXPECT_NEAR(lean.e.elastic, full.e.elastic, 1e-10 * full.e.external_work);
     EXPECT_NEAR(lean.e.external_work, full.e.external_work, 1e-10 * full.e.external_work);
     EXPECT_NEAR(lean.e.balance(), full.e.balance(), 1e-10 * full.e.external_work);
+    std::printf("%s: lean vs full state after 3000 steps: u %.1e, v %.1e, velocity %.1e, balance %.1e of the work\n",
+                to_string(model).c_str(), rel_diff(full.u, lean.u), rel_diff(full.v, lean.v),
+                rel_diff(full.vel_v, lean.vel_v), std::abs(lean.e.balance() - full.e.balance()) / full.e.external_work);
   }
 }
 
@@ -290,6 +298,8 @@ TEST(DynamicRelaxation, ReachesTheStaticSolution) {
       scale = std::max({scale, std::abs(s.u[a]), std::abs(s.v[a])});
     }
     EXPECT_LT(err / scale, 1e-6) << to_string(model) << " after " << r.iterations << " iterations";
+    std::printf("%s: relaxed within %.2e of the static solve, %ld iterations\n", to_string(model).c_str(), err / scale,
+                static_cast<long>(r.iterations));
   }
 }
 

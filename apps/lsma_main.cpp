@@ -62,7 +62,14 @@ int cmd_run(const std::string& deck_path, const std::string& out_dir, bool quiet
   const lsma::StaticRun run = lsma::run_static(p);
   lsma::write_static_outputs(out_dir, p, run);
   if (!quiet) {
-    if (run.relaxation)
+    if (!run.levels.empty()) {
+      int iterations = 0, cuts = 0;
+      for (const auto& l : run.levels) iterations += l.newton_iterations, cuts += l.step_cuts;
+      std::printf("%s: %d nodes, %d springs, Newton over %zu load levels: %d iterations, %d step cuts, "
+                  "final residual %.1e\n",
+                  deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), run.levels.size(), iterations, cuts,
+                  run.solution.relative_residual);
+    } else if (run.relaxation)
       std::printf("%s: %d nodes, %d springs, dynamic relaxation: %ld iterations, residual %.1e\n",
                   deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), run.relaxation->iterations,
                   run.relaxation->relative_residual);
@@ -70,7 +77,8 @@ int cmd_run(const std::string& deck_path, const std::string& out_dir, bool quiet
       std::printf("%s: %d nodes, %d springs, solve backward error %.1e\n", deck_path.c_str(),
                   p.lattice.n_nodes(), p.lattice.n_springs(), run.solution.backward_error);
     for (const auto& pr : run.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
-    std::printf("wrote %s/summary.json%s\n", out_dir.c_str(), p.deck.output.vtu ? " and lattice.vtu" : "");
+    std::printf("wrote %s/summary.json%s%s\n", out_dir.c_str(), run.levels.empty() ? "" : ", levels.csv",
+                p.deck.output.vtu ? " and lattice.vtu" : "");
   }
   return 0;
 }

@@ -13,6 +13,7 @@ add_executable(lsma_tests
   mapping/test_spring_mapping.cpp
   mapping/test_node_frame_linear_form.cpp
   statics/test_static_solver.cpp
+  run/test_nonlinear_analysis.cpp
   io/test_deck_errors.cpp
   cli/test_cli.cpp
   bc/test_time_function.cpp

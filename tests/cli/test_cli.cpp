@@ -300,6 +300,24 @@ TEST_F(Cli, UnheldPhiIsReportedAsTheEqualRotationMode) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A nonlinear analysis whose Newton solves cannot converge (one iteration allowed) halves
+// its step down to the floor, then stops with a solve error that says how far it got, and
+// writes nothing.
+TEST_F(Cli, NonlinearAnalysisThatCannotConvergeIsASolveError) {
+  const fs::path out = dir_ / "out";
+  const CliResult r = run(deck("newton.toml",
+                               "[model]\nthickness = 1.0\n[[material]]\nE = 1.2e6\nnu = 0.0\n"
+                               "[mesh]\nkind = \"rectangle\"\nsize = [10.0, 0.1]\ncells = [50, 1]\n"
+                               "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
+                               "[[load]]\nset = \"top\"\ntype = \"follower\"\nq = 1.0\n"
+                               "[analysis]\ntype = \"nonlinear\"\nload_steps = 1\nmax_iterations = 1\n"
+                               "tolerance = 1e-14\n"),
+                          out);
+  EXPECT_EQ(r.exit_code, 3);  // a solve error
+  EXPECT_NE(r.err.find("Newton failed to go beyond load factor"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(Cli, RunWithoutOutIsRefusedByTheOptionParser) {
   const CliResult r = lsma("run " + quoted(deck("good.toml", good_deck).string()));
   EXPECT_NE(r.exit_code, 0);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -49,6 +50,42 @@ TEST(Examples, PlateWithHoleIsSofterThanTheIntactPlate) {
   const double u = j["probes"]["right_u_mean"].get<double>();
   EXPECT_GT(u, sigma * L / E);
   EXPECT_LT(u, 2 * sigma * L / E);
+}
+
+// The follower-load cantilever: ten load levels, each a row of levels.csv, the last the
+// summary's probes; the tip lands near the elastica's (tests/run checks the convergence).
+TEST(Examples, FollowerCantileverDeckWritesItsLoadLevels) {
+  const auto out = std::filesystem::temp_directory_path() / ("lsma_follower_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(out);
+  const std::string cmd = std::string(LSMA_EXE) + " run --quiet " LSMA_SOURCE_DIR
+                          "/examples/follower_cantilever/follower_cantilever.toml --out " + out.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream csv(out / "levels.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "load_factor,newton_iterations,step_cuts,relative_residual,tip_u,tip_v,tip_rotation");
+  int rows = 0;
+  double factor = 0, tip_u = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    std::istringstream fields(line);
+    std::string f;
+    std::vector<double> values;
+    while (std::getline(fields, f, ',')) values.push_back(std::stod(f));
+    ASSERT_EQ(values.size(), 7u) << line;
+    EXPECT_GT(values[0], factor);
+    factor = values[0];
+    tip_u = values[4];
+  }
+  EXPECT_EQ(rows, 10);
+  EXPECT_DOUBLE_EQ(factor, 1.0);
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_NEAR(j["probes"]["tip_u"].get<double>(), tip_u, 1e-9 * std::abs(tip_u));
+  EXPECT_EQ(j["solver"]["levels"].size(), 10u);
+  EXPECT_NEAR(tip_u / 10.0, -0.6453, 0.02);  // the elastica at q0 = 10: tip x / l - 1
+  EXPECT_TRUE(std::filesystem::exists(out / "lattice.vtu"));
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace

@@ -197,6 +197,43 @@ const std::vector<BadDeck> bad_decks = {
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[load]]\nset = \"right\"\nmoment = 1.0\n",
      12, 10, {"load[1].moment", "cst"}},
+    // --- nonlinear analysis and follower loads ------------------------------------------
+    {"FollowerLoadInALinearAnalysisIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[load]]\nset = \"top\"\ntype = \"follower\"\nq = 1.0\n",
+     10, 8, {"load[1].type", "needs [analysis] type = \"nonlinear\""}},
+    {"FollowerLoadWithoutQIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[load]]\nset = \"top\"\ntype = \"follower\"\n[analysis]\ntype = \"nonlinear\"\n",
+     8, 1, {"load[1].q"}},
+    {"FollowerLoadWithFxIsRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[load]]\nset = \"top\"\ntype = \"follower\"\nq = 1.0\nfx = 1.0\n[analysis]\ntype = \"nonlinear\"\n",
+     12, 1, {"unknown key 'load[1].fx'"}},
+    {"LoadStepsBelowOneAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[analysis]\ntype = \"nonlinear\"\nload_steps = 0\n",
+     10, 14, {"analysis.load_steps", "must be >= 1"}},
+    {"NodeFrameForcesWithCstAreRefused", Level::deck,
+     "[model]\nelement = \"cst\"\n"
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[analysis]\ntype = \"nonlinear\"\nforces = \"node_frame\"\n",
+     12, 10, {"analysis.forces", "cst"}},
+    {"UnknownForcesAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[analysis]\ntype = \"nonlinear\"\nforces = \"beam\"\n",
+     10, 10, {"analysis.forces", "\"beam\" is not one of"}},
+    {"LoadStepsInALinearAnalysisAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[analysis]\ntype = \"static\"\nload_steps = 5\n",
+     10, 1, {"unknown key 'analysis.load_steps'"}},
     {"DuplicateProbeNameIsRefused", Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
@@ -318,6 +355,12 @@ const std::vector<BadDeck> bad_decks = {
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[sets.corner]\nnearest = [0.0, 0.0]\n[[load]]\nset = \"corner\"\ntype = \"traction\"\nty = -1.0\n",
+     11, 7, {"load[1].set", "no boundary edge"}},
+    {"FollowerLoadOnSetWithoutBoundaryEdgeIsRefused", Level::problem,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[sets.corner]\nnearest = [0.0, 0.0]\n[[load]]\nset = \"corner\"\ntype = \"follower\"\nq = 1.0\n"
+     "[analysis]\ntype = \"nonlinear\"\n",
      11, 7, {"load[1].set", "no boundary edge"}},
     {"UndefinedSetNameIsRefused", Level::problem,
      "[[material]]\nE = 1e9\nnu = 0.25\n"

@@ -35,6 +35,7 @@ std::string to_string(LoadSpec::Kind k) {
     case LoadSpec::Kind::total: return "total";
     case LoadSpec::Kind::nodal: return "nodal";
     case LoadSpec::Kind::traction: return "traction";
+    case LoadSpec::Kind::follower: return "follower";
   }
   return "?";
 }
@@ -44,9 +45,12 @@ std::string to_string(AnalysisSpec::Kind k) {
     case AnalysisSpec::Kind::static_solve: return "static";
     case AnalysisSpec::Kind::dynamic: return "dynamic";
     case AnalysisSpec::Kind::relaxation: return "relaxation";
+    case AnalysisSpec::Kind::nonlinear: return "nonlinear";
   }
   return "?";
 }
+
+std::string to_string(AnalysisSpec::Forces f) { return f == AnalysisSpec::Forces::element ? "element" : "node_frame"; }
 
 nlohmann::json to_json(const TimeFunction& f) {
   nlohmann::json j = {{"kind", to_string(f.kind)}};
@@ -265,13 +269,17 @@ void read_loads(const TomlTable& root, Deck& deck) {
   for (const TomlTable& t : root.table_array("load")) {
     LoadSpec l;
     l.set = read_set_ref(t);
-    const std::string type = t.choice("type", {"total", "nodal", "traction"}).value_or("total");
-    l.kind = type == "total" ? LoadSpec::Kind::total
+    const std::string type = t.choice("type", {"total", "nodal", "traction", "follower"}).value_or("total");
+    l.type_pos = t.has("type") ? t.pos("type") : t.table_pos();
+    l.kind = type == "total"   ? LoadSpec::Kind::total
              : type == "nodal" ? LoadSpec::Kind::nodal
-                               : LoadSpec::Kind::traction;
+             : type == "traction" ? LoadSpec::Kind::traction
+                                  : LoadSpec::Kind::follower;
     if (l.kind == LoadSpec::Kind::traction) {
       l.tx = t.number("tx", 0.0);
       l.ty = t.number("ty", 0.0);
+    } else if (l.kind == LoadSpec::Kind::follower) {
+      l.q = t.required_number("q");
     } else {
       l.fx = t.number("fx", 0.0);
       l.fy = t.number("fy", 0.0);
@@ -333,10 +341,11 @@ void read_analysis(const TomlTable& root, Deck& deck) {
   AnalysisSpec& a = deck.analysis;
   if (!t) return;
   a.pos = t->table_pos();
-  const std::string type = t->choice("type", {"static", "dynamic", "relaxation"}).value_or("static");
-  a.kind = type == "static"    ? AnalysisSpec::Kind::static_solve
-           : type == "dynamic" ? AnalysisSpec::Kind::dynamic
-                               : AnalysisSpec::Kind::relaxation;
+  const std::string type = t->choice("type", {"static", "dynamic", "relaxation", "nonlinear"}).value_or("static");
+  a.kind = type == "static"       ? AnalysisSpec::Kind::static_solve
+           : type == "dynamic"    ? AnalysisSpec::Kind::dynamic
+           : type == "relaxation" ? AnalysisSpec::Kind::relaxation
+                                  : AnalysisSpec::Kind::nonlinear;
   if (a.kind == AnalysisSpec::Kind::dynamic) {
     a.end_time = t->required_number("end_time");
     if (!(a.end_time > 0)) t->fail("end_time", "must be > 0");
@@ -354,9 +363,36 @@ void read_analysis(const TomlTable& root, Deck& deck) {
       a.max_iterations = static_cast<long>(*it);
     }
   }
+  if (a.kind == AnalysisSpec::Kind::nonlinear) {
+    if (auto steps = t->integer("load_steps")) {
+      if (*steps < 1) t->fail("load_steps", "must be >= 1");
+      a.load_steps = static_cast<long>(*steps);
+    }
+    a.forces = t->choice("forces", {"element", "node_frame"}).value_or("element") == "element"
+                   ? AnalysisSpec::Forces::element
+                   : AnalysisSpec::Forces::node_frame;
+    if (a.forces == AnalysisSpec::Forces::node_frame && !has_rotation(deck.model))
+      t->fail("forces", "node frames turn with phi, which the " + to_string(deck.model) +
+                            " model does not have: use forces = \"element\"");
+    a.tolerance = t->number("tolerance", a.tolerance);
+    if (!(a.tolerance > 0 && a.tolerance < 1)) t->fail("tolerance", "must lie in (0, 1)");
+    a.max_iterations = 25;
+    if (auto it = t->integer("max_iterations")) {
+      if (*it < 1) t->fail("max_iterations", "must be >= 1");
+      a.max_iterations = static_cast<long>(*it);
+    }
+  }
   t->finish();
   if (a.kind != AnalysisSpec::Kind::dynamic && !deck.motions.empty())
     throw InputError(t->pos("type"), "key 'analysis.type': [[motion]] histories need type = \"dynamic\"");
+}
+
+// Follower loads depend on the deformed shape: only the nonlinear analysis follows it.
+void check_follower_loads(const Deck& deck) {
+  for (std::size_t k = 0; k < deck.loads.size(); ++k)
+    if (deck.loads[k].kind == LoadSpec::Kind::follower && deck.analysis.kind != AnalysisSpec::Kind::nonlinear)
+      throw InputError(deck.loads[k].type_pos, "key 'load[" + std::to_string(k + 1) +
+                                                   "].type': a follower load needs [analysis] type = \"nonlinear\"");
 }
 
 void read_fracture(const TomlTable& root, Deck& deck) {
@@ -421,6 +457,7 @@ Deck parse_deck(const std::string& toml_text, const std::string& path) {
   read_probes(root, deck);
   read_motions(root, deck);
   read_analysis(root, deck);
+  check_follower_loads(deck);
   read_fracture(root, deck);
   read_output(root, deck);
   root.finish();
@@ -472,6 +509,8 @@ nlohmann::json Deck::resolved() const {
     if (l.kind == LoadSpec::Kind::traction) {
       e["tx"] = l.tx;
       e["ty"] = l.ty;
+    } else if (l.kind == LoadSpec::Kind::follower) {
+      e["q"] = l.q;
     } else {
       e["fx"] = l.fx;
       e["fy"] = l.fy;
@@ -494,9 +533,13 @@ nlohmann::json Deck::resolved() const {
     j["analysis"]["dt"] = analysis.dt;
     j["analysis"]["mass_damping"] = analysis.mass_damping;
   }
-  if (analysis.kind == AnalysisSpec::Kind::relaxation) {
+  if (analysis.kind == AnalysisSpec::Kind::relaxation || analysis.kind == AnalysisSpec::Kind::nonlinear) {
     j["analysis"]["tolerance"] = analysis.tolerance;
     j["analysis"]["max_iterations"] = analysis.max_iterations;
+  }
+  if (analysis.kind == AnalysisSpec::Kind::nonlinear) {
+    j["analysis"]["load_steps"] = analysis.load_steps;
+    j["analysis"]["forces"] = to_string(analysis.forces);
   }
   if (fracture)
     j["fracture"] = {{"measure", fracture->measure == StrainMeasure::normal ? "normal" : "principal"},

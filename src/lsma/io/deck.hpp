@@ -56,10 +56,12 @@ struct SupportSpec {
 };
 
 struct LoadSpec {
-  enum class Kind { total, nodal, traction } kind = Kind::total;
+  enum class Kind { total, nodal, traction, follower } kind = Kind::total;
   SetRef set;
   double fx = 0.0, fy = 0.0, moment = 0.0;  // total/nodal: [N], [N], [N m]
   double tx = 0.0, ty = 0.0;                // traction [Pa]
+  double q = 0.0;   // follower: [N/m] per unit reference edge length, along the current outward normal
+  SourcePos type_pos;                       // the 'type' value (or the table), for refusals
   TimeFunction time;                        // dynamic analyses scale the load by time(t)
 };
 
@@ -84,12 +86,15 @@ struct FractureSpec {
 };
 
 struct AnalysisSpec {
-  enum class Kind { static_solve, dynamic, relaxation } kind = Kind::static_solve;
+  enum class Kind { static_solve, dynamic, relaxation, nonlinear } kind = Kind::static_solve;
+  /// nonlinear: the objective spring forces Newton uses (docs/large_deformation.md).
+  enum class Forces { element, node_frame } forces = Forces::element;
+  long load_steps = 10;        // nonlinear: equal load-factor steps to the full load
   double end_time = 0.0;       // dynamic [s]
   double dt = 0.0;             // dynamic [s]; 0 = 0.9 x the stable limit
   double mass_damping = 0.0;   // dynamic: alpha [1/s] of f = -alpha m v
-  double tolerance = 1e-10;    // relaxation: relative force residual
-  long max_iterations = 1'000'000;  // relaxation
+  double tolerance = 1e-10;    // relaxation, nonlinear: relative force residual
+  long max_iterations = 1'000'000;  // relaxation; nonlinear: per Newton solve (default 25)
   SourcePos pos;               // the [analysis] table (or the dt value), for run-time refusals
 };
 
@@ -139,6 +144,7 @@ std::string to_string(ProbeSpec::Quantity q);
 std::string to_string(ProbeSpec::Stat s);
 std::string to_string(LoadSpec::Kind k);
 std::string to_string(AnalysisSpec::Kind k);
+std::string to_string(AnalysisSpec::Forces f);
 nlohmann::json to_json(const TimeFunction& f);
 
 }  // namespace lsma

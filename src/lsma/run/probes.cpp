@@ -1,6 +1,7 @@
 #include "lsma/run/probes.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "lsma/core/error.hpp"
@@ -42,12 +43,37 @@ double evaluate_probe(const ProbeSpec& probe, const std::vector<int>& nodes, con
   return probe.stat == ProbeSpec::Stat::mean ? acc / nodes.size() : acc;
 }
 
+double finite_section_rotation(const std::vector<int>& nodes, const TriMesh& mesh, const double* u, const double* v) {
+  // The rotation of the best rigid fit (2D Procrustes) of the set's current points to their
+  // reference points: theta = atan2(sum X' x x', sum X' . x'), primes relative to centroids.
+  double X = 0, Y = 0, x = 0, y = 0;
+  for (int a : nodes) {
+    X += mesh.x[a];
+    Y += mesh.y[a];
+    x += mesh.x[a] + u[a];
+    y += mesh.y[a] + v[a];
+  }
+  X /= nodes.size(), Y /= nodes.size(), x /= nodes.size(), y /= nodes.size();
+  double cross = 0, dot = 0;
+  for (int a : nodes) {
+    const double RX = mesh.x[a] - X, RY = mesh.y[a] - Y, cx = mesh.x[a] + u[a] - x, cy = mesh.y[a] + v[a] - y;
+    cross += RX * cy - RY * cx;
+    dot += RX * cx + RY * cy;
+  }
+  return std::atan2(cross, dot);
+}
+
 std::vector<ProbeValue> evaluate_probes(const Problem& p) {
   std::vector<ProbeValue> out;
   const auto& nd = p.lattice.nodes;
-  for (const auto& probe : p.deck.probes)
-    out.push_back({probe.name, evaluate_probe(probe, p.sets.at(probe.set.name), p.mesh, nd.u.data(),
-                                              nd.v.data(), nd.phi.data())});
+  const bool finite = p.deck.analysis.kind == AnalysisSpec::Kind::nonlinear;
+  for (const auto& probe : p.deck.probes) {
+    const auto& nodes = p.sets.at(probe.set.name);
+    if (finite && probe.quantity == ProbeSpec::Quantity::section_rotation)
+      out.push_back({probe.name, finite_section_rotation(nodes, p.mesh, nd.u.data(), nd.v.data())});
+    else
+      out.push_back({probe.name, evaluate_probe(probe, nodes, p.mesh, nd.u.data(), nd.v.data(), nd.phi.data())});
+  }
   return out;
 }
 

@@ -147,6 +147,14 @@ Problem build_problem(const Deck& deck) {
     const auto& l = deck.loads[k];
     const std::string key = "load[" + std::to_string(k + 1) + "].set";
     const auto& nodes = resolve_set(l.set, deck, p.mesh, p.sets, key);
+    if (l.kind == LoadSpec::Kind::follower) {
+      p.follower_loads.push_back(follower_load_on(p.mesh, nodes, l.q, has_rotation(deck.model)));
+      if (p.follower_loads.back().edges.empty())
+        throw InputError(l.set.pos, "key '" + key + "': set \"" + l.set.name +
+                                        "\" holds no boundary edge (a follower load needs two "
+                                        "neighbouring boundary points)");
+      continue;
+    }
     BoundaryConditions one(p.mesh.n_nodes());  // this load alone, for its time function
     switch (l.kind) {
       case LoadSpec::Kind::total: add_total_load(one, nodes, l.fx, l.fy, l.moment); break;
@@ -157,6 +165,7 @@ Problem build_problem(const Deck& deck) {
                                           "\" holds no boundary edge (a traction needs two "
                                           "neighbouring boundary points)");
         break;
+      case LoadSpec::Kind::follower: break;  // above
     }
     TimedLoad timed;
     timed.fn = l.time;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lsma/bc/boundary_conditions.hpp"
+#include "lsma/bc/follower_load.hpp"
 #include "lsma/bc/histories.hpp"
 #include "lsma/fem/fe_assembly.hpp"
 #include "lsma/io/deck.hpp"
@@ -28,8 +29,9 @@ struct Problem {
   double max_block_row_sum = 0;                  // Eq. 19 check of the mapping
   std::map<std::string, std::vector<int>> sets;  // every set the deck refers to, resolved
   BoundaryConditions bc;                 // supports and loads at full amplitude (static)
-  std::vector<TimedLoad> timed_loads;    // one per deck load, with its time function
+  std::vector<TimedLoad> timed_loads;    // one per deck load (follower loads aside), with its time function
   std::vector<PrescribedMotion> motions; // supports (held at their value) and [[motion]]s
+  std::vector<FollowerLoad> follower_loads;  // type = "follower" loads (nonlinear analysis), not in bc
   PhaseTimes times;
 };
 

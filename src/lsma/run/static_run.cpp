@@ -3,20 +3,81 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 
 #include "lsma/core/error.hpp"
+#include "lsma/dynamics/element_corotated_forces.hpp"
 #include "lsma/io/atomic_file.hpp"
 #include "lsma/io/vtu_writer.hpp"
 #include "lsma/run/probes.hpp"
+#include "lsma/statics/load_stepping.hpp"
 
 namespace lsma {
+
+namespace {
+
+// Newton over the deck's load levels: dead loads and follower loads scaled by the load
+// factor k / load_steps, each level from the previous equilibrium (step_load_factor halves a
+// step that fails). Section rotations are unwrapped from level to level, past +-pi.
+void run_nonlinear(Problem& p, StaticRun& run) {
+  const AnalysisSpec& a = p.deck.analysis;
+  std::optional<ElementBlocks> elements;
+  NewtonOptions options;
+  options.tolerance = a.tolerance;
+  options.max_iterations = static_cast<int>(a.max_iterations);
+  if (a.forces == AnalysisSpec::Forces::element) {
+    elements = element_blocks(p.mesh, p.fe, p.lattice);
+    options.elements = &*elements;
+  }
+  const LoadsAtFactor loads_at = [&p](double lambda) -> ExternalForces {
+    return [&p, lambda](const Lattice& L, const Complex* u, const Complex* v, Complex* fx, Complex* fy, Complex* m) {
+      for (int i = 0; i < L.n_nodes(); ++i) {
+        fx[i] += lambda * p.bc.fx[i];
+        fy[i] += lambda * p.bc.fy[i];
+        m[i] += lambda * p.bc.moment[i];
+      }
+      for (const auto& f : p.follower_loads) add_follower_forces(f, L.nodes, u, v, lambda, fx, fy, m);
+    };
+  };
+  std::vector<double> unwrapped;  // the previous level's probe values, for section rotations
+  double lambda_done = 0;
+  for (long k = 1; k <= a.load_steps; ++k) {
+    const double lambda = static_cast<double>(k) / static_cast<double>(a.load_steps);
+    const LoadStepResult step =
+        step_load_factor(p.lattice, p.bc.prescribed, loads_at, lambda_done, lambda, options, 1e-6);
+    lambda_done = lambda;
+    LoadLevel level;
+    level.load_factor = lambda;
+    level.newton_iterations = step.iterations;
+    level.step_cuts = step.cuts;
+    level.relative_residual = step.last.relative_residual;
+    level.probes = evaluate_probes(p);
+    for (std::size_t r = 0; r < level.probes.size(); ++r) {
+      if (p.deck.probes[r].quantity != ProbeSpec::Quantity::section_rotation) continue;
+      double& theta = level.probes[r].value;
+      const double before = unwrapped.empty() ? 0.0 : unwrapped[r];
+      theta += 2 * M_PI * std::round((before - theta) / (2 * M_PI));
+    }
+    unwrapped.clear();
+    for (const auto& pr : level.probes) unwrapped.push_back(pr.value);
+    run.levels.push_back(std::move(level));
+  }
+  run.solution.u = p.lattice.nodes.u;
+  run.solution.v = p.lattice.nodes.v;
+  run.solution.phi = p.lattice.nodes.phi;
+  run.solution.relative_residual = run.levels.back().relative_residual;
+}
+
+}  // namespace
 
 StaticRun run_static(Problem& p) {
   StaticRun run;
   const auto t0 = std::chrono::steady_clock::now();
-  if (p.deck.analysis.kind == AnalysisSpec::Kind::relaxation) {
+  if (p.deck.analysis.kind == AnalysisSpec::Kind::nonlinear) {
+    run_nonlinear(p, run);
+  } else if (p.deck.analysis.kind == AnalysisSpec::Kind::relaxation) {
     run.relaxation = relax_to_equilibrium(p.lattice, p.bc, p.deck.analysis.tolerance, p.deck.analysis.max_iterations);
     if (!run.relaxation->converged)
       throw SolveError("dynamic relaxation did not converge: relative force residual " +
@@ -34,13 +95,23 @@ StaticRun run_static(Problem& p) {
     p.lattice.nodes.phi = run.solution.phi;
   }
   p.times.solve = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  run.probes = evaluate_probes(p);
+  run.probes = run.levels.empty() ? evaluate_probes(p) : run.levels.back().probes;
   return run;
 }
 
 nlohmann::json run_summary(const Problem& p, const StaticRun& run) {
   nlohmann::json j = summary_header(p);
-  if (run.relaxation)
+  if (!run.levels.empty()) {
+    j["solver"] = {{"kind", "Newton over load levels (complex-step tangent, SparseLU)"},
+                   {"forces", to_string(p.deck.analysis.forces)},
+                   {"relative_residual", run.solution.relative_residual},
+                   {"levels", nlohmann::json::array()}};
+    for (const auto& l : run.levels)
+      j["solver"]["levels"].push_back({{"load_factor", l.load_factor},
+                                       {"newton_iterations", l.newton_iterations},
+                                       {"step_cuts", l.step_cuts},
+                                       {"relative_residual", l.relative_residual}});
+  } else if (run.relaxation)
     j["solver"] = {{"kind", "dynamic relaxation"},
                    {"iterations", run.relaxation->iterations},
                    {"relative_residual", run.relaxation->relative_residual}};
@@ -62,6 +133,23 @@ void write_static_outputs(const std::string& dir, Problem& p, const StaticRun& r
   if (p.deck.output.vtu)
     out.add("lattice.vtu", lattice_vtu(p.lattice, run.solution.u.data(), run.solution.v.data(),
                                        run.solution.phi.data()));
+  if (!run.levels.empty()) {
+    std::string csv = "load_factor,newton_iterations,step_cuts,relative_residual";
+    for (const auto& pr : run.levels.front().probes) csv += "," + pr.name;
+    csv += "\n";
+    char buf[64];
+    for (const auto& l : run.levels) {
+      std::snprintf(buf, sizeof buf, "%.9g,%d,%d,%.3e", l.load_factor, l.newton_iterations, l.step_cuts,
+                    l.relative_residual);
+      csv += buf;
+      for (const auto& pr : l.probes) {
+        std::snprintf(buf, sizeof buf, ",%.12g", pr.value);
+        csv += buf;
+      }
+      csv += "\n";
+    }
+    out.add("levels.csv", std::move(csv));
+  }
   p.times.output = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.add("summary.json", run_summary(p, run).dump(2) + "\n");
   out.commit();

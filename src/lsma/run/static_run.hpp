@@ -14,20 +14,32 @@
 
 namespace lsma {
 
-struct StaticRun {
-  StaticSolution solution;
-  std::optional<RelaxationResult> relaxation;  // when solved by dynamic relaxation
+/// One load level of a nonlinear analysis: the equilibrium at load factor k / load_steps.
+struct LoadLevel {
+  double load_factor = 0;
+  int newton_iterations = 0;  // every attempt of the level, failed ones included
+  int step_cuts = 0;          // halvings of the level's step
+  double relative_residual = 0;
   std::vector<ProbeValue> probes;
 };
 
-/// The static answer of the problem: a sparse direct solve, or dynamic relaxation when the
-/// deck asks for analysis type "relaxation" (SolveError if it does not converge).
+struct StaticRun {
+  StaticSolution solution;
+  std::optional<RelaxationResult> relaxation;  // when solved by dynamic relaxation
+  std::vector<LoadLevel> levels;               // nonlinear analysis
+  std::vector<ProbeValue> probes;
+};
+
+/// The static answer of the problem: a sparse direct solve, dynamic relaxation when the
+/// deck asks for analysis type "relaxation", or Newton over load levels with objective
+/// spring forces and follower loads for "nonlinear" (SolveError if it does not converge).
 StaticRun run_static(Problem& problem);
 
 /// summary.json of a run: counts, resolved deck, timings, probes, solver figures.
 nlohmann::json run_summary(const Problem& problem, const StaticRun& run);
 
-/// Writes DIR/summary.json and (if enabled) DIR/lattice.vtu, after everything succeeded.
+/// Writes DIR/summary.json, DIR/levels.csv (nonlinear) and (if enabled) DIR/lattice.vtu,
+/// after everything succeeded.
 void write_static_outputs(const std::string& dir, Problem& problem, const StaticRun& run);
 
 }  // namespace lsma

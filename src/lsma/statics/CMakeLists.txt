@@ -1,1 +1,1 @@
-target_sources(lsma_lib PRIVATE static_solver.cpp newton_solver.cpp)
+target_sources(lsma_lib PRIVATE static_solver.cpp newton_solver.cpp load_stepping.cpp)

@@ -15,6 +15,7 @@
 #include "lsma/dynamics/element_corotated_forces.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/structured_mesh.hpp"
+#include "lsma/statics/load_stepping.hpp"
 #include "lsma/statics/newton_solver.hpp"
 #include "lsma/verify/elastica.hpp"
 #include "lsma/verify/plot_script.hpp"
@@ -64,31 +65,17 @@ FollowerResult run_follower(const FollowerCase& c) {
   for (std::size_t k = 0; k < levels.size(); ++k) {
     const double q0 = levels[k];
     // Newton from the previous level; a level that does not converge is split in halves.
-    NewtonResult nr;
-    double target = q0, from = q_done;
-    Lattice saved = lat;
-    int total_iterations = 0;
-    while (true) {
-      const double scale = target;
-      ExternalForces ext = [&](const Lattice& L, const Complex* u, const Complex* v, Complex* fx, Complex* fy,
-                               Complex* m) { add_follower_forces(load, L.nodes, u, v, scale, fx, fy, m); };
-      NewtonOptions opt;
-      opt.tolerance = 1e-10;
-      opt.max_iterations = 25;
-      opt.elements = &elements;
-      nr = solve_nonlinear_static(lat, clamp.prescribed, ext, opt);
-      total_iterations += nr.iterations;
-      if (nr.converged && target == q0) break;
-      if (nr.converged) {  // reached an intermediate level: continue to q0
-        from = target;
-        saved = lat;
-        target = q0;
-        continue;
-      }
-      lat = saved;  // back off
-      target = 0.5 * (from + target);
-      if (target - from < 1e-3) throw SolveError("follower study: Newton failed near q0 = " + std::to_string(target));
-    }
+    const LoadsAtFactor loads_at = [&](double scale) -> ExternalForces {
+      return [&load, scale](const Lattice& L, const Complex* u, const Complex* v, Complex* fx, Complex* fy,
+                            Complex* m) { add_follower_forces(load, L.nodes, u, v, scale, fx, fy, m); };
+    };
+    NewtonOptions opt;
+    opt.tolerance = 1e-10;
+    opt.max_iterations = 25;
+    opt.elements = &elements;
+    const LoadStepResult step = step_load_factor(lat, clamp.prescribed, loads_at, q_done, q0, opt, 1e-3);
+    const NewtonResult& nr = step.last;
+    const int total_iterations = step.iterations;
     q_done = q0;
     FollowerRow r;
     r.q0 = q0;

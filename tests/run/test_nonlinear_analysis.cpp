@@ -59,6 +59,26 @@ TEST(NonlinearAnalysis, SmallLoadsGiveTheLinearSolve) {
   }
 }
 
+// Supports' values are scaled with the loads: a prescribed end displacement of 1e-6 of the
+// length reaches a quarter of its value at the first of four levels, and the linear answer
+// at the last.
+TEST(NonlinearAnalysis, PrescribedValuesAreScaledWithTheLoadFactor) {
+  auto deck = [](const std::string& analysis) {
+    return "[[material]]\nE = 210e9\nnu = 0.3\n"
+           "[mesh]\nkind = \"rectangle\"\nsize = [0.2, 0.02]\ncells = [20, 2]\n"
+           "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
+           "[[support]]\nset = \"right\"\nv = 2e-7\n"
+           "[[probe]]\nname = \"mid_v\"\nset = \"middle\"\nquantity = \"v\"\n"
+           "[sets.middle]\nnearest = [0.1, 0.01]\n"
+           "[analysis]\n" + analysis;
+  };
+  const double linear = probe(run_deck(deck("type = \"static\"\n")), "mid_v");
+  ASSERT_GT(std::abs(linear), 1e-8);
+  const StaticRun nonlinear = run_deck(deck("type = \"nonlinear\"\nload_steps = 4\n"));
+  EXPECT_NEAR(nonlinear.levels[0].probes[0].value, 0.25 * linear, 1e-5 * std::abs(linear));
+  EXPECT_NEAR(probe(nonlinear, "mid_v"), linear, 1e-5 * std::abs(linear));
+}
+
 // The paper's follower-load cantilever (§6.2; l = 10 m, h = 0.1 m, b = 1 m, E = 1.2e6 Pa,
 // nu = 0, EI = 100 N m^2) at q0 = q l^3 / EI = 10: the tip swings round by 1.56 rad. The
 // lattice's tip approaches the elastica's with refinement, at second order.

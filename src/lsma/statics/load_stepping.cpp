@@ -13,8 +13,10 @@ LoadStepResult step_load_factor(Lattice& lat, const std::vector<PrescribedDof>& 
   LoadStepResult out;
   double target = to;
   Lattice saved = lat;  // the last equilibrium reached
+  std::vector<PrescribedDof> at = prescribed;
   while (true) {
-    out.last = solve_nonlinear_static(lat, prescribed, loads_at(target), options);
+    for (std::size_t r = 0; r < at.size(); ++r) at[r].value = target * prescribed[r].value;
+    out.last = solve_nonlinear_static(lat, at, loads_at(target), options);
     out.iterations += out.last.iterations;
     if (out.last.converged && target == to) return out;
     if (out.last.converged) {  // an intermediate factor: on to the target from here

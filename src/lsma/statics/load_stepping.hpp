@@ -19,7 +19,9 @@ struct LoadStepResult {
   int cuts = 0;        // how many times a step was halved
 };
 
-/// From the lattice's equilibrium at load factor `from` to the one at `to`: Newton at `to`;
+/// From the lattice's equilibrium at load factor `from` to the one at `to`, with the
+/// prescribed values scaled by the factor too (`prescribed` holds them at factor 1; zero
+/// supports stay zero). Newton at `to`;
 /// if it fails, the lattice is restored and Newton aims at the midpoint of the remaining
 /// step, and so on; after each converged intermediate factor it aims at `to` again. Throws
 /// SolveError (with the factor reached) once the step would fall below min_step.

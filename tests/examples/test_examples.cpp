@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -114,15 +115,31 @@ TEST(Examples, StepLoadOvershootsToTwiceTheStaticDeflection) {
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line.rfind("time,step,kinetic_translational", 0), 0u) << line;
+  // Columns by name: the ledger has grown columns before (fracture_dissipation).
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) names.push_back(cell);
+  }
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    EXPECT_NE(it, names.end()) << name;
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  const std::size_t c_balance = column("energy_balance"), c_work = column("external_work"), c_tip = column("tip_v");
   double peak = 0, worst_balance = 0, work = 0;
   while (std::getline(csv, line)) {
     std::vector<double> f;
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(std::stod(cell));
-    peak = std::max(peak, f.back());          // tip_v, the only probe
-    worst_balance = std::max(worst_balance, std::abs(f[7]));
-    work = f[5];
+    ASSERT_EQ(f.size(), names.size()) << line;
+    peak = std::max(peak, f[c_tip]);
+    worst_balance = std::max(worst_balance, std::abs(f[c_balance]));
+    work = f[c_work];
   }
+  std::printf("step load: peak / static deflection %.4f, worst |balance| %.2e of the final work\n", peak / v_static,
+              worst_balance / work);
+  EXPECT_GT(work, 0.0);
   EXPECT_GT(peak / v_static, 1.85);
   EXPECT_LE(peak / v_static, 2.0);
   EXPECT_LT(worst_balance / work, 1e-5);

@@ -318,6 +318,23 @@ TEST_F(Cli, NonlinearAnalysisThatCannotConvergeIsASolveError) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// The nonlinear analysis checks the supports as the linear solve does: a clamp that holds
+// u and v but no phi leaves Allman's equal-rotation mode free, and Newton's LU would not
+// always say so.
+TEST_F(Cli, NonlinearAnalysisReportsFreeModesOfTheSupports) {
+  const fs::path out = dir_ / "out";
+  const CliResult r = run(deck("free.toml",
+                               "[[material]]\nE = 1e9\nnu = 0.3\n"
+                               "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+                               "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\"]\n"
+                               "[[load]]\nset = \"right\"\nfy = -1.0\n"
+                               "[analysis]\ntype = \"nonlinear\"\nforces = \"node_frame\"\n"),
+                          out);
+  EXPECT_EQ(r.exit_code, 3);  // a solve error
+  EXPECT_NE(r.err.find("equal-rotation"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(Cli, RunWithoutOutIsRefusedByTheOptionParser) {
   const CliResult r = lsma("run " + quoted(deck("good.toml", good_deck).string()));
   EXPECT_NE(r.exit_code, 0);

@@ -229,6 +229,17 @@ const std::vector<BadDeck> bad_decks = {
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[analysis]\ntype = \"nonlinear\"\nforces = \"beam\"\n",
      10, 10, {"analysis.forces", "\"beam\" is not one of"}},
+    {"BornModelInANonlinearAnalysisIsRefused", Level::deck,
+     "[model]\nelement = \"born\"\n"
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[analysis]\ntype = \"nonlinear\"\n",
+     11, 8, {"analysis.type", "born", "not objective"}},
+    {"HugeMaxIterationsAreRefused", Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[analysis]\ntype = \"nonlinear\"\nmax_iterations = 4294967297\n",
+     10, 18, {"analysis.max_iterations", "[1, 100000]"}},
     {"LoadStepsInALinearAnalysisAreRefused", Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"

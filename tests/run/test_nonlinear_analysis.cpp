@@ -46,16 +46,19 @@ std::string small_load_deck(const std::string& analysis) {
 TEST(NonlinearAnalysis, SmallLoadsGiveTheLinearSolve) {
   const StaticRun linear = run_deck(small_load_deck("type = \"static\"\n"));
   for (const char* forces : {"element", "node_frame"}) {
+    // The default ten levels: the first carries a tenth of an already small load, which
+    // converges only if the forces' round-off scales with the displacements.
     const StaticRun nonlinear =
-        run_deck(small_load_deck("type = \"nonlinear\"\nload_steps = 2\nforces = \"" + std::string(forces) + "\"\n"));
-    ASSERT_EQ(nonlinear.levels.size(), 2u);
-    EXPECT_DOUBLE_EQ(nonlinear.levels[0].load_factor, 0.5);
+        run_deck(small_load_deck("type = \"nonlinear\"\nforces = \"" + std::string(forces) + "\"\n"));
+    ASSERT_EQ(nonlinear.levels.size(), 10u);
+    EXPECT_DOUBLE_EQ(nonlinear.levels[4].load_factor, 0.5);
     const double v_lin = probe(linear, "tip_v"), r_lin = probe(linear, "tip_rotation");
     ASSERT_LT(std::abs(v_lin), 1e-5);
     EXPECT_NEAR(probe(nonlinear, "tip_v"), v_lin, 1e-5 * std::abs(v_lin)) << forces;
     EXPECT_NEAR(probe(nonlinear, "tip_rotation"), r_lin, 1e-5 * std::abs(r_lin)) << forces;
     // half the load, half the answer
-    EXPECT_NEAR(nonlinear.levels[0].probes[0].value, 0.5 * v_lin, 1e-5 * std::abs(v_lin)) << forces;
+    EXPECT_NEAR(nonlinear.levels[4].probes[0].value, 0.5 * v_lin, 1e-5 * std::abs(v_lin)) << forces;
+    for (const auto& level : nonlinear.levels) EXPECT_EQ(level.step_cuts, 0) << forces;
   }
 }
 

@@ -62,22 +62,28 @@ void element_corotated_forces(const ElementBlocks& eb, const NodeArrays& nodes, 
     // Deformation gradient F = [x1 - x0, x2 - x0] [X1 - X0, X2 - X0]^-1; its rotation angle.
     const double A11 = nodes.x0[t[1]] - nodes.x0[t[0]], A12 = nodes.x0[t[2]] - nodes.x0[t[0]];
     const double A21 = nodes.y0[t[1]] - nodes.y0[t[0]], A22 = nodes.y0[t[2]] - nodes.y0[t[0]];
-    const double det = A11 * A22 - A12 * A21;
+    const double det = A11 * A22 - A12 * A21;  // A = [X1 - X0, X2 - X0]
     const double I11 = A22 / det, I12 = -A12 / det, I21 = -A21 / det, I22 = A11 / det;
-    const T b11 = A11 + u[t[1]] - u[t[0]], b12 = A12 + u[t[2]] - u[t[0]];
-    const T b21 = A21 + v[t[1]] - v[t[0]], b22 = A22 + v[t[2]] - v[t[0]];
-    const T F11 = b11 * I11 + b12 * I21, F12 = b11 * I12 + b12 * I22;
-    const T F21 = b21 * I11 + b22 * I21, F22 = b21 * I12 + b22 * I22;
-    const T omega = frame_atan2(F21 - F12, F11 + F22);
+    // F = I + H with H the displacement gradient, formed from the displacements alone: adding
+    // the reference edges and taking them off again would leave a round-off floor of the
+    // reference geometry's size in the forces (no small load could converge in Newton).
+    const T du1 = u[t[1]] - u[t[0]], du2 = u[t[2]] - u[t[0]];
+    const T dv1 = v[t[1]] - v[t[0]], dv2 = v[t[2]] - v[t[0]];
+    const T H11 = du1 * I11 + du2 * I21, H12 = du1 * I12 + du2 * I22;
+    const T H21 = dv1 * I11 + dv2 * I21, H22 = dv1 * I12 + dv2 * I22;
+    const T omega = frame_atan2(H21 - H12, 2.0 + H11 + H22);
     const T c = cos(omega), s = sin(omega);
+    // cos - 1 without cancelling: -sin^2 / (1 + cos) while cos > 0 (no further sin or cos)
+    const T c_minus_1 = std::real(c) > 0 ? T(-(s * s) / (1.0 + c)) : T(c - 1.0);
     T g[3][3] = {};
     for (int k = 0; k < 6; ++k) {
       const int a = pairs[k][0], b = pairs[k][1];
       if (eb.broken[3 * e + edge_of_pair[k]]) continue;  // a broken spring carries nothing
       const int na = t[a], nb = t[b];
       const double X = nodes.x0[nb] - nodes.x0[na], Y = nodes.y0[nb] - nodes.y0[na];
-      const T ex = X + u[nb] - u[na], ey = Y + v[nb] - v[na];
-      T d0 = c * ex + s * ey - X, d1 = -s * ex + c * ey - Y;
+      const T dx = u[nb] - u[na], dy = v[nb] - v[na];
+      // R(omega)^T (X + d) - X, with cos - 1 taken apart from the reference edge
+      T d0 = c_minus_1 * X + s * Y + c * dx + s * dy, d1 = -s * X + c_minus_1 * Y - s * dx + c * dy;
       const T d2 = phi[nb] - phi[na];
       if (eb.phi_offsets) {
         const T o = frame_offset(phi[na], omega);

@@ -9,8 +9,9 @@
 //   w(t) = v(t) + (4 a(t) - a(t-dt)) dt / 6,
 // Beeman's two updates are exactly  x(t+dt) = x(t) + w(t) dt,  w(t+dt) = w(t) + a(t+dt) dt,
 // and v(t+dt) = w(t+dt) - 2/3 a(t+dt) dt + 1/6 a(t) dt is formed only when asked for (from
-// this and the previous step's forces). Same positions and velocities up to round-off, and
-// the step streams 2 arrays per DOF instead of 4 (docs/dynamics.md, docs/performance.md).
+// this and the previous step's forces). Same positions and velocities up to round-off; per
+// DOF the position pass reads 2 arrays instead of 4, the velocity pass reads 2 and writes 1
+// instead of 4 and 3 (plus 1/m) (docs/dynamics.md, docs/performance.md).
 // Loads scale with time functions; node sets can follow prescribed displacement or velocity
 // histories. The energy ledger (kinetic, elastic, external work, damping) is kept as the run
 // goes. Setup (time step, masks, load lists) happens once; step() only reads prepared data.
@@ -88,6 +89,8 @@ class ExplicitDynamics {
   double dt() const { return dt_; }
   const TimeStepBound& bound() const { return bound_; }
   EnergyLedger energy() const;
+  /// Velocities of one DOF at the current time. In the lean form they are formed on demand:
+  /// fetch them again after each step() (the reference stays valid, its contents go stale).
   const std::vector<double>& velocity(int dof) const;
   const std::vector<double>& internal_force(int dof) const { return fint_[dof]; }
 

@@ -364,6 +364,9 @@ void read_analysis(const TomlTable& root, Deck& deck) {
     }
   }
   if (a.kind == AnalysisSpec::Kind::nonlinear) {
+    if (deck.model == ElementModel::born)
+      t->fail("type", "the born model is not objective (it is the contrast of the rotation study): a nonlinear "
+                      "analysis needs lsma, cst or opt");
     if (auto steps = t->integer("load_steps")) {
       if (*steps < 1) t->fail("load_steps", "must be >= 1");
       a.load_steps = static_cast<long>(*steps);
@@ -378,7 +381,7 @@ void read_analysis(const TomlTable& root, Deck& deck) {
     if (!(a.tolerance > 0 && a.tolerance < 1)) t->fail("tolerance", "must lie in (0, 1)");
     a.max_iterations = 25;
     if (auto it = t->integer("max_iterations")) {
-      if (*it < 1) t->fail("max_iterations", "must be >= 1");
+      if (*it < 1 || *it > 100000) t->fail("max_iterations", "must lie in [1, 100000] (Newton iterations per solve)");
       a.max_iterations = static_cast<long>(*it);
     }
   }

@@ -23,6 +23,7 @@ namespace {
 // step that fails). Section rotations are unwrapped from level to level, past +-pi.
 void run_nonlinear(Problem& p, StaticRun& run) {
   const AnalysisSpec& a = p.deck.analysis;
+  check_supports(p.lattice, p.bc.prescribed);  // Newton's LU would not always see a free mode
   std::optional<ElementBlocks> elements;
   NewtonOptions options;
   options.tolerance = a.tolerance;

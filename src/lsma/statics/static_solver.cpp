@@ -99,23 +99,31 @@ Eigen::SparseMatrix<double> assemble_lattice_stiffness(const Lattice& lat) {
   return K;
 }
 
-StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc) {
-  const int n = lat.n_nodes();
+void check_supports(const Lattice& lat, const std::vector<PrescribedDof>& prescribed) {
   const int nd = dofs_per_node(lat.model);
-  const int N = nd * n;
-  std::vector<char> is_prescribed(N, 0);
-  Eigen::VectorXd d = Eigen::VectorXd::Zero(N);
-  for (const auto& p : bc.prescribed) {
-    if (p.dof >= nd) continue;  // phi is no DOF of cst
-    is_prescribed[nd * p.node + p.dof] = 1;
-    d[nd * p.node + p.dof] = p.value;
-  }
+  std::vector<char> is_prescribed(nd * static_cast<std::size_t>(lat.n_nodes()), 0);
+  for (const auto& p : prescribed)
+    if (p.dof < nd) is_prescribed[nd * p.node + p.dof] = 1;  // phi is no DOF of cst
   if (const std::string modes = free_modes(lat, is_prescribed, nd); !modes.empty()) {
     std::string hint;
     if (modes.find("equal-rotation") != std::string::npos)
       hint = " For the lsma (Allman) model an unsupported phi leaves the equal-rotation mode "
              "free: hold phi on at least one node (e.g. fix = [\"u\", \"v\", \"phi\"] on the clamp).";
     throw SolveError("singular stiffness: the supports leave free the " + modes + "." + hint);
+  }
+}
+
+StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc) {
+  const int n = lat.n_nodes();
+  const int nd = dofs_per_node(lat.model);
+  const int N = nd * n;
+  check_supports(lat, bc.prescribed);
+  std::vector<char> is_prescribed(N, 0);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(N);
+  for (const auto& p : bc.prescribed) {
+    if (p.dof >= nd) continue;  // phi is no DOF of cst
+    is_prescribed[nd * p.node + p.dof] = 1;
+    d[nd * p.node + p.dof] = p.value;
   }
   std::vector<int> free_index(N, -1);
   int n_free = 0;

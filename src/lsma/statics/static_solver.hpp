@@ -23,6 +23,10 @@ struct StaticSolution {
 /// Lattice stiffness in the model's active DOFs (dofs_per_node(lat.model) per node).
 Eigen::SparseMatrix<double> assemble_lattice_stiffness(const Lattice& lat);
 
+/// Throws SolveError naming the zero-energy modes of the intact lattice (translations, the
+/// rigid rotation, Allman's equal-rotation mode) that the prescribed DOFs leave free.
+void check_supports(const Lattice& lat, const std::vector<PrescribedDof>& prescribed);
+
 /// Solves for the DOFs that are not prescribed. For "cst", phi is not a DOF: phi
 /// prescriptions and moments are ignored and phi stays 0. Throws SolveError naming the
 /// likely cause when the supports leave a zero-energy mode free (a rigid motion, or for

@@ -116,6 +116,30 @@ void node_spring_forces(const SpringForceArrays& L, const double* __restrict u, 
 //   a = j:  f_a += S^T D = sum_r D_r (row r of S),  with D = d_b - d_a.
 // Each node's sum still has one fixed order, so results do not depend on the thread count;
 // they differ from the SSE2 path in the last bits (fused multiply-adds, another order).
+// sum_r D_r (row r of S): the term S^T D of a spring at its node j, rows s0, s1, s2.
+__attribute__((target("avx2,fma"))) inline __m256d j_side_term_avx2(__m256d s0, __m256d s1, __m256d s2, double d0,
+                                                                     double d1, double d2) {
+  __m256d t = _mm256_mul_pd(s0, _mm256_set1_pd(d0));
+  t = _mm256_fmadd_pd(s1, _mm256_set1_pd(d1), t);
+  return _mm256_fmadd_pd(s2, _mm256_set1_pd(d2), t);
+}
+
+// Node a's force from its i-side row sums r0, r1, r2 (lanes summed here; their fourth lanes
+// are 0, D has no fourth component) and its j-side sum fj. The node loop and the sweep both
+// end with it, so they combine the lanes in one order.
+__attribute__((target("avx2,fma"))) inline void store_node_force_avx2(__m256d r0, __m256d r1, __m256d r2, __m256d fj,
+                                                                       double* __restrict fu, double* __restrict fv,
+                                                                       double* __restrict fphi, int a) {
+  const __m256d h01 = _mm256_hadd_pd(r0, r1);  // (r0_0+r0_1, r1_0+r1_1, r0_2+r0_3, r1_2+r1_3)
+  const __m256d h2 = _mm256_hadd_pd(r2, r2);   // (r2_0+r2_1, -, r2_2+r2_3, -)
+  const __m128d xy = _mm_add_pd(_mm256_castpd256_pd128(h01), _mm256_extractf128_pd(h01, 1));
+  const double z = _mm_cvtsd_f64(_mm256_castpd256_pd128(h2)) + _mm_cvtsd_f64(_mm256_extractf128_pd(h2, 1));
+  const __m128d f = _mm_add_pd(xy, _mm256_castpd256_pd128(fj));
+  _mm_store_sd(fu + a, f);
+  _mm_storeh_pd(fv + a, f);
+  fphi[a] = z + _mm_cvtsd_f64(_mm256_extractf128_pd(fj, 1));
+}
+
 __attribute__((target("avx2,fma"))) inline void node_spring_forces_avx2(const SpringForceArrays& L,
                                                                  const double* __restrict u,
                                                                  const double* __restrict v,
@@ -137,10 +161,8 @@ __attribute__((target("avx2,fma"))) inline void node_spring_forces_avx2(const Sp
     const __m256d s2 = _mm256_maskload_pd(S + 6, first3);  // no read past the last block
     if (sl & 1) {  // a is node j, b is node i
       const int b = L.si[s];
-      __m256d t = _mm256_mul_pd(s0, _mm256_set1_pd(u[b] - ua));
-      t = _mm256_fmadd_pd(s1, _mm256_set1_pd(v[b] - va), t);
-      t = _mm256_fmadd_pd(s2, _mm256_set1_pd(phi[b] - pa), t);
-      fj = _mm256_add_pd(fj, t);  // one add per slot on the loop-carried chain
+      // one add per slot on the loop-carried chain
+      fj = _mm256_add_pd(fj, j_side_term_avx2(s0, s1, s2, u[b] - ua, v[b] - va, phi[b] - pa));
     } else {  // a is node i, b is node j
       const int b = L.sj[s];
       const __m256d d = _mm256_sub_pd(_mm256_set_pd(0.0, phi[b], v[b], u[b]), da);
@@ -149,16 +171,7 @@ __attribute__((target("avx2,fma"))) inline void node_spring_forces_avx2(const Sp
       r2 = _mm256_fmadd_pd(s2, d, r2);
     }
   }
-  // lane sums of r0, r1, r2 (their fourth lanes are 0: D has no fourth component)
-  const __m256d h01 = _mm256_hadd_pd(r0, r1);  // (r0_0+r0_1, r1_0+r1_1, r0_2+r0_3, r1_2+r1_3)
-  const __m256d h2 = _mm256_hadd_pd(r2, r2);   // (r2_0+r2_1, -, r2_2+r2_3, -)
-  const __m128d xy = _mm_add_pd(_mm256_castpd256_pd128(h01), _mm256_extractf128_pd(h01, 1));
-  const double z = _mm_cvtsd_f64(_mm256_castpd256_pd128(h2)) + _mm_cvtsd_f64(_mm256_extractf128_pd(h2, 1));
-  const __m128d fj_xy = _mm256_castpd256_pd128(fj);
-  const __m128d f = _mm_add_pd(xy, fj_xy);
-  _mm_store_sd(fu + a, f);
-  _mm_storeh_pd(fv + a, f);
-  fphi[a] = z + _mm_cvtsd_f64(_mm256_extractf128_pd(fj, 1));
+  store_node_force_avx2(r0, r1, r2, fj, fu, fv, fphi, a);
 }
 
 __attribute__((target("avx2,fma"))) void spring_forces_avx2(const SpringForceArrays& L, const double* u,
@@ -168,15 +181,12 @@ __attribute__((target("avx2,fma"))) void spring_forces_avx2(const SpringForceArr
   for (int a = 0; a < n; ++a) node_spring_forces_avx2(L, u, v, phi, fu, fv, fphi, a);
 }
 
-// j-side term of spring s at its node j, D = d_j - d_i:  S^T (-D) = -(sum_r D_r row r), the
-// same bits as node_spring_forces_avx2's t at node j (negation is exact), subtracted from j's
+// j-side term of spring s at its node j, from D = d_j - d_i: S^T (-D) = -j_side_term(D),
+// with the bits of the node loop's term at node j (negation is exact), subtracted from j's
 // entry of the ring (4 lanes per node).
 __attribute__((target("avx2,fma"))) inline void subtract_j_side(double* __restrict entry, __m256d s0, __m256d s1,
                                                                   __m256d s2, double du, double dv, double dp) {
-  __m256d t = _mm256_mul_pd(s0, _mm256_set1_pd(du));
-  t = _mm256_fmadd_pd(s1, _mm256_set1_pd(dv), t);
-  t = _mm256_fmadd_pd(s2, _mm256_set1_pd(dp), t);
-  _mm256_storeu_pd(entry, _mm256_sub_pd(_mm256_loadu_pd(entry), t));
+  _mm256_storeu_pd(entry, _mm256_sub_pd(_mm256_loadu_pd(entry), j_side_term_avx2(s0, s1, s2, du, dv, dp)));
 }
 
 // The same forces as spring_forces_avx2, bit for bit, with each spring visited once instead
@@ -230,18 +240,10 @@ __attribute__((target("avx2,fma"))) void spring_sweep_avx2(const SpringForceArra
         r2 = _mm256_fmadd_pd(s2, d, r2);
         if (b < end) subtract_j_side(ring + 4 * (b & mask), s0, s1, s2, du, dv, dp);
       }
-      // as at the end of node_spring_forces_avx2, with fj = a's ring entry
-      double* entry = ring + 4 * (a & mask);
+      double* entry = ring + 4 * (a & mask);  // fj: a's j-side sum
       const __m256d fj = _mm256_loadu_pd(entry);
       _mm256_storeu_pd(entry, _mm256_setzero_pd());  // free for node a + ring_size
-      const __m256d h01 = _mm256_hadd_pd(r0, r1);
-      const __m256d h2 = _mm256_hadd_pd(r2, r2);
-      const __m128d xy = _mm_add_pd(_mm256_castpd256_pd128(h01), _mm256_extractf128_pd(h01, 1));
-      const double z = _mm_cvtsd_f64(_mm256_castpd256_pd128(h2)) + _mm_cvtsd_f64(_mm256_extractf128_pd(h2, 1));
-      const __m128d f = _mm_add_pd(xy, _mm256_castpd256_pd128(fj));
-      _mm_store_sd(fu + a, f);
-      _mm_storeh_pd(fv + a, f);
-      fphi[a] = z + _mm_cvtsd_f64(_mm256_extractf128_pd(fj, 1));
+      store_node_force_avx2(r0, r1, r2, fj, fu, fv, fphi, a);
     }
   }
 }

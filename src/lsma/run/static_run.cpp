@@ -42,7 +42,6 @@ void run_nonlinear(Problem& p, StaticRun& run) {
       for (const auto& f : p.follower_loads) add_follower_forces(f, L.nodes, u, v, lambda, fx, fy, m);
     };
   };
-  std::vector<double> unwrapped;  // the previous level's probe values, for section rotations
   double lambda_done = 0;
   for (long k = 1; k <= a.load_steps; ++k) {
     const double lambda = static_cast<double>(k) / static_cast<double>(a.load_steps);
@@ -55,14 +54,12 @@ void run_nonlinear(Problem& p, StaticRun& run) {
     level.step_cuts = step.cuts;
     level.relative_residual = step.last.relative_residual;
     level.probes = evaluate_probes(p);
-    for (std::size_t r = 0; r < level.probes.size(); ++r) {
+    for (std::size_t r = 0; r < level.probes.size(); ++r) {  // continuous from the level before
       if (p.deck.probes[r].quantity != ProbeSpec::Quantity::section_rotation) continue;
       double& theta = level.probes[r].value;
-      const double before = unwrapped.empty() ? 0.0 : unwrapped[r];
+      const double before = run.levels.empty() ? 0.0 : run.levels.back().probes[r].value;
       theta += 2 * M_PI * std::round((before - theta) / (2 * M_PI));
     }
-    unwrapped.clear();
-    for (const auto& pr : level.probes) unwrapped.push_back(pr.value);
     run.levels.push_back(std::move(level));
   }
   run.solution.u = p.lattice.nodes.u;

@@ -117,6 +117,22 @@ TEST(NonlinearAnalysis, FollowerLoadedCantileverApproachesTheElastica) {
   EXPECT_LT(rotation_errors[1], rotation_errors[0] / 3.0);
 }
 
+// At q0 = 40 the end section turns by 3.70 rad, past pi: levels.csv and the probes must
+// carry the rotation on continuously (opt is close to the elastica on a coarse lattice).
+TEST(NonlinearAnalysis, SectionRotationIsContinuousPastPi) {
+  std::string deck = follower_deck(100, 2);
+  auto set = [&deck](const std::string& from, const std::string& to) { deck.replace(deck.find(from), from.size(), to); };
+  set("element = \"lsma\"", "element = \"opt\"");
+  set("q = 1.0", "q = 4.0");
+  set("load_steps = 5", "load_steps = 20");
+  const StaticRun run = run_deck(deck);
+  const double ref = follower_elastica({40.0}).front().tip_rotation;
+  ASSERT_GT(ref, M_PI);
+  EXPECT_NEAR(probe(run, "tip_rotation"), ref, 0.05);
+  for (std::size_t k = 1; k < run.levels.size(); ++k)
+    EXPECT_GT(run.levels[k].probes[2].value, run.levels[k - 1].probes[2].value) << "level " << k;
+}
+
 TEST(NonlinearAnalysis, FiniteSectionRotationIsTheRigidRotationAtAnyAngle) {
   TriMesh mesh;
   mesh.x = {1.0, 1.0, 1.0};

@@ -5,14 +5,13 @@
 //   lsma verify [STUDY...] --out DIR   the paper's verification studies -> DIR/report.md
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
-#include <memory>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "lsma/core/error.hpp"
 #include "lsma/io/deck.hpp"
@@ -32,8 +31,8 @@ lsma::ProgressFn progress_printer() {
   return [tty, last_tenth](const lsma::ProgressInfo& p) {
     const double pct = 100.0 * p.step / std::max(1L, p.total_steps);
     char line[160];
-    std::snprintf(line, sizeof line, "[%5.1f%%] step %ld/%ld  %.3g steps/s  %.0f s left", pct, p.step,
-                  p.total_steps, p.steps_per_second, p.seconds_left);
+    std::snprintf(line, sizeof line, "[%5.1f%%] step %ld/%ld  %.3g steps/s  %.0f s left", pct,
+                  p.step, p.total_steps, p.steps_per_second, p.seconds_left);
     if (tty) {
       std::fprintf(stderr, "\r%s\033[K%s", line, p.step == p.total_steps ? "\n" : "");
     } else if (const long tenth = static_cast<long>(pct / 10.0); tenth > *last_tenth) {
@@ -43,41 +42,48 @@ lsma::ProgressFn progress_printer() {
   };
 }
 
-int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::string& out_dir, bool quiet) {
+int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::string& out_dir,
+                    bool quiet) {
   const auto r = lsma::run_dynamic(p, out_dir, quiet ? lsma::ProgressFn{} : progress_printer());
   if (!quiet) {
-    std::printf("%s: %d nodes, %d springs, %ld steps of %.4g s (limit %.4g s), energy balance %.2e J\n",
-                deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), r.steps, r.dt, r.dt_limit,
-                r.energy.balance());
+    std::printf(
+        "%s: %d nodes, %d springs, %ld steps of %.4g s (limit %.4g s), energy balance %.2e J\n",
+        deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), r.steps, r.dt, r.dt_limit,
+        r.energy.balance());
     for (const auto& pr : r.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
     std::printf("wrote %s/summary.json, timeseries.csv%s\n", out_dir.c_str(),
-                r.frames > 0 ? ", lattice.pvd and frames/" : p.deck.output.vtu ? " and lattice.vtu" : "");
+                r.frames > 0        ? ", lattice.pvd and frames/"
+                : p.deck.output.vtu ? " and lattice.vtu"
+                                    : "");
   }
   return 0;
 }
 
 int cmd_run(const std::string& deck_path, const std::string& out_dir, bool quiet) {
   lsma::Problem p = lsma::build_problem(lsma::read_deck(deck_path));
-  if (p.deck.analysis.kind == lsma::AnalysisSpec::Kind::dynamic) return cmd_run_dynamic(p, deck_path, out_dir, quiet);
+  if (p.deck.analysis.kind == lsma::AnalysisSpec::Kind::dynamic)
+    return cmd_run_dynamic(p, deck_path, out_dir, quiet);
   const lsma::StaticRun run = lsma::run_static(p);
   lsma::write_static_outputs(out_dir, p, run);
   if (!quiet) {
     if (!run.levels.empty()) {
       int iterations = 0, cuts = 0;
       for (const auto& l : run.levels) iterations += l.newton_iterations, cuts += l.step_cuts;
-      std::printf("%s: %d nodes, %d springs, Newton over %zu load levels: %d iterations, %d step cuts, "
-                  "final residual %.1e\n",
-                  deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), run.levels.size(), iterations, cuts,
-                  run.solution.relative_residual);
+      std::printf(
+          "%s: %d nodes, %d springs, Newton over %zu load levels: %d iterations, %d step cuts, "
+          "final residual %.1e\n",
+          deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), run.levels.size(),
+          iterations, cuts, run.solution.relative_residual);
     } else if (run.relaxation)
       std::printf("%s: %d nodes, %d springs, dynamic relaxation: %ld iterations, residual %.1e\n",
-                  deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), run.relaxation->iterations,
-                  run.relaxation->relative_residual);
+                  deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(),
+                  run.relaxation->iterations, run.relaxation->relative_residual);
     else
       std::printf("%s: %d nodes, %d springs, solve backward error %.1e\n", deck_path.c_str(),
                   p.lattice.n_nodes(), p.lattice.n_springs(), run.solution.backward_error);
     for (const auto& pr : run.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
-    std::printf("wrote %s/summary.json%s%s\n", out_dir.c_str(), run.levels.empty() ? "" : ", levels.csv",
+    std::printf("wrote %s/summary.json%s%s\n", out_dir.c_str(),
+                run.levels.empty() ? "" : ", levels.csv",
                 p.deck.output.vtu ? " and lattice.vtu" : "");
   }
   return 0;
@@ -87,7 +93,8 @@ int cmd_audit(const std::string& deck_path, unsigned seed) {
   const lsma::Deck deck = lsma::read_deck(deck_path);
   lsma::Problem p = lsma::build_problem(deck);
   const auto a = lsma::audit_mapping(p.mesh, p.fe, p.lattice, p.max_block_row_sum, seed);
-  std::printf("deck                %s\n%s", deck_path.c_str(), lsma::to_text(a, p.fe.model).c_str());
+  std::printf("deck                %s\n%s", deck_path.c_str(),
+              lsma::to_text(a, p.fe.model).c_str());
   return 0;
 }
 
@@ -101,18 +108,23 @@ int main(int argc, char** argv) {
   std::string deck, out_dir;
   bool quiet = false;
   unsigned seed = 1;
-  auto* run = app.add_subcommand("run", "run a deck's analysis; writes DIR/summary.json, DIR/lattice.vtu (and, dynamic, DIR/timeseries.csv, DIR/lattice.pvd)");
+  auto* run = app.add_subcommand("run",
+                                 "run a deck's analysis; writes DIR/summary.json, DIR/lattice.vtu "
+                                 "(and, dynamic, DIR/timeseries.csv, DIR/lattice.pvd)");
   run->add_option("deck", deck, "TOML input deck (see docs/deck.md)")->required();
-  run->add_option("--out", out_dir, "output directory (created; files are replaced atomically)")->required();
+  run->add_option("--out", out_dir, "output directory (created; files are replaced atomically)")
+      ->required();
   run->add_flag("--quiet,-q", quiet, "print nothing on success");
 
-  auto* audit = app.add_subcommand("audit", "check that the springs reproduce K*delta of the FE model");
+  auto* audit =
+      app.add_subcommand("audit", "check that the springs reproduce K*delta of the FE model");
   audit->add_option("deck", deck, "TOML input deck")->required();
   audit->add_option("--seed", seed, "seed of the random delta")->capture_default_str();
 
   std::vector<std::string> names;
   std::string verify_out = "verify-out";
-  auto* verify = app.add_subcommand("verify", "run the paper's verification studies (all when none is named)");
+  auto* verify =
+      app.add_subcommand("verify", "run the paper's verification studies (all when none is named)");
   std::string study_list;
   for (const auto& s : lsma::studies()) study_list += "\n  " + s.name + ": " + s.summary;
   verify->add_option("studies", names, "studies to run:" + study_list);

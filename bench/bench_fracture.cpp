@@ -30,12 +30,14 @@ void BM_BreakPass(benchmark::State& state, lsma::StrainMeasure measure) {
   omp_set_num_threads(static_cast<int>(state.range(1)));
   lsma::Lattice lat = lattice(lsma::ElementModel::lsma, state.range(0));
   const lsma::TriMesh mesh;  // only the cst principal measure reads triangles
-  lsma::BreakPass pass(lat, mesh, std::vector<double>(static_cast<std::size_t>(lat.n_springs()), 1.0), measure);
+  lsma::BreakPass pass(
+      lat, mesh, std::vector<double>(static_cast<std::size_t>(lat.n_springs()), 1.0), measure);
   std::vector<lsma::BreakEvent> log;
   const auto& nd = lat.nodes;
   double seconds = 0;
   for (auto _ : state) {
-    seconds += timed(state, [&] { pass.run(lat, nd.u.data(), nd.v.data(), nd.phi.data(), 0.0, 0, log); });
+    seconds +=
+        timed(state, [&] { pass.run(lat, nd.u.data(), nd.v.data(), nd.phi.data(), 0.0, 0, log); });
     benchmark::ClobberMemory();
   }
   if (!log.empty()) state.SkipWithError("a spring broke: the benchmark measures quiet steps");
@@ -56,10 +58,15 @@ int main(int argc, char** argv) {
   const std::vector<long> sizes = lsma_bench::sizes_from_args(argc, argv, args);
   for (long nodes : sizes)
     for (int threads : {1, 2}) {
-      for (auto* b : {benchmark::RegisterBenchmark("BM_BreakPass/normal", BM_BreakPass, lsma::StrainMeasure::normal),
-                      benchmark::RegisterBenchmark("BM_BreakPass/principal", BM_BreakPass, lsma::StrainMeasure::principal),
+      for (auto* b : {benchmark::RegisterBenchmark("BM_BreakPass/normal", BM_BreakPass,
+                                                   lsma::StrainMeasure::normal),
+                      benchmark::RegisterBenchmark("BM_BreakPass/principal", BM_BreakPass,
+                                                   lsma::StrainMeasure::principal),
                       benchmark::RegisterBenchmark("BM_NodeFrameKernel", BM_NodeFrameKernel)})
-        b->Args({nodes, threads})->ArgNames({"nodes", "threads"})->UseManualTime()->Unit(benchmark::kMillisecond);
+        b->Args({nodes, threads})
+            ->ArgNames({"nodes", "threads"})
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond);
     }
   return lsma_bench::run_benchmarks(args);
 }

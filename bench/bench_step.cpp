@@ -9,8 +9,9 @@
 // (DiagonalPattern::one_way): the topology of the triangular network, 6 neighbours per
 // interior node, about 3 springs per node, the same count LAMMPS gets from
 // bench/lammps_compare.sh. The counter ns_per_spring_step is wall time per iteration divided
-// by the number of springs (wall time, manual timing). The lattice is built once per (model, size), outside the timed
-// loops; --nodes=N (before the Google Benchmark flags) replaces the default sizes by one.
+// by the number of springs (wall time, manual timing). The lattice is built once per (model, size),
+// outside the timed loops; --nodes=N (before the Google Benchmark flags) replaces the default sizes
+// by one.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -67,9 +68,13 @@ int main(int argc, char** argv) {
     for (long nodes : sizes)
       for (int threads : {1, 2}) {
         // Step first: it copies the lattice, the kernel then reuses the cached one.
-        for (auto* b : {benchmark::RegisterBenchmark(("BM_Step/" + name).c_str(), BM_Step, model),
-                        benchmark::RegisterBenchmark(("BM_Kernel/" + name).c_str(), BM_Kernel, model)})
-          b->Args({nodes, threads})->ArgNames({"nodes", "threads"})->UseManualTime()->Unit(benchmark::kMillisecond);
+        for (auto* b :
+             {benchmark::RegisterBenchmark(("BM_Step/" + name).c_str(), BM_Step, model),
+              benchmark::RegisterBenchmark(("BM_Kernel/" + name).c_str(), BM_Kernel, model)})
+          b->Args({nodes, threads})
+              ->ArgNames({"nodes", "threads"})
+              ->UseManualTime()
+              ->Unit(benchmark::kMillisecond);
       }
   }
   return lsma_bench::run_benchmarks(args);

@@ -20,7 +20,9 @@ namespace lsma_bench {
 
 using lsma::ElementModel;
 
-inline int grid_side(long nodes) { return std::max(2, static_cast<int>(std::lround(std::sqrt(static_cast<double>(nodes))))); }
+inline int grid_side(long nodes) {
+  return std::max(2, static_cast<int>(std::lround(std::sqrt(static_cast<double>(nodes)))));
+}
 
 // One lattice kept at a time: the benchmarks of one (model, size) run one after another.
 inline const lsma::Lattice& lattice(ElementModel model, long nodes) {
@@ -39,7 +41,8 @@ inline const lsma::Lattice& lattice(ElementModel model, long nodes) {
     fe.plane = lsma::PlaneState::stress;
     fe.thickness = 0.01;
     fe.region_material = {lsma::Material{"steel", 210e9, 0.3, 7800}};
-    cached = std::make_unique<lsma::Lattice>(lsma::map_fe_to_springs(lsma::rectangle_mesh(spec), fe).lattice);
+    cached = std::make_unique<lsma::Lattice>(
+        lsma::map_fe_to_springs(lsma::rectangle_mesh(spec), fe).lattice);
     // A small smooth displacement field so that the springs carry force and the lattice moves.
     auto& nd = cached->nodes;
     for (int a = 0; a < nd.size(); ++a) {
@@ -69,7 +72,8 @@ inline void set_counters(benchmark::State& state, const lsma::Lattice& lat, doub
   state.counters["nodes"] = lat.n_nodes();
   state.counters["springs"] = m;
   state.counters["threads"] = static_cast<double>(state.range(1));
-  state.counters["ns_per_spring_step"] = seconds * 1e9 / (static_cast<double>(state.iterations()) * m);
+  state.counters["ns_per_spring_step"] =
+      seconds * 1e9 / (static_cast<double>(state.iterations()) * m);
 }
 
 /// Times kernel.compute(lat, u, v, phi, fu, fv, fphi) at the lattice's displacements: the
@@ -83,7 +87,8 @@ void time_force_kernel(benchmark::State& state, const lsma::Lattice& lat, Kernel
   double seconds = 0;
   for (auto _ : state) {
     seconds += timed(state, [&] {
-      kernel.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), fu.data(), fv.data(), fphi.data());
+      kernel.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), fu.data(), fv.data(),
+                     fphi.data());
     });
     benchmark::DoNotOptimize(fu.data());
     benchmark::ClobberMemory();

@@ -9,12 +9,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -73,8 +72,8 @@ class Cli : public ::testing::Test {
 
   CliResult lsma(const std::string& args) const {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = quoted(LSMA_EXE) + " " + args + " >" + quoted(out.string()) + " 2>" +
-                            quoted(err.string());
+    const std::string cmd =
+        quoted(LSMA_EXE) + " " + args + " >" + quoted(out.string()) + " 2>" + quoted(err.string());
     CliResult r;
     r.exit_code = exit_status(std::system(cmd.c_str()));
     r.out = read_text(out);
@@ -124,7 +123,9 @@ long long xml_attribute(const std::string& xml, const std::string& attr) {
   return std::stoll(m[1].str());
 }
 
-bool python3_available() { return exit_status(std::system("python3 -c pass >/dev/null 2>&1")) == 0; }
+bool python3_available() {
+  return exit_status(std::system("python3 -c pass >/dev/null 2>&1")) == 0;
+}
 
 TEST_F(Cli, GoodDeckWritesSummaryAndVtu) {
   const fs::path out = dir_ / "out";
@@ -193,7 +194,8 @@ TEST_F(Cli, GoodDeckWritesSummaryAndVtu) {
 
 TEST_F(Cli, VtuIsSkippedWhenSwitchedOff) {
   const fs::path out = dir_ / "out";
-  const CliResult r = run(deck("novtu.toml", std::string(good_deck) + "[output]\nvtu = false\n"), out);
+  const CliResult r =
+      run(deck("novtu.toml", std::string(good_deck) + "[output]\nvtu = false\n"), out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::is_regular_file(out / "summary.json"));
   EXPECT_FALSE(fs::exists(out / "lattice.vtu"));
@@ -211,28 +213,33 @@ void PrintTo(const BadCliDeck& c, std::ostream* os) { *os << c.name; }
 const std::vector<BadCliDeck> bad_cli_decks = {
     {"SyntaxError", "[model\n", 1, 7, "TOML syntax error"},
     {"UnknownModelKey", "[model]\nelemnt = \"cst\"\n", 2, 1, "unknown key 'model.elemnt'"},
-    {"NuAtHalfInPlaneStrain", "[model]\nplane = \"strain\"\n[[material]]\nE = 1e9\nnu = 0.5\n", 5, 6,
-     "key 'material[1].nu'"},
+    {"NuAtHalfInPlaneStrain", "[model]\nplane = \"strain\"\n[[material]]\nE = 1e9\nnu = 0.5\n", 5,
+     6, "key 'material[1].nu'"},
     // Relative mesh files are looked up beside the deck; the message gives the resolved path.
-    {"MissingGmshFile", "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"gmsh\"\nfile = \"meshes/none.msh\"\n",
-     6, 8, "meshes/none.msh\" does not exist"},
+    {"MissingGmshFile",
+     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"gmsh\"\nfile = \"meshes/none.msh\"\n", 6, 8,
+     "meshes/none.msh\" does not exist"},
     {"UndefinedSet",
-     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [2, 2]\n"
+     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = "
+     "[2, 2]\n"
      "[[support]]\nset = \"clamp\"\nfix = [\"u\", \"v\", \"phi\"]\n",
      9, 7, "key 'support[1].set'"},
     {"SectionRotationOnOnePoint",
-     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [2, 2]\n"
+     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = "
+     "[2, 2]\n"
      "[sets.p]\nnearest = [1.0, 0.5]\n"
      "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
      "[[probe]]\nname = \"rot\"\nset = \"p\"\nquantity = \"section_rotation\"\n",
      15, 7, "key 'probe[1].set'"},
     // Run-time refusals of a dynamic analysis still point at the deck and leave nothing.
     {"TimeStepAboveTheStableLimit",
-     "[[material]]\nE = 1e9\nnu = 0.3\ndensity = 1000.0\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [2, 2]\n"
+     "[[material]]\nE = 1e9\nnu = 0.3\ndensity = 1000.0\n[mesh]\nkind = \"rectangle\"\nsize = "
+     "[1.0, 1.0]\ncells = [2, 2]\n"
      "[analysis]\ntype = \"dynamic\"\nend_time = 1.0\ndt = 1.0\n",
      12, 6, "exceeds the stable limit"},
     {"DynamicAnalysisWithoutDensity",
-     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [2, 2]\n"
+     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = "
+     "[2, 2]\n"
      "[analysis]\ntype = \"dynamic\"\nend_time = 1.0\n",
      8, 1, "density > 0"},
 };
@@ -255,7 +262,9 @@ TEST_P(CliBadDeck, FailsWithOnePositionedLineAndNoOutput) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Bad, CliBadDeck, ::testing::ValuesIn(bad_cli_decks),
-                         [](const ::testing::TestParamInfo<BadCliDeck>& i) { return std::string(i.param.name); });
+                         [](const ::testing::TestParamInfo<BadCliDeck>& i) {
+                           return std::string(i.param.name);
+                         });
 
 // The worked example of docs/deck.md must stay a deck that runs.
 TEST_F(Cli, DocumentedExampleDeckRuns) {
@@ -266,7 +275,8 @@ TEST_F(Cli, DocumentedExampleDeckRuns) {
   const auto end = doc.find("```", begin + open.size());
   ASSERT_NE(end, std::string::npos);
   const fs::path out = dir_ / "out";
-  const CliResult r = run(deck("example.toml", doc.substr(begin + open.size(), end - begin - open.size())), out);
+  const CliResult r =
+      run(deck("example.toml", doc.substr(begin + open.size(), end - begin - open.size())), out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
   EXPECT_EQ(s["nodes"], 41 * 11);
@@ -305,14 +315,15 @@ TEST_F(Cli, UnheldPhiIsReportedAsTheEqualRotationMode) {
 // writes nothing.
 TEST_F(Cli, NonlinearAnalysisThatCannotConvergeIsASolveError) {
   const fs::path out = dir_ / "out";
-  const CliResult r = run(deck("newton.toml",
-                               "[model]\nthickness = 1.0\n[[material]]\nE = 1.2e6\nnu = 0.0\n"
-                               "[mesh]\nkind = \"rectangle\"\nsize = [10.0, 0.1]\ncells = [50, 1]\n"
-                               "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
-                               "[[load]]\nset = \"top\"\ntype = \"follower\"\nq = 1.0\n"
-                               "[analysis]\ntype = \"nonlinear\"\nload_steps = 1\nmax_iterations = 1\n"
-                               "tolerance = 1e-14\n"),
-                          out);
+  const CliResult r =
+      run(deck("newton.toml",
+               "[model]\nthickness = 1.0\n[[material]]\nE = 1.2e6\nnu = 0.0\n"
+               "[mesh]\nkind = \"rectangle\"\nsize = [10.0, 0.1]\ncells = [50, 1]\n"
+               "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
+               "[[load]]\nset = \"top\"\ntype = \"follower\"\nq = 1.0\n"
+               "[analysis]\ntype = \"nonlinear\"\nload_steps = 1\nmax_iterations = 1\n"
+               "tolerance = 1e-14\n"),
+          out);
   EXPECT_EQ(r.exit_code, 3);  // a solve error
   EXPECT_NE(r.err.find("Newton failed to go beyond load factor"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));

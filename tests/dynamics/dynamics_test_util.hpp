@@ -40,7 +40,8 @@ inline SmallLattice steel_plate(ElementModel model, double lx, double ly, int nx
 /// Clamps (u, v, phi = 0) on a node set, as prescribed motions.
 inline std::vector<PrescribedMotion> clamp(const std::vector<int>& nodes) {
   std::vector<PrescribedMotion> m;
-  for (int dof = 0; dof < 3; ++dof) m.push_back({PrescribedMotion::Kind::displacement, nodes, dof, 0.0, {}});
+  for (int dof = 0; dof < 3; ++dof)
+    m.push_back({PrescribedMotion::Kind::displacement, nodes, dof, 0.0, {}});
   return m;
 }
 

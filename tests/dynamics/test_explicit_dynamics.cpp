@@ -164,7 +164,8 @@ TEST(ExplicitDynamics, DampedVibrationLosesEnergyAndTheLedgerBalances) {
   EXPECT_LT(e.total(), 0.5 * e0);
   EXPECT_GT(e.damping_dissipation, 0.5 * e0);
   EXPECT_LT(std::abs(e.balance()) / e0, 1e-4);
-  std::printf("damped: energy left %.2e of E0, |balance| %.2e of E0\n", e.total() / e0, std::abs(e.balance()) / e0);
+  std::printf("damped: energy left %.2e of E0, |balance| %.2e of E0\n", e.total() / e0,
+              std::abs(e.balance()) / e0);
 }
 
 // The bar below: clamped on the left, its right end pulled at 0.05 m/s (ramped on over
@@ -198,7 +199,8 @@ TEST(ExplicitDynamics, WorkOfPrescribedVelocityAndLoadsBalancesTheEnergy) {
   const EnergyLedger e = sim.energy();
   EXPECT_GT(e.external_work, 0.0);
   EXPECT_LT(std::abs(e.balance()) / e.external_work, 1e-3);
-  std::printf("driven end and load: |balance| %.2e of the external work\n", std::abs(e.balance()) / e.external_work);
+  std::printf("driven end and load: |balance| %.2e of the external work\n",
+              std::abs(e.balance()) / e.external_work);
   EXPECT_NEAR(p.lattice.nodes.u[p.mesh.node_groups.at("right")[0]], 0.05 * (sim.time() - 1e-5),
               1e-12);
 }
@@ -226,7 +228,8 @@ TEST(ExplicitDynamics, ResultsAreBitIdenticalForOneAndTwoThreads) {
     }
     omp_set_num_threads(omp_get_num_procs());
     ASSERT_EQ(results[0].size(), results[1].size());
-    EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(double)), 0)
+    EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(double)),
+              0)
         << "damping " << damping;
   }
 }
@@ -247,7 +250,8 @@ TEST(ExplicitDynamics, LeanFormFollowsBeemansFullStateToRoundOff) {
       DynamicsOptions o;
       o.full_beeman_state = full;
       ExplicitDynamics sim(p.lattice, {bar.load}, bar.motions, o);
-      for (int a = 0; a < p.mesh.n_nodes(); ++a) sim.set_velocity(a, 1, 0.01 * std::sin(9 * p.mesh.x[a]));
+      for (int a = 0; a < p.mesh.n_nodes(); ++a)
+        sim.set_velocity(a, 1, 0.01 * std::sin(9 * p.mesh.x[a]));
       Run r;
       for (int k = 0; k < 3000; ++k) {
         sim.step();
@@ -260,7 +264,8 @@ TEST(ExplicitDynamics, LeanFormFollowsBeemansFullStateToRoundOff) {
     }
     auto rel_diff = [](const std::vector<double>& a, const std::vector<double>& b) {
       double d = 0, s = 0;
-      for (std::size_t k = 0; k < a.size(); ++k) d = std::max(d, std::abs(a[k] - b[k])), s = std::max(s, std::abs(a[k]));
+      for (std::size_t k = 0; k < a.size(); ++k)
+        d = std::max(d, std::abs(a[k] - b[k])), s = std::max(s, std::abs(a[k]));
       return s > 0 ? d / s : d;
     };
     const Run &full = runs[0], &lean = runs[1];
@@ -272,13 +277,17 @@ TEST(ExplicitDynamics, LeanFormFollowsBeemansFullStateToRoundOff) {
       EXPECT_LT(rel_diff(full.vel_phi, lean.vel_phi), 1e-10) << to_string(model);
     }
     EXPECT_GT(full.e.external_work, 0.0);
-    EXPECT_NEAR(lean.e.kinetic_translational, full.e.kinetic_translational, 1e-10 * full.e.external_work);
+    EXPECT_NEAR(lean.e.kinetic_translational, full.e.kinetic_translational,
+                1e-10 * full.e.external_work);
     EXPECT_NEAR(lean.e.elastic, full.e.elastic, 1e-10 * full.e.external_work);
     EXPECT_NEAR(lean.e.external_work, full.e.external_work, 1e-10 * full.e.external_work);
     EXPECT_NEAR(lean.e.balance(), full.e.balance(), 1e-10 * full.e.external_work);
-    std::printf("%s: lean vs full state after 3000 steps: u %.1e, v %.1e, velocity %.1e, balance %.1e of the work\n",
-                to_string(model).c_str(), rel_diff(full.u, lean.u), rel_diff(full.v, lean.v),
-                rel_diff(full.vel_v, lean.vel_v), std::abs(lean.e.balance() - full.e.balance()) / full.e.external_work);
+    std::printf(
+        "%s: lean vs full state after 3000 steps: u %.1e, v %.1e, velocity %.1e, balance %.1e of "
+        "the work\n",
+        to_string(model).c_str(), rel_diff(full.u, lean.u), rel_diff(full.v, lean.v),
+        rel_diff(full.vel_v, lean.vel_v),
+        std::abs(lean.e.balance() - full.e.balance()) / full.e.external_work);
   }
 }
 
@@ -298,8 +307,8 @@ TEST(DynamicRelaxation, ReachesTheStaticSolution) {
       scale = std::max({scale, std::abs(s.u[a]), std::abs(s.v[a])});
     }
     EXPECT_LT(err / scale, 1e-6) << to_string(model) << " after " << r.iterations << " iterations";
-    std::printf("%s: relaxed within %.2e of the static solve, %ld iterations\n", to_string(model).c_str(), err / scale,
-                static_cast<long>(r.iterations));
+    std::printf("%s: relaxed within %.2e of the static solve, %ld iterations\n",
+                to_string(model).c_str(), err / scale, static_cast<long>(r.iterations));
   }
 }
 

@@ -21,13 +21,12 @@ struct Forces {
 };
 
 template <class Kernel>
-Forces forces(Kernel& k, const Lattice& lat, const std::vector<double>& u, const std::vector<double>& v,
-              const std::vector<double>& phi) {
+Forces forces(Kernel& k, const Lattice& lat, const std::vector<double>& u,
+              const std::vector<double>& v, const std::vector<double>& phi) {
   Forces f(lat.n_nodes());
   k.compute(lat, u.data(), v.data(), phi.data(), f.u.data(), f.v.data(), f.phi.data());
   return f;
 }
-
 
 std::vector<TriMesh> meshes() {
   std::vector<TriMesh> m;
@@ -58,29 +57,31 @@ TEST(NodeFrameForces, SmallDisplacementLimitEqualsFeStiffnessTimesDelta) {
   for (const TriMesh& m : meshes())
     for (auto model : {ElementModel::lsma, ElementModel::opt})
       for (auto frame : {NodeFrame::phi, NodeFrame::chords}) {
-    const FeModel fe = fe_for(m, model);
-    const Lattice lat = map_fe_to_springs(m, fe).lattice;
-    const int n = m.n_nodes();
-    std::mt19937_64 rng(3);
-    std::uniform_real_distribution<double> uni(-1, 1);
-    const double eps = 1e-5;  // third-order terms: eps^2 = 1e-10 relative
-    std::vector<double> u(n), v(n), phi(n);
-    Eigen::VectorXd d(3 * n);
-    for (int a = 0; a < n; ++a) d.segment<3>(3 * a) << uni(rng), uni(rng), uni(rng);
-    const Eigen::VectorXd Kd = assemble_fe_stiffness(m, fe) * d;
-    NodeFrameForceKernel k(frame);
-    Eigen::VectorXd fv = Eigen::VectorXd::Zero(3 * n);
-    for (double sign : {1.0, -1.0}) {
-      for (int a = 0; a < n; ++a) {
-        u[a] = sign * eps * d[3 * a];
-        v[a] = sign * eps * d[3 * a + 1];
-        phi[a] = sign * eps * d[3 * a + 2];
-      }
-      const Forces f = forces(k, lat, u, v, phi);
-      for (int a = 0; a < n; ++a) fv.segment<3>(3 * a) += sign / (2 * eps) * Eigen::Vector3d(f.u[a], f.v[a], f.phi[a]);
-    }
-    // The chord angle's own third-order terms make its limit a little less sharp.
-    EXPECT_LT((fv + Kd).norm() / Kd.norm(), frame == NodeFrame::phi ? 1e-9 : 1e-8) << m.source << " " << to_string(model);
+        const FeModel fe = fe_for(m, model);
+        const Lattice lat = map_fe_to_springs(m, fe).lattice;
+        const int n = m.n_nodes();
+        std::mt19937_64 rng(3);
+        std::uniform_real_distribution<double> uni(-1, 1);
+        const double eps = 1e-5;  // third-order terms: eps^2 = 1e-10 relative
+        std::vector<double> u(n), v(n), phi(n);
+        Eigen::VectorXd d(3 * n);
+        for (int a = 0; a < n; ++a) d.segment<3>(3 * a) << uni(rng), uni(rng), uni(rng);
+        const Eigen::VectorXd Kd = assemble_fe_stiffness(m, fe) * d;
+        NodeFrameForceKernel k(frame);
+        Eigen::VectorXd fv = Eigen::VectorXd::Zero(3 * n);
+        for (double sign : {1.0, -1.0}) {
+          for (int a = 0; a < n; ++a) {
+            u[a] = sign * eps * d[3 * a];
+            v[a] = sign * eps * d[3 * a + 1];
+            phi[a] = sign * eps * d[3 * a + 2];
+          }
+          const Forces f = forces(k, lat, u, v, phi);
+          for (int a = 0; a < n; ++a)
+            fv.segment<3>(3 * a) += sign / (2 * eps) * Eigen::Vector3d(f.u[a], f.v[a], f.phi[a]);
+        }
+        // The chord angle's own third-order terms make its limit a little less sharp.
+        EXPECT_LT((fv + Kd).norm() / Kd.norm(), frame == NodeFrame::phi ? 1e-9 : 1e-8)
+            << m.source << " " << to_string(model);
       }
 }
 
@@ -89,38 +90,39 @@ TEST(NodeFrameForces, SmallDisplacementLimitEqualsFeStiffnessTimesDelta) {
 TEST(NodeFrameForces, RigidRotationOfAnyAngleGivesNoForceIntactOrBroken) {
   for (const TriMesh& m : meshes())
     for (auto model : {ElementModel::lsma, ElementModel::opt})
-    for (double broken_fraction : {0.0, 0.1}) {
-      Lattice lat = map_fe_to_springs(m, fe_for(m, model)).lattice;
-      std::mt19937 rng(5);
-      std::uniform_real_distribution<double> uni(0, 1);
-      for (auto& st : lat.springs.state)
-        if (uni(rng) < broken_fraction) st = SpringState::broken;
-      const double scale = spring_force_scale(lat);
-      for (double deg : {1.0, 30.0, 90.0, 180.0}) {
-        const double t = deg * M_PI / 180.0;
-        const int n = m.n_nodes();
-        std::vector<double> u(n), v(n), phi(n, t);
-        for (int a = 0; a < n; ++a) {
-          u[a] = std::cos(t) * m.x[a] - std::sin(t) * m.y[a] - m.x[a] + 0.37;
-          v[a] = std::sin(t) * m.x[a] + std::cos(t) * m.y[a] - m.y[a] - 1.25;
+      for (double broken_fraction : {0.0, 0.1}) {
+        Lattice lat = map_fe_to_springs(m, fe_for(m, model)).lattice;
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<double> uni(0, 1);
+        for (auto& st : lat.springs.state)
+          if (uni(rng) < broken_fraction) st = SpringState::broken;
+        const double scale = spring_force_scale(lat);
+        for (double deg : {1.0, 30.0, 90.0, 180.0}) {
+          const double t = deg * M_PI / 180.0;
+          const int n = m.n_nodes();
+          std::vector<double> u(n), v(n), phi(n, t);
+          for (int a = 0; a < n; ++a) {
+            u[a] = std::cos(t) * m.x[a] - std::sin(t) * m.y[a] - m.x[a] + 0.37;
+            v[a] = std::sin(t) * m.x[a] + std::cos(t) * m.y[a] - m.y[a] - 1.25;
+          }
+          for (auto frame : {NodeFrame::phi, NodeFrame::chords}) {
+            NodeFrameForceKernel k(frame);
+            const Forces f = forces(k, lat, u, v, phi);
+            double worst = 0;
+            for (int a = 0; a < n; ++a)
+              worst = std::max({worst, std::abs(f.u[a]), std::abs(f.v[a]), std::abs(f.phi[a])});
+            EXPECT_LT(worst / scale, 1e-10) << m.source << " " << to_string(model) << " " << deg
+                                            << " deg, broken " << broken_fraction;
+          }
+          double strain = 0;
+          for (int s = 0; s < lat.n_springs(); ++s) {
+            double D[3];
+            node_frame_relative_displacement(lat, s, u.data(), v.data(), phi.data(), D);
+            strain = std::max(strain, std::hypot(D[0], D[1]) / lat.springs.length0[s]);
+          }
+          EXPECT_LT(strain, 1e-10) << m.source << " " << deg << " deg";
         }
-        for (auto frame : {NodeFrame::phi, NodeFrame::chords}) {
-          NodeFrameForceKernel k(frame);
-          const Forces f = forces(k, lat, u, v, phi);
-          double worst = 0;
-          for (int a = 0; a < n; ++a) worst = std::max({worst, std::abs(f.u[a]), std::abs(f.v[a]), std::abs(f.phi[a])});
-          EXPECT_LT(worst / scale, 1e-10) << m.source << " " << to_string(model) << " " << deg << " deg, broken "
-                                          << broken_fraction;
-        }
-        double strain = 0;
-        for (int s = 0; s < lat.n_springs(); ++s) {
-          double D[3];
-          node_frame_relative_displacement(lat, s, u.data(), v.data(), phi.data(), D);
-          strain = std::max(strain, std::hypot(D[0], D[1]) / lat.springs.length0[s]);
-        }
-        EXPECT_LT(strain, 1e-10) << m.source << " " << deg << " deg";
       }
-    }
 }
 
 // The linear springs acting on global differences are not objective at finite angles, and
@@ -138,7 +140,8 @@ TEST(NodeFrameForces, KernelEqualsTheReferenceUnderFiniteRotationAndStrain) {
       const int n = lat.n_nodes();
       std::mt19937_64 rng(13);
       std::uniform_real_distribution<double> uni(-1, 1);
-      for (auto& st : lat.springs.state) st = uni(rng) < -0.8 ? SpringState::broken : SpringState::intact;
+      for (auto& st : lat.springs.state)
+        st = uni(rng) < -0.8 ? SpringState::broken : SpringState::intact;
       const double theta = 0.5;  // about 29 degrees, plus a random strain of 1e-2
       std::vector<double> u(n), v(n), phi(n);
       for (int a = 0; a < n; ++a) {
@@ -149,7 +152,8 @@ TEST(NodeFrameForces, KernelEqualsTheReferenceUnderFiniteRotationAndStrain) {
         phi[a] = theta + 1e-2 * uni(rng);
       }
       Forces ref(n);
-      node_frame_forces_generic(lat, u.data(), v.data(), phi.data(), ref.u.data(), ref.v.data(), ref.phi.data(), frame);
+      node_frame_forces_generic(lat, u.data(), v.data(), phi.data(), ref.u.data(), ref.v.data(),
+                                ref.phi.data(), frame);
       NodeFrameForceKernel k(frame);
       omp_set_num_threads(1);
       const Forces one = forces(k, lat, u, v, phi);
@@ -163,7 +167,8 @@ TEST(NodeFrameForces, KernelEqualsTheReferenceUnderFiniteRotationAndStrain) {
         scale = std::max({scale, std::abs(ref.u[a]), std::abs(ref.v[a]), std::abs(ref.phi[a])});
       }
       ASSERT_GT(scale, 0);
-      EXPECT_LT(diff / scale, 1e-12) << to_string(model) << (frame == NodeFrame::phi ? " phi" : " chords");
+      EXPECT_LT(diff / scale, 1e-12)
+          << to_string(model) << (frame == NodeFrame::phi ? " phi" : " chords");
       EXPECT_EQ(one.u, two.u);
       EXPECT_EQ(one.v, two.v);
       EXPECT_EQ(one.phi, two.phi);
@@ -187,7 +192,8 @@ TEST(NodeFrameForces, GlobalDifferenceSpringsAndTheBornModelAreNotRotationInvari
     NodeFrameForceKernel frame;
     auto worst = [&](const Forces& f) {
       double w = 0;
-      for (int a = 0; a < n; ++a) w = std::max({w, std::abs(f.u[a]), std::abs(f.v[a]), std::abs(f.phi[a])});
+      for (int a = 0; a < n; ++a)
+        w = std::max({w, std::abs(f.u[a]), std::abs(f.v[a]), std::abs(f.phi[a])});
       return w;
     };
     const double f_born = worst(forces(linear, born, u, v, zero)) / spring_force_scale(born);
@@ -195,8 +201,10 @@ TEST(NodeFrameForces, GlobalDifferenceSpringsAndTheBornModelAreNotRotationInvari
     const double f_frame = worst(forces(frame, lsma, u, v, phi)) / spring_force_scale(lsma);
     EXPECT_GT(f_born, 0.05 * t) << "Born: spurious shear ~ k_s L theta";
     EXPECT_LT(f_frame, 1e-12);
-    if (t > 0.1) EXPECT_GT(f_linear, 1e-3) << "global-difference LSMA at 30 degrees";
-    else EXPECT_LT(f_linear, 1e-5) << "global-difference LSMA is objective to first order";
+    if (t > 0.1)
+      EXPECT_GT(f_linear, 1e-3) << "global-difference LSMA at 30 degrees";
+    else
+      EXPECT_LT(f_linear, 1e-5) << "global-difference LSMA is objective to first order";
   }
 }
 
@@ -244,7 +252,8 @@ TEST(NewtonSolver, SmallLoadReachesTheLinearStaticSolution) {
   for (int d = 0; d < 3; ++d) add_support(bc, m.node_groups.at("left"), d, 0.0);
   add_total_load(bc, m.node_groups.at("right"), 1.0, -2.0, 0.0);
   const StaticSolution s = solve_static(lat, bc);
-  ExternalForces ext = [&](const Lattice&, const Complex*, const Complex*, Complex* fx, Complex* fy, Complex* mz) {
+  ExternalForces ext = [&](const Lattice&, const Complex*, const Complex*, Complex* fx, Complex* fy,
+                           Complex* mz) {
     for (int a = 0; a < m.n_nodes(); ++a) {
       fx[a] += bc.fx[a];
       fy[a] += bc.fy[a];
@@ -294,7 +303,8 @@ TEST(NewtonSolver, SlenderCantileverWithChordFramesFollowsTheLinearLatticeAtMode
     Lattice lat = base;
     NewtonResult nr;
     for (double s : {0.5, 1.0}) {  // two load increments
-      ExternalForces ext = [&](const Lattice&, const Complex*, const Complex*, Complex*, Complex* fy, Complex*) {
+      ExternalForces ext = [&](const Lattice&, const Complex*, const Complex*, Complex*,
+                               Complex* fy, Complex*) {
         for (int a : m.node_groups.at("right")) fy[a] += s * F / m.node_groups.at("right").size();
       };
       NewtonOptions o;
@@ -367,7 +377,8 @@ TEST(SpringForces, ForcesAreMinusTheGradientOfTheEnergyWhereThereIsOne) {
       const double h = 1e-7;
       p[g] += h;
       q[g] -= h;
-      const double grad = which == 0 ? (energy_lsma(p) - energy_lsma(q)) / (2 * h) : (energy_born(p) - energy_born(q)) / (2 * h);
+      const double grad = which == 0 ? (energy_lsma(p) - energy_lsma(q)) / (2 * h)
+                                     : (energy_born(p) - energy_born(q)) / (2 * h);
       const double f = g % 3 == 0 ? fu[g / 3] : g % 3 == 1 ? fv[g / 3] : fp[g / 3];
       worst = std::max(worst, std::abs(f + grad));
       scale = std::max(scale, std::abs(grad));
@@ -390,68 +401,75 @@ namespace {
 TEST(ElementCorotatedForces, LinearLimitRigidRotationsAndBalance) {
   for (const TriMesh& m : meshes())
     for (auto model : {ElementModel::lsma, ElementModel::opt}) {
-    const FeModel fe = fe_for(m, model);
-    const Lattice lat = map_fe_to_springs(m, fe).lattice;
-    ElementBlocks eb = element_blocks(m, fe, lat);
-    const int n = m.n_nodes();
-    std::mt19937_64 rng(4);
-    std::uniform_real_distribution<double> uni(-1, 1);
-    Eigen::VectorXd d(3 * n);
-    for (int a = 0; a < n; ++a) d.segment<3>(3 * a) << uni(rng), uni(rng), uni(rng);
-    const Eigen::VectorXd Kd = assemble_fe_stiffness(m, fe) * d;
-    const double eps = 1e-6;  // third-order terms ~ (eps d / L)^2: 1e-10 for L ~ 0.1
-    std::vector<double> u(n), v(n), phi(n), fu(n), fv(n), fp(n);
-    Eigen::VectorXd f = Eigen::VectorXd::Zero(3 * n);
-    for (double sign : {1.0, -1.0}) {
-      for (int a = 0; a < n; ++a) {
-        u[a] = sign * eps * d[3 * a];
-        v[a] = sign * eps * d[3 * a + 1];
-        phi[a] = sign * eps * d[3 * a + 2];
+      const FeModel fe = fe_for(m, model);
+      const Lattice lat = map_fe_to_springs(m, fe).lattice;
+      ElementBlocks eb = element_blocks(m, fe, lat);
+      const int n = m.n_nodes();
+      std::mt19937_64 rng(4);
+      std::uniform_real_distribution<double> uni(-1, 1);
+      Eigen::VectorXd d(3 * n);
+      for (int a = 0; a < n; ++a) d.segment<3>(3 * a) << uni(rng), uni(rng), uni(rng);
+      const Eigen::VectorXd Kd = assemble_fe_stiffness(m, fe) * d;
+      const double eps = 1e-6;  // third-order terms ~ (eps d / L)^2: 1e-10 for L ~ 0.1
+      std::vector<double> u(n), v(n), phi(n), fu(n), fv(n), fp(n);
+      Eigen::VectorXd f = Eigen::VectorXd::Zero(3 * n);
+      for (double sign : {1.0, -1.0}) {
+        for (int a = 0; a < n; ++a) {
+          u[a] = sign * eps * d[3 * a];
+          v[a] = sign * eps * d[3 * a + 1];
+          phi[a] = sign * eps * d[3 * a + 2];
+        }
+        element_corotated_forces(eb, lat.nodes, u.data(), v.data(), phi.data(), fu.data(),
+                                 fv.data(), fp.data());
+        for (int a = 0; a < n; ++a)
+          f.segment<3>(3 * a) += sign / (2 * eps) * Eigen::Vector3d(fu[a], fv[a], fp[a]);
       }
-      element_corotated_forces(eb, lat.nodes, u.data(), v.data(), phi.data(), fu.data(), fv.data(), fp.data());
-      for (int a = 0; a < n; ++a) f.segment<3>(3 * a) += sign / (2 * eps) * Eigen::Vector3d(fu[a], fv[a], fp[a]);
-    }
-    EXPECT_LT((f + Kd).norm() / Kd.norm(), 1e-9) << m.source;
+      EXPECT_LT((f + Kd).norm() / Kd.norm(), 1e-9) << m.source;
 
-    const double scale = spring_force_scale(lat);
-    Lattice cracked = lat;  // 10 % of the springs broken
-    std::mt19937 pick(5);
-    for (auto& st : cracked.springs.state)
-      if (std::uniform_real_distribution<double>(0, 1)(pick) < 0.1) st = SpringState::broken;
-    for (const Lattice* L : {&lat, static_cast<const Lattice*>(&cracked)})
-    for (double deg : {1.0, 30.0, 90.0, 180.0}) {
-      sync_broken_edges(eb, *L);
-      const double t = deg * M_PI / 180;
+      const double scale = spring_force_scale(lat);
+      Lattice cracked = lat;  // 10 % of the springs broken
+      std::mt19937 pick(5);
+      for (auto& st : cracked.springs.state)
+        if (std::uniform_real_distribution<double>(0, 1)(pick) < 0.1) st = SpringState::broken;
+      for (const Lattice* L : {&lat, static_cast<const Lattice*>(&cracked)})
+        for (double deg : {1.0, 30.0, 90.0, 180.0}) {
+          sync_broken_edges(eb, *L);
+          const double t = deg * M_PI / 180;
+          for (int a = 0; a < n; ++a) {
+            u[a] = std::cos(t) * m.x[a] - std::sin(t) * m.y[a] - m.x[a];
+            v[a] = std::sin(t) * m.x[a] + std::cos(t) * m.y[a] - m.y[a];
+            phi[a] = t;
+          }
+          element_corotated_forces(eb, lat.nodes, u.data(), v.data(), phi.data(), fu.data(),
+                                   fv.data(), fp.data());
+          double worst = 0;
+          for (int a = 0; a < n; ++a)
+            worst = std::max({worst, std::abs(fu[a]), std::abs(fv[a]), std::abs(fp[a])});
+          EXPECT_LT(worst / scale, 1e-10)
+              << m.source << " " << deg << (L == &cracked ? " broken" : " intact");
+          EXPECT_LT(max_corotated_edge_strain(eb, lat.nodes, u.data(), v.data()), 1e-10)
+              << m.source << " " << deg;
+        }
+      sync_broken_edges(eb, lat);
+      // A bend of 90 degrees over the body's length plus noise: the net force stays zero.
+      double xmin = 1e300, xmax = -1e300;
+      for (double x : m.x) xmin = std::min(xmin, x), xmax = std::max(xmax, x);
+      double total_x = 0, total_y = 0, scale_f = 0;
       for (int a = 0; a < n; ++a) {
-        u[a] = std::cos(t) * m.x[a] - std::sin(t) * m.y[a] - m.x[a];
-        v[a] = std::sin(t) * m.x[a] + std::cos(t) * m.y[a] - m.y[a];
+        const double t = 0.5 * M_PI * (m.x[a] - xmin) / (xmax - xmin);
+        u[a] = std::cos(t) * m.x[a] - std::sin(t) * m.y[a] - m.x[a] + 1e-3 * uni(rng);
+        v[a] = std::sin(t) * m.x[a] + std::cos(t) * m.y[a] - m.y[a] + 1e-3 * uni(rng);
         phi[a] = t;
       }
-      element_corotated_forces(eb, lat.nodes, u.data(), v.data(), phi.data(), fu.data(), fv.data(), fp.data());
-      double worst = 0;
-      for (int a = 0; a < n; ++a) worst = std::max({worst, std::abs(fu[a]), std::abs(fv[a]), std::abs(fp[a])});
-      EXPECT_LT(worst / scale, 1e-10) << m.source << " " << deg << (L == &cracked ? " broken" : " intact");
-      EXPECT_LT(max_corotated_edge_strain(eb, lat.nodes, u.data(), v.data()), 1e-10) << m.source << " " << deg;
+      element_corotated_forces(eb, lat.nodes, u.data(), v.data(), phi.data(), fu.data(), fv.data(),
+                               fp.data());
+      for (int a = 0; a < n; ++a) {
+        total_x += fu[a];
+        total_y += fv[a];
+        scale_f = std::max({scale_f, std::abs(fu[a]), std::abs(fv[a])});
+      }
+      EXPECT_LT(std::hypot(total_x, total_y) / scale_f, 1e-10) << m.source;
     }
-    sync_broken_edges(eb, lat);
-    // A bend of 90 degrees over the body's length plus noise: the net force stays zero.
-    double xmin = 1e300, xmax = -1e300;
-    for (double x : m.x) xmin = std::min(xmin, x), xmax = std::max(xmax, x);
-    double total_x = 0, total_y = 0, scale_f = 0;
-    for (int a = 0; a < n; ++a) {
-      const double t = 0.5 * M_PI * (m.x[a] - xmin) / (xmax - xmin);
-      u[a] = std::cos(t) * m.x[a] - std::sin(t) * m.y[a] - m.x[a] + 1e-3 * uni(rng);
-      v[a] = std::sin(t) * m.x[a] + std::cos(t) * m.y[a] - m.y[a] + 1e-3 * uni(rng);
-      phi[a] = t;
-    }
-    element_corotated_forces(eb, lat.nodes, u.data(), v.data(), phi.data(), fu.data(), fv.data(), fp.data());
-    for (int a = 0; a < n; ++a) {
-      total_x += fu[a];
-      total_y += fv[a];
-      scale_f = std::max({scale_f, std::abs(fu[a]), std::abs(fv[a])});
-    }
-    EXPECT_LT(std::hypot(total_x, total_y) / scale_f, 1e-10) << m.source;
-  }
 }
 
 }  // namespace

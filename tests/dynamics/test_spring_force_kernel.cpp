@@ -27,7 +27,8 @@ Forces kernel_forces(const Lattice& lat, KernelInstructions ins, const Forces& d
   Forces f{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
   const int threads_before = omp_get_max_threads();
   omp_set_num_threads(threads);
-  SpringForceKernel(ins).compute(lat, d.u.data(), d.v.data(), d.phi.data(), f.u.data(), f.v.data(), f.phi.data());
+  SpringForceKernel(ins).compute(lat, d.u.data(), d.v.data(), d.phi.data(), f.u.data(), f.v.data(),
+                                 f.phi.data());
   omp_set_num_threads(threads_before);
   return f;
 }
@@ -45,11 +46,14 @@ TEST(SpringForceKernel, BothInstructionPathsEqualTheReferenceFormAndIgnoreTheThr
     Forces d{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
     for (int a = 0; a < n; ++a) d.u[a] = uni(rng), d.v[a] = uni(rng), d.phi[a] = uni(rng);
     for (double broken : {0.0, 0.2}) {
-      for (auto& st : lat.springs.state) st = uni(rng) < 2 * broken - 1 ? SpringState::broken : SpringState::intact;
+      for (auto& st : lat.springs.state)
+        st = uni(rng) < 2 * broken - 1 ? SpringState::broken : SpringState::intact;
       Forces ref{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
-      linear_spring_forces(lat, d.u.data(), d.v.data(), d.phi.data(), ref.u.data(), ref.v.data(), ref.phi.data());
+      linear_spring_forces(lat, d.u.data(), d.v.data(), d.phi.data(), ref.u.data(), ref.v.data(),
+                           ref.phi.data());
       double scale = 0;
-      for (int a = 0; a < n; ++a) scale = std::max({scale, std::abs(ref.u[a]), std::abs(ref.v[a]), std::abs(ref.phi[a])});
+      for (int a = 0; a < n; ++a)
+        scale = std::max({scale, std::abs(ref.u[a]), std::abs(ref.v[a]), std::abs(ref.phi[a])});
       ASSERT_GT(scale, 0);
       for (auto ins : {KernelInstructions::sse2, KernelInstructions::best}) {
         const Forces one = kernel_forces(lat, ins, d, 1), two = kernel_forces(lat, ins, d, 2);
@@ -72,7 +76,8 @@ TEST(SpringForceKernel, BothInstructionPathsEqualTheReferenceFormAndIgnoreTheThr
 // nodes is shorter than the springs' span (7 threads on 54 nodes, span 10) and with broken
 // springs.
 TEST(SpringForceKernel, TheSpringSweepGivesTheBitsOfTheNodeLoop) {
-  if (!SpringForceKernel::avx2_available()) GTEST_SKIP() << "no AVX2 + FMA here: the sweep does not run";
+  if (!SpringForceKernel::avx2_available())
+    GTEST_SKIP() << "no AVX2 + FMA here: the sweep does not run";
   for (unsigned seed : {3u, 11u}) {
     const TriMesh m = test::distorted_two_material_mesh(seed);
     for (auto model : {ElementModel::lsma, ElementModel::cst}) {
@@ -84,13 +89,15 @@ TEST(SpringForceKernel, TheSpringSweepGivesTheBitsOfTheNodeLoop) {
       Forces d{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
       for (int a = 0; a < n; ++a) d.u[a] = uni(rng), d.v[a] = uni(rng), d.phi[a] = uni(rng);
       for (double broken : {0.0, 0.3}) {
-        for (auto& st : lat.springs.state) st = uni(rng) < 2 * broken - 1 ? SpringState::broken : SpringState::intact;
+        for (auto& st : lat.springs.state)
+          st = uni(rng) < 2 * broken - 1 ? SpringState::broken : SpringState::intact;
         const Forces node_loop = kernel_forces(lat, KernelInstructions::avx2_node_loop, d, 1);
         ASSERT_GT(7 * lat.adjacency.max_span, n);
         for (int threads : {1, 2, 3, 7}) {
           const Forces sweep = kernel_forces(lat, KernelInstructions::best, d, threads);
           EXPECT_EQ(std::memcmp(sweep.u.data(), node_loop.u.data(), n * sizeof(double)), 0)
-              << to_string(model) << " seed " << seed << " threads " << threads << " broken " << broken;
+              << to_string(model) << " seed " << seed << " threads " << threads << " broken "
+              << broken;
           EXPECT_EQ(std::memcmp(sweep.v.data(), node_loop.v.data(), n * sizeof(double)), 0);
           EXPECT_EQ(std::memcmp(sweep.phi.data(), node_loop.phi.data(), n * sizeof(double)), 0);
         }
@@ -103,7 +110,8 @@ TEST(SpringForceKernel, TheSpringSweepGivesTheBitsOfTheNodeLoop) {
 // thread count changes between calls and springs break in between.
 TEST(SpringForceKernel, RepeatedSweepsStayExact) {
   const TriMesh m = test::distorted_two_material_mesh(9);
-  Lattice lat = map_fe_to_springs(m, test::fe_model(ElementModel::lsma, PlaneState::strain)).lattice;
+  Lattice lat =
+      map_fe_to_springs(m, test::fe_model(ElementModel::lsma, PlaneState::strain)).lattice;
   const int n = lat.n_nodes();
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> uni(-1, 1);
@@ -118,7 +126,8 @@ TEST(SpringForceKernel, RepeatedSweepsStayExact) {
     linear_spring_forces(lat, u.data(), v.data(), phi.data(), ru.data(), rv.data(), rphi.data());
     double diff = 0, scale = 0;
     for (int a = 0; a < n; ++a) {
-      diff = std::max({diff, std::abs(fu[a] - ru[a]), std::abs(fv[a] - rv[a]), std::abs(fphi[a] - rphi[a])});
+      diff = std::max(
+          {diff, std::abs(fu[a] - ru[a]), std::abs(fv[a] - rv[a]), std::abs(fphi[a] - rphi[a])});
       scale = std::max({scale, std::abs(ru[a]), std::abs(rv[a]), std::abs(rphi[a])});
     }
     EXPECT_LT(diff / scale, 1e-13) << "call " << call;

@@ -8,10 +8,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "lsma/io/deck.hpp"
 #include "lsma/run/problem.hpp"
@@ -22,9 +21,11 @@ namespace lsma {
 namespace {
 
 nlohmann::json run_example(const std::string& deck, const std::string& name) {
-  const auto out = std::filesystem::temp_directory_path() / ("lsma_example_" + name + "_" + std::to_string(::getpid()));
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("lsma_example_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  const std::string cmd = std::string(LSMA_EXE) + " run --quiet " + LSMA_SOURCE_DIR "/examples/" + deck + " --out " + out.string();
+  const std::string cmd = std::string(LSMA_EXE) + " run --quiet " + LSMA_SOURCE_DIR "/examples/" +
+                          deck + " --out " + out.string();
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream in(out / "summary.json");
   EXPECT_TRUE(in.good());
@@ -36,7 +37,8 @@ nlohmann::json run_example(const std::string& deck, const std::string& name) {
 
 TEST(Examples, CantileverDeckGivesTheStudyAnswer) {
   const auto j = run_example("cantilever/cantilever.toml", "cantilever");
-  const auto row = run_cantilever({ElementModel::lsma, 400, 4, "points", DiagonalPattern::alternating});
+  const auto row =
+      run_cantilever({ElementModel::lsma, 400, 4, "points", DiagonalPattern::alternating});
   EXPECT_EQ(j["nodes"], row.nodes);
   EXPECT_DOUBLE_EQ(j["probes"]["tip_deflection"].get<double>(), row.tip_deflection);
   EXPECT_DOUBLE_EQ(j["probes"]["tip_rotation_section"].get<double>(), row.tip_rotation_section);
@@ -56,15 +58,19 @@ TEST(Examples, PlateWithHoleIsSofterThanTheIntactPlate) {
 // The follower-load cantilever: ten load levels, each a row of levels.csv, the last the
 // summary's probes; the tip lands near the elastica's (tests/run checks the convergence).
 TEST(Examples, FollowerCantileverDeckWritesItsLoadLevels) {
-  const auto out = std::filesystem::temp_directory_path() / ("lsma_follower_" + std::to_string(::getpid()));
+  const auto out =
+      std::filesystem::temp_directory_path() / ("lsma_follower_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  const std::string cmd = std::string(LSMA_EXE) + " run --quiet " LSMA_SOURCE_DIR
-                          "/examples/follower_cantilever/follower_cantilever.toml --out " + out.string();
+  const std::string cmd = std::string(LSMA_EXE) +
+                          " run --quiet " LSMA_SOURCE_DIR
+                          "/examples/follower_cantilever/follower_cantilever.toml --out " +
+                          out.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream csv(out / "levels.csv");
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "load_factor,newton_iterations,step_cuts,relative_residual,tip_u,tip_v,tip_rotation");
+  EXPECT_EQ(line,
+            "load_factor,newton_iterations,step_cuts,relative_residual,tip_u,tip_v,tip_rotation");
   int rows = 0;
   double factor = 0, tip_u = 0;
   while (std::getline(csv, line)) {
@@ -107,9 +113,11 @@ TEST(Examples, StepLoadOvershootsToTwiceTheStaticDeflection) {
   Problem ps = build_problem(static_deck);
   const double v_static = run_static(ps).probes.at(0).value;
 
-  const auto out = std::filesystem::temp_directory_path() / ("lsma_step_load_" + std::to_string(::getpid()));
+  const auto out =
+      std::filesystem::temp_directory_path() / ("lsma_step_load_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  const std::string cmd = std::string(LSMA_EXE) + " run --quiet " + deck_path + " --out " + out.string();
+  const std::string cmd =
+      std::string(LSMA_EXE) + " run --quiet " + deck_path + " --out " + out.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream csv(out / "timeseries.csv");
   std::string line;
@@ -126,7 +134,8 @@ TEST(Examples, StepLoadOvershootsToTwiceTheStaticDeflection) {
     EXPECT_NE(it, names.end()) << name;
     return static_cast<std::size_t>(it - names.begin());
   };
-  const std::size_t c_balance = column("energy_balance"), c_work = column("external_work"), c_tip = column("tip_v");
+  const std::size_t c_balance = column("energy_balance"), c_work = column("external_work"),
+                    c_tip = column("tip_v");
   double peak = 0, worst_balance = 0, work = 0;
   while (std::getline(csv, line)) {
     std::vector<double> f;
@@ -137,8 +146,8 @@ TEST(Examples, StepLoadOvershootsToTwiceTheStaticDeflection) {
     worst_balance = std::max(worst_balance, std::abs(f[c_balance]));
     work = f[c_work];
   }
-  std::printf("step load: peak / static deflection %.4f, worst |balance| %.2e of the final work\n", peak / v_static,
-              worst_balance / work);
+  std::printf("step load: peak / static deflection %.4f, worst |balance| %.2e of the final work\n",
+              peak / v_static, worst_balance / work);
   EXPECT_GT(work, 0.0);
   EXPECT_GT(peak / v_static, 1.85);
   EXPECT_LE(peak / v_static, 2.0);
@@ -157,10 +166,11 @@ namespace {
 // The compact tension deck: springs break from the notch down through the ligament, every
 // break is in breaks.csv, and the ledger with the fracture term closes within 1 % of the work.
 TEST(Examples, CompactTensionDeckCracksTheLigamentAndClosesTheLedger) {
-  const auto out = std::filesystem::temp_directory_path() / ("lsma_example_ct_" + std::to_string(::getpid()));
+  const auto out =
+      std::filesystem::temp_directory_path() / ("lsma_example_ct_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  const std::string cmd = std::string(LSMA_EXE) + " run --quiet " + LSMA_SOURCE_DIR "/examples/compact_tension/ct.toml --out " +
-                          out.string();
+  const std::string cmd = std::string(LSMA_EXE) + " run --quiet " +
+                          LSMA_SOURCE_DIR "/examples/compact_tension/ct.toml --out " + out.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream in(out / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);

@@ -1,10 +1,9 @@
 // Shared helpers of the element tests.
 #pragma once
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Dense>
 
 #include "lsma/fem/elements.hpp"
 #include "lsma/fem/fe_assembly.hpp"
@@ -13,7 +12,9 @@
 namespace lsma::test {
 
 // A deliberately general triangle (no edge parallel to an axis, unequal sides), CCW.
-inline Corners general_triangle() { return {Eigen::Vector2d(0.1, -0.2), Eigen::Vector2d(1.3, 0.15), Eigen::Vector2d(0.45, 0.9)}; }
+inline Corners general_triangle() {
+  return {Eigen::Vector2d(0.1, -0.2), Eigen::Vector2d(1.3, 0.15), Eigen::Vector2d(0.45, 0.9)};
+}
 
 // Rigid modes of 3-DOF-per-node vectors on the given corners.
 inline Eigen::Matrix<double, 9, 1> mode_translation(int axis) {
@@ -88,7 +89,8 @@ inline double patch_test_interior_error(ElementModel model, PlaneState plane) {
   const double omega = 0.5 * (b1 - a2);
   Eigen::VectorXd exact(15);
   for (int n = 0; n < 5; ++n)
-    exact.segment<3>(3 * n) << a0 + a1 * mesh.x[n] + a2 * mesh.y[n], b0 + b1 * mesh.x[n] + b2 * mesh.y[n], omega;
+    exact.segment<3>(3 * n) << a0 + a1 * mesh.x[n] + a2 * mesh.y[n],
+        b0 + b1 * mesh.x[n] + b2 * mesh.y[n], omega;
   const Eigen::Matrix3d Kii = K.block<3, 3>(12, 12);
   const Eigen::Vector3d rhs = -K.block(12, 0, 3, 12) * exact.head(12);
   const Eigen::Vector3d interior = Kii.ldlt().solve(rhs);

@@ -12,7 +12,8 @@ namespace {
 using test::general_triangle;
 
 Matrix9d reference_element() {
-  return allman_stiffness(general_triangle(), elasticity_matrix(70e9, 0.33, PlaneState::stress), 0.01);
+  return allman_stiffness(general_triangle(), elasticity_matrix(70e9, 0.33, PlaneState::stress),
+                          0.01);
 }
 
 TEST(AllmanTriangle, IsSymmetric) {
@@ -45,7 +46,8 @@ TEST(AllmanTriangle, TranslationsRigidRotationAndEqualRotationAreZeroEnergyModes
 // Spec §3.2: for u = 0, v = c x^2 on an x-aligned edge, the mid-side value is exact with
 // phi_k = dv/dx = 2 c x_k. This fixes the sign convention of phi (counter-clockwise).
 TEST(AllmanTriangle, MidsideReconstructionIsExactForParabolaWithPhiAsSlope) {
-  const Corners c = {Eigen::Vector2d(0.3, 0.0), Eigen::Vector2d(2.1, 0.0), Eigen::Vector2d(0.9, 1.4)};
+  const Corners c = {Eigen::Vector2d(0.3, 0.0), Eigen::Vector2d(2.1, 0.0),
+                     Eigen::Vector2d(0.9, 1.4)};
   const double k = 0.7;
   Eigen::Matrix<double, 9, 1> d = Eigen::Matrix<double, 9, 1>::Zero();
   for (int n = 0; n < 3; ++n) {
@@ -54,8 +56,8 @@ TEST(AllmanTriangle, MidsideReconstructionIsExactForParabolaWithPhiAsSlope) {
   }
   const Eigen::Matrix<double, 12, 1> lst = allman_transform(c) * d;
   const double xm = 0.5 * (c[0].x() + c[1].x());
-  EXPECT_NEAR(lst[6], 0.0, 1e-15);              // u of mid(1-2)
-  EXPECT_NEAR(lst[7], k * xm * xm, 1e-14);      // v of mid(1-2)
+  EXPECT_NEAR(lst[6], 0.0, 1e-15);          // u of mid(1-2)
+  EXPECT_NEAR(lst[7], k * xm * xm, 1e-14);  // v of mid(1-2)
   // With the opposite sign convention the mid-side value would be off by c L^2 / 2.
 }
 
@@ -83,8 +85,10 @@ TEST(AllmanTriangle, EqualsNumericalIntegrationOfExplicitField) {
   const Eigen::Matrix3d Ainv = A.inverse();  // L = Ainv * (1, x, y)
   Eigen::Vector3d dLdx = Ainv.col(1), dLdy = Ainv.col(2);
   const double area = std::abs(A.determinant()) / 2.0;
-  const double gp[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281, 0.9305681557970263};
-  const double gw[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731, 0.1739274225687269};
+  const double gp[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
+                        0.9305681557970263};
+  const double gw[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
+                        0.1739274225687269};
   Matrix9d K = Matrix9d::Zero();
   for (int p = 0; p < 4; ++p)
     for (int q = 0; q < 4; ++q) {

@@ -53,7 +53,8 @@ TEST(CstTriangle, ConstantStrainEnergyMatchesContinuum) {
   const double exx = 1e-3, eyy = -4e-4, gxy = 7e-4;
   Eigen::Matrix<double, 6, 1> d;
   for (int k = 0; k < 3; ++k)
-    d.segment<2>(2 * k) << exx * c[k].x() + 0.5 * gxy * c[k].y(), 0.5 * gxy * c[k].x() + eyy * c[k].y();
+    d.segment<2>(2 * k) << exx * c[k].x() + 0.5 * gxy * c[k].y(),
+        0.5 * gxy * c[k].x() + eyy * c[k].y();
   const Eigen::Vector3d eps(exx, eyy, gxy);
   const double expected = 0.5 * eps.dot(D * eps) * t * triangle_area(c);
   const double energy = 0.5 * d.dot(cst_stiffness(c, D, t) * d);

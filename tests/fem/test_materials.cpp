@@ -11,7 +11,8 @@ TEST(ElasticityMatrix, PlaneStrainEqualsPlaneStressWithEffectiveConstants) {
   for (double nu : {0.0, 0.18, 0.25, 0.33, 0.45}) {
     const double E = 36e9;
     const Eigen::Matrix3d strain = elasticity_matrix(E, nu, PlaneState::strain);
-    const Eigen::Matrix3d stress = elasticity_matrix(E / (1 - nu * nu), nu / (1 - nu), PlaneState::stress);
+    const Eigen::Matrix3d stress =
+        elasticity_matrix(E / (1 - nu * nu), nu / (1 - nu), PlaneState::stress);
     EXPECT_LT((strain - stress).norm(), 1e-12 * strain.norm()) << "nu = " << nu;
   }
 }

@@ -4,12 +4,11 @@
 // bending of a rectangular two-triangle unit is exact for any aspect ratio (Felippa 2003).
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "element_test_util.hpp"
 #include "lsma/fem/andes_triangle.hpp"
@@ -36,7 +35,8 @@ TEST(OptTriangle, IsSymmetricAndPositiveSemidefiniteInBothPlaneStates) {
 
 // Rank 6: the only zero-energy modes are the three rigid motions; no equal-rotation mode.
 TEST(OptTriangle, HasRankSix) {
-  for (auto p : {PlaneState::stress, PlaneState::strain}) EXPECT_EQ(test::numerical_rank(reference_element(p)), 6);
+  for (auto p : {PlaneState::stress, PlaneState::strain})
+    EXPECT_EQ(test::numerical_rank(reference_element(p)), 6);
 }
 
 TEST(OptTriangle, RigidMotionsAreTheNullSpaceAndUniformPhiCarriesEnergy) {
@@ -87,7 +87,8 @@ TEST(OptTriangle, PureBendingOfARectangularUnitIsExactForAnyAspectRatio) {
       for (int diagonal = 0; diagonal < 2; ++diagonal) {
         const double E = 200e9, t = 0.01, k = 1e-3, a = 1.0, b = aspect;
         const Eigen::Matrix3d D = elasticity_matrix(E, nu, PlaneState::stress);
-        const Eigen::Vector2d p[4] = {{-a / 2, -b / 2}, {a / 2, -b / 2}, {a / 2, b / 2}, {-a / 2, b / 2}};
+        const Eigen::Vector2d p[4] = {
+            {-a / 2, -b / 2}, {a / 2, -b / 2}, {a / 2, b / 2}, {-a / 2, b / 2}};
         const int tris[2][2][3] = {{{0, 1, 2}, {0, 2, 3}}, {{0, 1, 3}, {1, 2, 3}}};
         double energy_opt = 0, energy_allman = 0;
         for (const auto& t3 : tris[diagonal]) {
@@ -117,7 +118,8 @@ TEST(OptTriangle, CstSignatureReproducesTheCstMatrixWithNoDrillingStiffness) {
   const Matrix6d k6 = cst_stiffness(c, D, 0.01);
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) {
-      EXPECT_LT(((K.block<2, 2>(3 * a, 3 * b) - k6.block<2, 2>(2 * a, 2 * b)).norm()), 1e-13 * k6.norm());
+      EXPECT_LT(((K.block<2, 2>(3 * a, 3 * b) - k6.block<2, 2>(2 * a, 2 * b)).norm()),
+                1e-13 * k6.norm());
       EXPECT_EQ((K.block<3, 1>(3 * a, 3 * b + 2).norm()), 0.0);
       EXPECT_EQ((K.block<1, 3>(3 * a + 2, 3 * b).norm()), 0.0);
     }
@@ -129,11 +131,13 @@ TEST(OptTriangle, CstSignatureReproducesTheCstMatrixWithNoDrillingStiffness) {
 // phi = -k x) is not the discrete solution. Its residual K d* at interior nodes does not
 // vanish: in the drilling moments when the cells are cut one way, in the forces with
 // alternating diagonals. So the discrete solution differs, and the strip is more flexible
-// than the exact solution -- by 3.5-5 % on one layer of long cells, much less on four. Dense assembly of opt_stiffness here (no lattice); end moment M applied as
+// than the exact solution -- by 3.5-5 % on one layer of long cells, much less on four. Dense
+// assembly of opt_stiffness here (no lattice); end moment M applied as
 // +-M/h (one layer, consistent) or linearly lumped (four layers), left end u = v = 0.
 struct StripBending {
-  double tip_ratio;     // FE tip deflection / (M l^2 / (2 E I))
-  double max_residual;  // largest |K d*| at interior nodes, over E k h t h (u, v) or E k h t h^2 (phi)
+  double tip_ratio;  // FE tip deflection / (M l^2 / (2 E I))
+  double
+      max_residual;  // largest |K d*| at interior nodes, over E k h t h (u, v) or E k h t h^2 (phi)
 };
 
 StripBending opt_strip_in_pure_bending(int nx, int ny, bool alternating) {
@@ -141,7 +145,9 @@ StripBending opt_strip_in_pure_bending(int nx, int ny, bool alternating) {
   const Eigen::Matrix3d D = elasticity_matrix(E, nu, PlaneState::stress);
   const int nn = (nx + 1) * (ny + 1);
   auto id = [&](int i, int j) { return j * (nx + 1) + i; };
-  auto X = [&](int n) { return Eigen::Vector2d(l * (n % (nx + 1)) / nx, h * (n / (nx + 1)) / ny - h / 2); };
+  auto X = [&](int n) {
+    return Eigen::Vector2d(l * (n % (nx + 1)) / nx, h * (n / (nx + 1)) / ny - h / 2);
+  };
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(3 * nn, 3 * nn);
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j) {
@@ -151,7 +157,8 @@ StripBending opt_strip_in_pure_bending(int nx, int ny, bool alternating) {
       for (const auto& T : tris) {
         const Matrix9d ke = opt_stiffness({X(T[0]), X(T[1]), X(T[2])}, D, t);
         for (int p = 0; p < 3; ++p)
-          for (int q = 0; q < 3; ++q) K.block<3, 3>(3 * T[p], 3 * T[q]) += ke.block<3, 3>(3 * p, 3 * q);
+          for (int q = 0; q < 3; ++q)
+            K.block<3, 3>(3 * T[p], 3 * T[q]) += ke.block<3, 3>(3 * p, 3 * q);
       }
     }
   StripBending r{};
@@ -166,7 +173,8 @@ StripBending opt_strip_in_pure_bending(int nx, int ny, bool alternating) {
     const int i = n % (nx + 1);
     if (i == 0 || i == nx) continue;
     r.max_residual = std::max({r.max_residual, std::abs(residual[3 * n]) / f_scale,
-                               std::abs(residual[3 * n + 1]) / f_scale, std::abs(residual[3 * n + 2]) / (f_scale * h)});
+                               std::abs(residual[3 * n + 1]) / f_scale,
+                               std::abs(residual[3 * n + 2]) / (f_scale * h)});
   }
   // End moment: sigma = M y / I lumped to the tip nodes; M is what they carry.
   Eigen::VectorXd f = Eigen::VectorXd::Zero(3 * nn);
@@ -198,21 +206,25 @@ StripBending opt_strip_in_pure_bending(int nx, int ny, bool alternating) {
 
 TEST(OptTriangle, ExactBendingIsNotTheDiscreteSolutionOfAThinStrip) {
   for (bool alternating : {false, true}) {
-    const StripBending one = opt_strip_in_pure_bending(19, 1, alternating);  // 19 x 1 cells, aspect 5.3
+    const StripBending one =
+        opt_strip_in_pure_bending(19, 1, alternating);  // 19 x 1 cells, aspect 5.3
     EXPECT_GT(one.max_residual, 0.1) << alternating;
     EXPECT_GT(one.tip_ratio, 1.03) << alternating;
     EXPECT_LT(one.tip_ratio, 1.06) << alternating;
     const StripBending four = opt_strip_in_pure_bending(19, 4, alternating);
     EXPECT_LT(std::abs(four.tip_ratio - 1.0), 5e-3) << alternating;
-    std::printf("opt strip in pure bending, %s diagonals: 19x1 cells tip ratio %.4f (exact-field residual %.3f), 19x4 %.4f\n",
-                alternating ? "alternating" : "one-way", one.tip_ratio, one.max_residual, four.tip_ratio);
+    std::printf(
+        "opt strip in pure bending, %s diagonals: 19x1 cells tip ratio %.4f (exact-field residual "
+        "%.3f), 19x4 %.4f\n",
+        alternating ? "alternating" : "one-way", one.tip_ratio, one.max_residual, four.tip_ratio);
   }
   // One layer, alternating: the error grows with the cells' aspect ratio l / (nx h).
   double previous = 1.0;
   for (int nx : {100, 50, 19, 4}) {
     const double ratio = opt_strip_in_pure_bending(nx, 1, true).tip_ratio;
     EXPECT_GT(ratio, previous) << nx;
-    std::printf("opt strip in pure bending, one layer of %d cells (aspect %.2f): tip ratio %.4f\n", nx, 100.0 / nx, ratio);
+    std::printf("opt strip in pure bending, one layer of %d cells (aspect %.2f): tip ratio %.4f\n",
+                nx, 100.0 / nx, ratio);
     previous = ratio;
   }
 }

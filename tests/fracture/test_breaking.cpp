@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <algorithm>
 #include <numeric>
 
 #include "../dynamics/dynamics_test_util.hpp"
@@ -34,7 +34,8 @@ TEST(Strength, WeibullFactorsHaveMeanOneAndTheWeibullVariance) {
       s2 += w * w;
     }
     const double mean = s / N, var = s2 / N - mean * mean;
-    const double var_theory = std::tgamma(1.0 + 2.0 / m) / std::pow(std::tgamma(1.0 + 1.0 / m), 2) - 1.0;
+    const double var_theory =
+        std::tgamma(1.0 + 2.0 / m) / std::pow(std::tgamma(1.0 + 1.0 / m), 2) - 1.0;
     EXPECT_NEAR(mean, 1.0, 3.0 * std::sqrt(var_theory / N) + 1e-12) << "m = " << m;
     EXPECT_NEAR(var / var_theory, 1.0, 0.02) << "m = " << m;
   }
@@ -162,8 +163,10 @@ TEST(BreakPass, PrincipalMeasureSeesShearThatTheNormalMeasureMisses) {
       const double Y = lat.nodes.y0[lat.springs.j[s]] - lat.nodes.y0[lat.springs.i[s]];
       if (std::abs(Y) > 1e-12) continue;
       ++horizontal;
-      EXPECT_NEAR(pass.strain(lat, s, u.data(), v.data(), phi.data(), StrainMeasure::normal), 0.0, 1e-15);
-      EXPECT_NEAR(pass.strain(lat, s, u.data(), v.data(), phi.data(), StrainMeasure::principal), g / 2, 1e-3 * g);
+      EXPECT_NEAR(pass.strain(lat, s, u.data(), v.data(), phi.data(), StrainMeasure::normal), 0.0,
+                  1e-15);
+      EXPECT_NEAR(pass.strain(lat, s, u.data(), v.data(), phi.data(), StrainMeasure::principal),
+                  g / 2, 1e-3 * g);
     }
     EXPECT_GT(horizontal, 0);
     std::vector<BreakEvent> log;
@@ -248,8 +251,8 @@ struct PullResult {
   double max_external = 0;
 };
 
-PullResult pull_apart(ElementModel model, SpringForceModel forces, int threads, double weibull = 0, double dt_factor = 0,
-                      StrainMeasure measure = StrainMeasure::normal) {
+PullResult pull_apart(ElementModel model, SpringForceModel forces, int threads, double weibull = 0,
+                      double dt_factor = 0, StrainMeasure measure = StrainMeasure::normal) {
   const int threads_before = omp_get_max_threads();
   omp_set_num_threads(threads);
   auto p = steel_plate(model, 0.1, 0.02, 50, 10);
@@ -296,8 +299,10 @@ TEST(FractureDynamics, ThreadCountDoesNotChangeTheOutcome) {
     EXPECT_EQ(one.u, two.u);
   }
   // The construction fracture runs use: node-frame forces, and the principal measure.
-  const auto one = pull_apart(ElementModel::lsma, SpringForceModel::node_frame, 1, 6.0, 0, StrainMeasure::principal);
-  const auto two = pull_apart(ElementModel::lsma, SpringForceModel::node_frame, 2, 6.0, 0, StrainMeasure::principal);
+  const auto one = pull_apart(ElementModel::lsma, SpringForceModel::node_frame, 1, 6.0, 0,
+                              StrainMeasure::principal);
+  const auto two = pull_apart(ElementModel::lsma, SpringForceModel::node_frame, 2, 6.0, 0,
+                              StrainMeasure::principal);
   ASSERT_GT(one.log.size(), 10u);
   ASSERT_EQ(one.log.size(), two.log.size());
   EXPECT_EQ(one.u, two.u);

@@ -4,11 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <utility>
-
-#include <nlohmann/json.hpp>
 
 #include "lsma/core/error.hpp"
 #include "lsma/fracture/crack_analytics.hpp"
@@ -72,7 +71,9 @@ Point ray(Point from, double angle_deg, double length) {
   return {from.x + length * std::cos(angle_deg * deg), from.y + length * std::sin(angle_deg * deg)};
 }
 
-double cross(Point o, Point a, Point b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+double cross(Point o, Point a, Point b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
 
 /// Springs whose segment properly crosses the segment p-q, in increasing id.
 std::vector<int> crossed_springs(const Specimen& sp, Point p, Point q) {
@@ -80,8 +81,10 @@ std::vector<int> crossed_springs(const Specimen& sp, Point p, Point q) {
   const auto& x = sp.lat.nodes.x0;
   const auto& y = sp.lat.nodes.y0;
   for (int s = 0; s < sp.lat.n_springs(); ++s) {
-    const Point a{x[sp.lat.springs.i[s]], y[sp.lat.springs.i[s]]}, b{x[sp.lat.springs.j[s]], y[sp.lat.springs.j[s]]};
-    if (cross(p, q, a) * cross(p, q, b) < 0 && cross(a, b, p) * cross(a, b, q) < 0) out.push_back(s);
+    const Point a{x[sp.lat.springs.i[s]], y[sp.lat.springs.i[s]]},
+        b{x[sp.lat.springs.j[s]], y[sp.lat.springs.j[s]]};
+    if (cross(p, q, a) * cross(p, q, b) < 0 && cross(a, b, p) * cross(a, b, q) < 0)
+      out.push_back(s);
   }
   return out;
 }
@@ -105,7 +108,8 @@ std::vector<BreakEvent> events_of(const Specimen& sp, const std::vector<int>& sp
     e.y = m.y;
     ev.push_back(e);
   }
-  std::sort(ev.begin(), ev.end(), [](const BreakEvent& a, const BreakEvent& b) { return a.time < b.time; });
+  std::sort(ev.begin(), ev.end(),
+            [](const BreakEvent& a, const BreakEvent& b) { return a.time < b.time; });
   return ev;
 }
 
@@ -132,11 +136,14 @@ std::vector<int> joined(std::vector<int> a, const std::vector<int>& b) {
   return a;
 }
 
-double distance_from_tip(const std::array<double, 2>& p) { return std::hypot(p[0] - tip_x, p[1] - tip_y); }
+double distance_from_tip(const std::array<double, 2>& p) {
+  return std::hypot(p[0] - tip_x, p[1] - tip_y);
+}
 
 double polyline_length(const Polyline& p) {
   double len = 0;
-  for (std::size_t k = 1; k < p.size(); ++k) len += std::hypot(p[k][0] - p[k - 1][0], p[k][1] - p[k - 1][1]);
+  for (std::size_t k = 1; k < p.size(); ++k)
+    len += std::hypot(p[k][0] - p[k - 1][0], p[k][1] - p[k - 1][1]);
   return len;
 }
 
@@ -147,7 +154,8 @@ double polyline_length(const Polyline& p) {
 double zigzag_bound_deg(double e, double r) { return std::asin(std::min(1.0, e / r)) / deg; }
 
 TEST(CrackAnalytics, StraightCutIsOneBranchAlongTheCentreLine) {
-  for (auto d : {DiagonalPattern::one_way, DiagonalPattern::alternating, DiagonalPattern::crossed}) {
+  for (auto d :
+       {DiagonalPattern::one_way, DiagonalPattern::alternating, DiagonalPattern::crossed}) {
     const Specimen sp = specimen(d);
     const double L = 20 * h;
     const auto cut = crossed_springs(sp, {tip_x, tip_y}, {tip_x + L, tip_y});
@@ -194,14 +202,16 @@ TEST(CrackAnalytics, ThirtyDegreeCutDeviatesTowardTheLoadedSide) {
   // The mirror cut, toward the other side.
   const auto down = crossed_springs(sp, {tip_x, tip_y}, ray({tip_x, tip_y}, -30, L));
   const CrackAnalysis m = analyse_crack(sp.mesh, sp.lat, events_of(sp, down), frame(+1));
-  EXPECT_NEAR(m.deviation_deg, -30, zigzag_bound_deg(h / std::sqrt(2.0), distance_from_tip(m.main_path.back())));
+  EXPECT_NEAR(m.deviation_deg, -30,
+              zigzag_bound_deg(h / std::sqrt(2.0), distance_from_tip(m.main_path.back())));
 }
 
 // A straight stem from the tip, then two arms at +-30 degrees.
 std::vector<int> y_crack(const Specimen& sp, double stem, double arm_up, double arm_down) {
   const Point tip{tip_x, tip_y}, fork{tip_x + stem, tip_y};
-  return joined(joined(crossed_springs(sp, tip, fork), crossed_springs(sp, fork, ray(fork, 30, arm_up))),
-                crossed_springs(sp, fork, ray(fork, -30, arm_down)));
+  return joined(
+      joined(crossed_springs(sp, tip, fork), crossed_springs(sp, fork, ray(fork, 30, arm_up))),
+      crossed_springs(sp, fork, ray(fork, -30, arm_down)));
 }
 
 TEST(CrackAnalytics, YCrackHasTwoBranches) {
@@ -213,7 +223,8 @@ TEST(CrackAnalytics, YCrackHasTwoBranches) {
   ASSERT_EQ(r.branch_paths.size(), 2u);
   EXPECT_EQ(r.branch_paths[0], r.main_path);
   // The second branch starts on the main path and is an arm: longer than the minimum.
-  EXPECT_NE(std::find(r.main_path.begin(), r.main_path.end(), r.branch_paths[1].front()), r.main_path.end());
+  EXPECT_NE(std::find(r.main_path.begin(), r.main_path.end(), r.branch_paths[1].front()),
+            r.main_path.end());
   EXPECT_GT(polyline_length(r.branch_paths[1]), r.min_branch_length);
   // The two ends lie on opposite arms.
   EXPECT_LT((r.branch_paths[0].back()[1] - tip_y) * (r.branch_paths[1].back()[1] - tip_y), 0);
@@ -223,7 +234,8 @@ TEST(CrackAnalytics, YCrackWithAnArmShorterThanTheMinimumHasOneBranch) {
   const Specimen sp = specimen();
   CrackFrame f = frame();
   f.min_branch_length = 4 * h;
-  const CrackAnalysis r = analyse_crack(sp.mesh, sp.lat, events_of(sp, y_crack(sp, 10 * h, 14 * h, 1.0 * h)), f);
+  const CrackAnalysis r =
+      analyse_crack(sp.mesh, sp.lat, events_of(sp, y_crack(sp, 10 * h, 14 * h, 1.0 * h)), f);
   EXPECT_EQ(r.branches, 1);
   EXPECT_EQ(r.min_branch_length, 4 * h);
   // What is left is the stem and the long (upper) arm.
@@ -276,10 +288,12 @@ TEST(CrackAnalytics, BrokenSpringsAwayFromTheCrackAreIsolated) {
   const auto cut = crossed_springs(sp, {tip_x, tip_y}, {tip_x + 15 * h, tip_y});
   // Three single springs and a pair of edges of one triangle, all far from the cut and apart.
   std::vector<int> micro;
-  for (Point p : {Point{1.5, 0.2}, Point{1.2, 0.8}, Point{0.6, 0.1}}) micro.push_back(spring_near(sp, p));
+  for (Point p : {Point{1.5, 0.2}, Point{1.2, 0.8}, Point{0.6, 0.1}})
+    micro.push_back(spring_near(sp, p));
   const auto& t = sp.mesh.tri[sp.mesh.n_tris() - 7];
   const std::vector<int> pair{spring_between(sp, t[0], t[1]), spring_between(sp, t[1], t[2])};
-  const CrackAnalysis r = analyse_crack(sp.mesh, sp.lat, events_of(sp, joined(joined(cut, micro), pair)), frame());
+  const CrackAnalysis r =
+      analyse_crack(sp.mesh, sp.lat, events_of(sp, joined(joined(cut, micro), pair)), frame());
   EXPECT_EQ(r.branches, 1);
   EXPECT_EQ(r.broken_in_crack, static_cast<int>(cut.size()));
   EXPECT_EQ(r.isolated_broken, 5);
@@ -288,7 +302,8 @@ TEST(CrackAnalytics, BrokenSpringsAwayFromTheCrackAreIsolated) {
 
 TEST(CrackAnalytics, TipSpeedOfAUniformFrontIsThatSpeed) {
   const double c = 1500.0;  // [m/s]
-  for (auto d : {DiagonalPattern::one_way, DiagonalPattern::alternating, DiagonalPattern::crossed}) {
+  for (auto d :
+       {DiagonalPattern::one_way, DiagonalPattern::alternating, DiagonalPattern::crossed}) {
     SCOPED_TRACE(to_string(d));
     const Specimen sp = specimen(d);
     const double L = 40 * h;
@@ -350,7 +365,8 @@ TEST(CrackAnalytics, OrderOfSimultaneousEventsDoesNotMatter) {
   std::mt19937 rng(7);
   for (int k = 0; k < 5; ++k) {
     std::shuffle(ev.begin(), ev.end(), rng);
-    std::stable_sort(ev.begin(), ev.end(), [](const BreakEvent& a, const BreakEvent& b) { return a.time < b.time; });
+    std::stable_sort(ev.begin(), ev.end(),
+                     [](const BreakEvent& a, const BreakEvent& b) { return a.time < b.time; });
     EXPECT_EQ(analyse_crack(sp.mesh, sp.lat, ev, f).to_json().dump(), expected);
   }
   // A spring logged twice counts once, at its first time.
@@ -363,9 +379,9 @@ TEST(CrackAnalytics, JsonHasTheDocumentedKeys) {
   const Specimen sp = specimen();
   const auto y = y_crack(sp, 10 * h, 14 * h, 14 * h);
   const nlohmann::json j = analyse_crack(sp.mesh, sp.lat, events_of(sp, y), frame()).to_json();
-  for (const char* key : {"deviation_deg", "max_deviation_deg", "branches", "max_tip_speed", "mean_tip_speed",
-                          "crack_length", "broken_in_crack", "isolated_broken", "main_path", "branch_paths",
-                          "tip_history"})
+  for (const char* key : {"deviation_deg", "max_deviation_deg", "branches", "max_tip_speed",
+                          "mean_tip_speed", "crack_length", "broken_in_crack", "isolated_broken",
+                          "main_path", "branch_paths", "tip_history"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["branch_paths"].size(), 2u);
   EXPECT_EQ(j["main_path"][0].size(), 2u);

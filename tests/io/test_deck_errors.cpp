@@ -24,7 +24,7 @@ struct BadDeck {
   Level level;
   const char* toml;
   std::size_t line;
-  std::size_t column;  // 0: only the line is checked
+  std::size_t column;                 // 0: only the line is checked
   std::vector<std::string> expected;  // the key, and the phrase
 };
 
@@ -36,360 +36,652 @@ void PrintTo(const BadDeck& c, std::ostream* os) { *os << c.name; }
 //   4 [mesh]  5 kind = "rectangle"  6 size = [2.0, 1.0]  7 cells = [4, 2]
 const std::vector<BadDeck> bad_decks = {
     // --- TOML itself -------------------------------------------------------------------
-    {"TomlSyntaxErrorIsRefused", Level::deck, "[model\nelement = \"lsma\"\n", 1, 7,
+    {"TomlSyntaxErrorIsRefused",
+     Level::deck,
+     "[model\nelement = \"lsma\"\n",
+     1,
+     7,
      {"TOML syntax error"}},
-    {"RedefinedKeyIsRefused", Level::deck, "[model]\nthickness = 1\nthickness = 2\n", 3, 13,
+    {"RedefinedKeyIsRefused",
+     Level::deck,
+     "[model]\nthickness = 1\nthickness = 2\n",
+     3,
+     13,
      {"TOML syntax error", "thickness"}},
 
     // --- unknown keys ------------------------------------------------------------------
-    {"UnknownTopLevelKeyIsRefused", Level::deck,
+    {"UnknownTopLevelKeyIsRefused",
+     Level::deck,
      "titel = \"x\"\n[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n",
-     1, 1, {"unknown key 'titel'"}},
-    {"UnknownKeyInModelIsRefused", Level::deck, "[model]\nelement = \"lsma\"\nthicknes = 2\n", 3, 1,
+     1,
+     1,
+     {"unknown key 'titel'"}},
+    {"UnknownKeyInModelIsRefused",
+     Level::deck,
+     "[model]\nelement = \"lsma\"\nthicknes = 2\n",
+     3,
+     1,
      {"unknown key 'model.thicknes'"}},
-    {"UnknownKeyInMaterialIsRefused", Level::deck, "[[material]]\nE = 1e9\nnu = 0.25\nrho = 7800\n",
-     4, 1, {"unknown key 'material[1].rho'"}},
-    {"UnknownKeyInMeshIsRefused", Level::deck,
+    {"UnknownKeyInMaterialIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\nrho = 7800\n",
+     4,
+     1,
+     {"unknown key 'material[1].rho'"}},
+    {"UnknownKeyInMeshIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n  diagonals = \"crossed\"\n",
-     8, 3, {"unknown key 'mesh.diagonals'"}},
-    {"UnknownKeyInSupportIsRefused", Level::deck,
+     8,
+     3,
+     {"unknown key 'mesh.diagonals'"}},
+    {"UnknownKeyInSupportIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[support]]\nset = \"left\"\nfix = [\"u\"]\nw = 0.0\n",
-     11, 1, {"unknown key 'support[1].w'"}},
+     11,
+     1,
+     {"unknown key 'support[1].w'"}},
 
     // --- wrong types -------------------------------------------------------------------
-    {"StringForEIsRefused", Level::deck, "[[material]]\nE = \"200e9\"\nnu = 0.3\n", 2, 5,
+    {"StringForEIsRefused",
+     Level::deck,
+     "[[material]]\nE = \"200e9\"\nnu = 0.3\n",
+     2,
+     5,
      {"material[1].E", "expected a number, got a string"}},
-    {"NumberForTitleIsRefused", Level::deck, "title = 3\n", 1, 9,
+    {"NumberForTitleIsRefused",
+     Level::deck,
+     "title = 3\n",
+     1,
+     9,
      {"'title'", "expected a string, got an integer"}},
-    {"StringForOutputVtuIsRefused", Level::deck,
+    {"StringForOutputVtuIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[output]\nvtu = \"yes\"\n",
-     9, 7, {"output.vtu", "expected true or false"}},
-    {"FloatCellCountsAreRefused", Level::deck,
+     9,
+     7,
+     {"output.vtu", "expected true or false"}},
+    {"FloatCellCountsAreRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4.0, 2]\n",
-     7, 9, {"mesh.cells", "array of 2 integers"}},
+     7,
+     9,
+     {"mesh.cells", "array of 2 integers"}},
 
     // --- out-of-range values -----------------------------------------------------------
-    {"NegativeEIsRefused", Level::deck, "[[material]]\nE = -1.0\nnu = 0.3\n", 2, 5,
+    {"NegativeEIsRefused",
+     Level::deck,
+     "[[material]]\nE = -1.0\nnu = 0.3\n",
+     2,
+     5,
      {"material[1].E", "must be > 0"}},
-    {"ZeroEIsRefused", Level::deck, "[[material]]\nE = 0\nnu = 0.3\n", 2, 5,
+    {"ZeroEIsRefused",
+     Level::deck,
+     "[[material]]\nE = 0\nnu = 0.3\n",
+     2,
+     5,
      {"material[1].E", "must be > 0"}},
-    {"NuAtHalfInPlaneStrainIsRefused", Level::deck,
-     "[model]\nplane = \"strain\"\n[[material]]\nE = 1e9\nnu = 0.5\n", 5, 6,
+    {"NuAtHalfInPlaneStrainIsRefused",
+     Level::deck,
+     "[model]\nplane = \"strain\"\n[[material]]\nE = 1e9\nnu = 0.5\n",
+     5,
+     6,
      {"material[1].nu", "(-1, 0.5) for plane strain"}},
     // The message echoes the value as given, not rounded to six decimals.
-    {"NuJustAboveHalfIsRefusedShowingItsValue", Level::deck,
-     "[[material]]\nE = 1e9\nnu = 0.5000001\n", 3, 6, {"material[1].nu", "0.5000001 is outside"}},
-    {"NuAtMinusOneIsRefused", Level::deck, "[[material]]\nE = 1e9\nnu = -1\n", 3, 6,
+    {"NuJustAboveHalfIsRefusedShowingItsValue",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.5000001\n",
+     3,
+     6,
+     {"material[1].nu", "0.5000001 is outside"}},
+    {"NuAtMinusOneIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = -1\n",
+     3,
+     6,
      {"material[1].nu", "(-1, 0.5] for plane stress"}},
-    {"NuAboveHalfInPlaneStressIsRefused", Level::deck, "[[material]]\nE = 1e9\nnu = 0.6\n", 3, 6,
+    {"NuAboveHalfInPlaneStressIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.6\n",
+     3,
+     6,
      {"material[1].nu", "for plane stress"}},
-    {"ZeroThicknessIsRefused", Level::deck, "[model]\nthickness = 0\n", 2, 13,
+    {"ZeroThicknessIsRefused",
+     Level::deck,
+     "[model]\nthickness = 0\n",
+     2,
+     13,
      {"model.thickness", "must be > 0"}},
-    {"NegativeThicknessIsRefused", Level::deck, "[model]\nthickness = -0.1\n", 2, 13,
+    {"NegativeThicknessIsRefused",
+     Level::deck,
+     "[model]\nthickness = -0.1\n",
+     2,
+     13,
      {"model.thickness", "must be > 0"}},
-    {"NegativeDensityIsRefused", Level::deck, "[[material]]\nE = 1e9\nnu = 0.3\ndensity = -1\n", 4,
-     11, {"material[1].density", "must be >= 0"}},
-    {"InfiniteEIsRefused", Level::deck, "[[material]]\nE = inf\nnu = 0.3\n", 2, 5,
+    {"NegativeDensityIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.3\ndensity = -1\n",
+     4,
+     11,
+     {"material[1].density", "must be >= 0"}},
+    {"InfiniteEIsRefused",
+     Level::deck,
+     "[[material]]\nE = inf\nnu = 0.3\n",
+     2,
+     5,
      {"material[1].E", "finite"}},
-    {"NonPositiveSizeIsRefused", Level::deck,
+    {"NonPositiveSizeIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [0.0, 1.0]\ncells = [4, 2]\n",
-     6, 8, {"mesh.size", "must be > 0"}},
-    {"FewerThanTwoPointsAreRefused", Level::deck,
+     6,
+     8,
+     {"mesh.size", "must be > 0"}},
+    {"FewerThanTwoPointsAreRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\npoints = [1, 5]\n",
-     7, 10, {"mesh.points", ">= 2"}},
-    {"ZeroCellsAreRefused", Level::deck,
+     7,
+     10,
+     {"mesh.points", ">= 2"}},
+    {"ZeroCellsAreRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 0]\n",
-     7, 9, {"mesh.cells", ">= 1"}},
+     7,
+     9,
+     {"mesh.cells", ">= 1"}},
     // The product of huge counts used to overflow before the size check.
-    {"HugeCountsAreRefused", Level::deck,
+    {"HugeCountsAreRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [9223372036854775807, 2]\n",
-     7, 9, {"mesh.cells", "more than"}},
-    {"BoxWithXminAboveXmaxIsRefused", Level::deck,
+     7,
+     9,
+     {"mesh.cells", "more than"}},
+    {"BoxWithXminAboveXmaxIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[sets.a]\nbox = [1.0, 0.0, 0.0, 1.0]\n",
-     9, 7, {"sets.a.box", "xmin <= xmax"}},
+     9,
+     7,
+     {"sets.a.box", "xmin <= xmax"}},
 
     // --- missing required keys and tables ----------------------------------------------
-    {"MissingMaterialIsRefused", Level::deck,
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n", 1, 1,
+    {"MissingMaterialIsRefused",
+     Level::deck,
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n",
+     1,
+     1,
      {"[[material]]", "at least one material"}},
-    {"MissingEIsRefused", Level::deck, "[model]\nplane = \"stress\"\n[[material]]\nnu = 0.3\n", 3, 1,
+    {"MissingEIsRefused",
+     Level::deck,
+     "[model]\nplane = \"stress\"\n[[material]]\nnu = 0.3\n",
+     3,
+     1,
      {"material[1].E", "missing"}},
-    {"MissingNuIsRefused", Level::deck, "[[material]]\nE = 1e9\n", 1, 1,
+    {"MissingNuIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\n",
+     1,
+     1,
      {"material[1].nu", "missing"}},
-    {"MissingMeshIsRefused", Level::deck, "[[material]]\nE = 1e9\nnu = 0.25\n", 1, 1,
+    {"MissingMeshIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n",
+     1,
+     1,
      {"[mesh]", "missing"}},
-    {"MissingMeshKindIsRefused", Level::deck,
-     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nsize = [2.0, 1.0]\ncells = [4, 2]\n", 4, 1,
+    {"MissingMeshKindIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nsize = [2.0, 1.0]\ncells = [4, 2]\n",
+     4,
+     1,
      {"mesh.kind", "missing"}},
-    {"MissingSizeIsRefused", Level::deck,
-     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"rectangle\"\ncells = [4, 2]\n", 4, 1,
+    {"MissingSizeIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"rectangle\"\ncells = [4, 2]\n",
+     4,
+     1,
      {"mesh.size", "missing"}},
-    {"MissingSupportSetIsRefused", Level::deck,
+    {"MissingSupportSetIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[[support]]\nfix = [\"u\"]\n",
-     8, 1, {"support[1].set", "missing"}},
-    {"ProbeWithoutQuantityIsRefused", Level::deck,
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[[support]]\nfix = "
+     "[\"u\"]\n",
+     8,
+     1,
+     {"support[1].set", "missing"}},
+    {"ProbeWithoutQuantityIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[probe]]\nname = \"tip\"\nset = \"right\"\n",
-     8, 1, {"probe[1].quantity", "missing"}},
+     8,
+     1,
+     {"probe[1].quantity", "missing"}},
 
     // --- choices and combinations ------------------------------------------------------
-    {"UnknownElementIsRefused", Level::deck, "[model]\nelement = \"q4\"\n", 2, 11,
+    {"UnknownElementIsRefused",
+     Level::deck,
+     "[model]\nelement = \"q4\"\n",
+     2,
+     11,
      {"model.element", "\"q4\" is not one of \"lsma\", \"cst\", \"born\", \"opt\""}},
-    {"UnknownMeshKindIsRefused", Level::deck,
-     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"quad\"\n", 5, 8,
+    {"UnknownMeshKindIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"quad\"\n",
+     5,
+     8,
      {"mesh.kind", "is not one of \"rectangle\", \"gmsh\""}},
-    {"PointsAndCellsTogetherAreRefused", Level::deck,
+    {"PointsAndCellsTogetherAreRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\npoints = [5, 3]\ncells = [4, 2]\n",
-     8, 9, {"mesh.cells", "exactly one of 'points'"}},
-    {"NeitherPointsNorCellsIsRefused", Level::deck,
-     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\n", 4, 1,
+     8,
+     9,
+     {"mesh.cells", "exactly one of 'points'"}},
+    {"NeitherPointsNorCellsIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\n",
+     4,
+     1,
      {"mesh.points", "exactly one of 'points'"}},
-    {"UnknownDiagonalIsRefused", Level::deck,
+    {"UnknownDiagonalIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\ndiagonal = \"zigzag\"\n",
-     8, 12, {"mesh.diagonal", "\"zigzag\" is not one of"}},
-    {"SetWithTwoSelectorsIsRefused", Level::deck,
+     8,
+     12,
+     {"mesh.diagonal", "\"zigzag\" is not one of"}},
+    {"SetWithTwoSelectorsIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[sets.a]\ngroup = \"left\"\nnearest = [0.0, 0.0]\n",
-     8, 1, {"sets.a", "exactly one of 'group', 'box' or 'nearest'"}},
-    {"SupportPrescribingNothingIsRefused", Level::deck,
+     8,
+     1,
+     {"sets.a", "exactly one of 'group', 'box' or 'nearest'"}},
+    {"SupportPrescribingNothingIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[[support]]\nset = \"left\"\n",
-     9, 7, {"support[1].set", "prescribes nothing"}},
-    {"FixWithUnknownDofIsRefused", Level::deck,
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[[support]]\nset = "
+     "\"left\"\n",
+     9,
+     7,
+     {"support[1].set", "prescribes nothing"}},
+    {"FixWithUnknownDofIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[support]]\nset = \"left\"\nfix = [\"u\", \"w\"]\n",
-     10, 7, {"support[1].fix", "\"w\" is not one of"}},
-    {"FixAndNonzeroValueOfOneDofAreRefused", Level::deck,
+     10,
+     7,
+     {"support[1].fix", "\"w\" is not one of"}},
+    {"FixAndNonzeroValueOfOneDofAreRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[support]]\nset = \"left\"\nu = 0.1\nfix = [\"u\"]\n",
-     11, 7, {"support[1].fix", "both fixed"}},
-    {"UnknownLoadTypeIsRefused", Level::deck,
+     11,
+     7,
+     {"support[1].fix", "both fixed"}},
+    {"UnknownLoadTypeIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[load]]\nset = \"right\"\ntype = \"pressure\"\n",
-     10, 8, {"load[1].type", "\"pressure\" is not one of"}},
-    {"TractionWithFxIsRefused", Level::deck,
+     10,
+     8,
+     {"load[1].type", "\"pressure\" is not one of"}},
+    {"TractionWithFxIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[load]]\nset = \"right\"\ntype = \"traction\"\nfx = 1.0\n",
-     11, 1, {"unknown key 'load[1].fx'"}},
-    {"MomentWithCstModelIsRefused", Level::deck,
+     11,
+     1,
+     {"unknown key 'load[1].fx'"}},
+    {"MomentWithCstModelIsRefused",
+     Level::deck,
      "[model]\nelement = \"cst\"\n[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[load]]\nset = \"right\"\nmoment = 1.0\n",
-     12, 10, {"load[1].moment", "cst"}},
+     12,
+     10,
+     {"load[1].moment", "cst"}},
     // --- nonlinear analysis and follower loads ------------------------------------------
-    {"FollowerLoadInALinearAnalysisIsRefused", Level::deck,
+    {"FollowerLoadInALinearAnalysisIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[load]]\nset = \"top\"\ntype = \"follower\"\nq = 1.0\n",
-     10, 8, {"load[1].type", "needs [analysis] type = \"nonlinear\""}},
-    {"FollowerLoadWithoutQIsRefused", Level::deck,
+     10,
+     8,
+     {"load[1].type", "needs [analysis] type = \"nonlinear\""}},
+    {"FollowerLoadWithoutQIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[load]]\nset = \"top\"\ntype = \"follower\"\n[analysis]\ntype = \"nonlinear\"\n",
-     8, 1, {"load[1].q"}},
-    {"FollowerLoadWithFxIsRefused", Level::deck,
+     8,
+     1,
+     {"load[1].q"}},
+    {"FollowerLoadWithFxIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
-     "[[load]]\nset = \"top\"\ntype = \"follower\"\nq = 1.0\nfx = 1.0\n[analysis]\ntype = \"nonlinear\"\n",
-     12, 1, {"unknown key 'load[1].fx'"}},
-    {"LoadStepsBelowOneAreRefused", Level::deck,
+     "[[load]]\nset = \"top\"\ntype = \"follower\"\nq = 1.0\nfx = 1.0\n[analysis]\ntype = "
+     "\"nonlinear\"\n",
+     12,
+     1,
+     {"unknown key 'load[1].fx'"}},
+    {"LoadStepsBelowOneAreRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[analysis]\ntype = \"nonlinear\"\nload_steps = 0\n",
-     10, 14, {"analysis.load_steps", "must be >= 1"}},
-    {"NodeFrameForcesWithCstAreRefused", Level::deck,
+     10,
+     14,
+     {"analysis.load_steps", "must be >= 1"}},
+    {"NodeFrameForcesWithCstAreRefused",
+     Level::deck,
      "[model]\nelement = \"cst\"\n"
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[analysis]\ntype = \"nonlinear\"\nforces = \"node_frame\"\n",
-     12, 10, {"analysis.forces", "cst"}},
-    {"UnknownForcesAreRefused", Level::deck,
+     12,
+     10,
+     {"analysis.forces", "cst"}},
+    {"UnknownForcesAreRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[analysis]\ntype = \"nonlinear\"\nforces = \"beam\"\n",
-     10, 10, {"analysis.forces", "\"beam\" is not one of"}},
-    {"BornModelInANonlinearAnalysisIsRefused", Level::deck,
+     10,
+     10,
+     {"analysis.forces", "\"beam\" is not one of"}},
+    {"BornModelInANonlinearAnalysisIsRefused",
+     Level::deck,
      "[model]\nelement = \"born\"\n"
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[analysis]\ntype = \"nonlinear\"\n",
-     11, 8, {"analysis.type", "born", "not objective"}},
-    {"HugeMaxIterationsAreRefused", Level::deck,
+     11,
+     8,
+     {"analysis.type", "born", "not objective"}},
+    {"HugeMaxIterationsAreRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[analysis]\ntype = \"nonlinear\"\nmax_iterations = 4294967297\n",
-     10, 18, {"analysis.max_iterations", "[1, 100000]"}},
-    {"LoadStepsInALinearAnalysisAreRefused", Level::deck,
+     10,
+     18,
+     {"analysis.max_iterations", "[1, 100000]"}},
+    {"LoadStepsInALinearAnalysisAreRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[analysis]\ntype = \"static\"\nload_steps = 5\n",
-     10, 1, {"unknown key 'analysis.load_steps'"}},
-    {"DuplicateProbeNameIsRefused", Level::deck,
+     10,
+     1,
+     {"unknown key 'analysis.load_steps'"}},
+    {"DuplicateProbeNameIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n"
      "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"u\"\n",
-     13, 8, {"probe[2].name", "defined twice"}},
-    {"SectionRotationWithMaxIsRefused", Level::deck,
+     13,
+     8,
+     {"probe[2].name", "defined twice"}},
+    {"SectionRotationWithMaxIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
-     "[[probe]]\nname = \"rot\"\nset = \"right\"\nquantity = \"section_rotation\"\nstat = \"max\"\n",
-     12, 8, {"probe[1].stat", "use stat = \"mean\""}},
-    {"UnknownAnalysisTypeIsRefused", Level::deck,
+     "[[probe]]\nname = \"rot\"\nset = \"right\"\nquantity = \"section_rotation\"\nstat = "
+     "\"max\"\n",
+     12,
+     8,
+     {"probe[1].stat", "use stat = \"mean\""}},
+    {"UnknownAnalysisTypeIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"implicit\"\n",
-     9, 8, {"analysis.type", "\"implicit\" is not one of \"static\", \"dynamic\", \"relaxation\""}},
-    {"DynamicAnalysisWithoutEndTimeIsRefused", Level::deck,
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"implicit\"\n",
+     9,
+     8,
+     {"analysis.type", "\"implicit\" is not one of \"static\", \"dynamic\", \"relaxation\""}},
+    {"DynamicAnalysisWithoutEndTimeIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"dynamic\"\n",
-     8, 1, {"analysis.end_time", "missing"}},
-    {"NegativeTimeStepIsRefused", Level::deck,
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\n",
+     8,
+     1,
+     {"analysis.end_time", "missing"}},
+    {"NegativeTimeStepIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"dynamic\"\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\n"
      "end_time = 1e-3\ndt = -1e-7\n",
-     11, 6, {"analysis.dt", "must be > 0"}},
-    {"RampEndingBeforeItStartsIsRefused", Level::deck,
+     11,
+     6,
+     {"analysis.dt", "must be > 0"}},
+    {"RampEndingBeforeItStartsIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[load]]\nset = \"right\"\nfx = 1.0\ntime = { kind = \"ramp\", t0 = 2.0, t1 = 1.0 }\n",
-     11, 40, {"load[1].time.t1", "t1 > t0"}},
-    {"UnknownTimeFunctionKindIsRefused", Level::deck,
+     11,
+     40,
+     {"load[1].time.t1", "t1 > t0"}},
+    {"UnknownTimeFunctionKindIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[load]]\nset = \"right\"\nfx = 1.0\ntime = { kind = \"sine\" }\n",
-     11, 17, {"load[1].time.kind", "\"sine\" is not one of"}},
-    {"TableTimesNotIncreasingAreRefused", Level::deck,
+     11,
+     17,
+     {"load[1].time.kind", "\"sine\" is not one of"}},
+    {"TableTimesNotIncreasingAreRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
-     "[[load]]\nset = \"right\"\nfx = 1.0\ntime = { kind = \"table\", times = [0.0, 0.0], values = [1.0, 2.0] }\n",
-     11, 34, {"load[1].time.times", "increase strictly"}},
+     "[[load]]\nset = \"right\"\nfx = 1.0\ntime = { kind = \"table\", times = [0.0, 0.0], values = "
+     "[1.0, 2.0] }\n",
+     11,
+     34,
+     {"load[1].time.times", "increase strictly"}},
     // --- fracture ------------------------------------------------------------------------
-    {"NegativeCriticalStrainIsRefused", Level::deck,
-     "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = -1e-4\n", 4, 19,
+    {"NegativeCriticalStrainIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = -1e-4\n",
+     4,
+     19,
      {"material[1].critical_strain", "must be a finite strain >= 0"}},
-    {"FractureInStaticAnalysisIsRefused", Level::deck,
+    {"FractureInStaticAnalysisIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[fracture]\n",
-     9, 1, {"[fracture]", "needs [analysis] type = \"dynamic\""}},
-    {"FractureWithoutABreakableMaterialIsRefused", Level::deck,
+     9,
+     1,
+     {"[fracture]", "needs [analysis] type = \"dynamic\""}},
+    {"FractureWithoutABreakableMaterialIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"dynamic\"\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\n"
      "end_time = 1e-3\n[fracture]\nmeasure = \"normal\"\n",
-     11, 1, {"[fracture]", "no material can break"}},
-    {"FractureWithTheBornModelIsRefused", Level::deck,
+     11,
+     1,
+     {"[fracture]", "no material can break"}},
+    {"FractureWithTheBornModelIsRefused",
+     Level::deck,
      "[model]\nelement = \"born\"\n[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"dynamic\"\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\n"
      "end_time = 1e-3\n[fracture]\n",
-     14, 1, {"[fracture]", "\"born\" cannot break"}},
-    {"UnknownStrainMeasureIsRefused", Level::deck,
+     14,
+     1,
+     {"[fracture]", "\"born\" cannot break"}},
+    {"UnknownStrainMeasureIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"dynamic\"\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\n"
      "end_time = 1e-3\n[fracture]\nmeasure = \"shear\"\n",
-     13, 11, {"fracture.measure", "\"shear\" is not one of \"normal\", \"principal\""}},
-    {"NegativeWeibullModulusIsRefused", Level::deck,
+     13,
+     11,
+     {"fracture.measure", "\"shear\" is not one of \"normal\", \"principal\""}},
+    {"NegativeWeibullModulusIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"dynamic\"\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\n"
      "end_time = 1e-3\n[fracture]\nweibull_modulus = -2\n",
-     13, 19, {"fracture.weibull_modulus", "must be a finite number >= 0"}},
-    {"NegativeWeibullSeedIsRefused", Level::deck,
+     13,
+     19,
+     {"fracture.weibull_modulus", "must be a finite number >= 0"}},
+    {"NegativeWeibullSeedIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"dynamic\"\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\n"
      "end_time = 1e-3\n[fracture]\nweibull_seed = -1\n",
-     13, 16, {"fracture.weibull_seed", "must be >= 0"}},
-    {"UnknownKeyInFractureIsRefused", Level::deck,
+     13,
+     16,
+     {"fracture.weibull_seed", "must be >= 0"}},
+    {"UnknownKeyInFractureIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = \"dynamic\"\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\n"
      "end_time = 1e-3\n[fracture]\ncriterion = \"normal\"\n",
-     13, 1, {"unknown key 'fracture.criterion'"}},
-    {"MotionInStaticAnalysisIsRefused", Level::deck,
+     13,
+     1,
+     {"unknown key 'fracture.criterion'"}},
+    {"MotionInStaticAnalysisIsRefused",
+     Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[motion]]\nset = \"right\"\ndof = \"u\"\nvalue = 0.3\n[analysis]\ntype = \"static\"\n",
-     13, 8, {"analysis.type", "need type = \"dynamic\""}},
-    {"MotionOfPhiInCstIsRefused", Level::deck,
+     13,
+     8,
+     {"analysis.type", "need type = \"dynamic\""}},
+    {"MotionOfPhiInCstIsRefused",
+     Level::deck,
      "[model]\nelement = \"cst\"\n[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[motion]]\nset = \"right\"\ndof = \"phi\"\nvalue = 0.3\n",
-     12, 7, {"motion[1].dof", "no rotation DOF"}},
-    {"TwoDefaultMaterialsAreRefused", Level::deck,
-     "[[material]]\nE = 1e9\nnu = 0.25\n[[material]]\nE = 2e9\nnu = 0.3\n", 5, 5,
+     12,
+     7,
+     {"motion[1].dof", "no rotation DOF"}},
+    {"TwoDefaultMaterialsAreRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[[material]]\nE = 2e9\nnu = 0.3\n",
+     5,
+     5,
      {"material[2]", "only one default material"}},
-    {"TwoMaterialsForOneRegionAreRefused", Level::deck,
-     "[[material]]\nregion = \"a\"\nE = 1e9\nnu = 0.25\n[[material]]\nregion = \"a\"\nE = 2e9\nnu = 0.3\n",
-     6, 10, {"material[2].region", "already has a material"}},
-    {"MissingGmshFileIsRefused", Level::deck,
-     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"gmsh\"\nfile = \"no_such_mesh.msh\"\n", 6, 8,
+    {"TwoMaterialsForOneRegionAreRefused",
+     Level::deck,
+     "[[material]]\nregion = \"a\"\nE = 1e9\nnu = 0.25\n[[material]]\nregion = \"a\"\nE = 2e9\nnu "
+     "= 0.3\n",
+     6,
+     10,
+     {"material[2].region", "already has a material"}},
+    {"MissingGmshFileIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n[mesh]\nkind = \"gmsh\"\nfile = \"no_such_mesh.msh\"\n",
+     6,
+     8,
      {"mesh.file", "\"no_such_mesh.msh\" does not exist"}},
 
     // --- checks that need the mesh: build_problem ---------------------------------------
-    {"UnknownGroupNameIsRefused", Level::problem,
+    {"UnknownGroupNameIsRefused",
+     Level::problem,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[sets.clamp]\ngroup = \"lft\"\n[[support]]\nset = \"clamp\"\nfix = [\"u\", \"v\", \"phi\"]\n",
-     9, 9, {"sets.clamp.group", "no group \"lft\"", "left"}},
+     9,
+     9,
+     {"sets.clamp.group", "no group \"lft\"", "left"}},
     // A set no support, load or probe names is still checked: a typo must not pass silently.
-    {"UnusedSetWithUnknownGroupIsRefused", Level::problem,
+    {"UnusedSetWithUnknownGroupIsRefused",
+     Level::problem,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
-     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[sets.spare]\ngroup = \"middle\"\n",
-     9, 9, {"sets.spare.group", "no group \"middle\""}},
-    {"BoxSelectingNoNodeIsRefused", Level::problem,
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[sets.spare]\ngroup = "
+     "\"middle\"\n",
+     9,
+     9,
+     {"sets.spare.group", "no group \"middle\""}},
+    {"BoxSelectingNoNodeIsRefused",
+     Level::problem,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[sets.far]\nbox = [5.0, 5.0, 6.0, 6.0]\n[[support]]\nset = \"far\"\nfix = [\"u\"]\n",
-     9, 7, {"sets.far.box", "no lattice point"}},
-    {"MaterialRegionNotInMeshIsRefused", Level::problem,
+     9,
+     7,
+     {"sets.far.box", "no lattice point"}},
+    {"MaterialRegionNotInMeshIsRefused",
+     Level::problem,
      "[[material]]\nregion = \"steel\"\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n",
-     1, 1, {"material[1].region", "no region \"steel\""}},
-    {"TractionOnSetWithoutBoundaryEdgeIsRefused", Level::problem,
+     1,
+     1,
+     {"material[1].region", "no region \"steel\""}},
+    {"TractionOnSetWithoutBoundaryEdgeIsRefused",
+     Level::problem,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
-     "[sets.corner]\nnearest = [0.0, 0.0]\n[[load]]\nset = \"corner\"\ntype = \"traction\"\nty = -1.0\n",
-     11, 7, {"load[1].set", "no boundary edge"}},
-    {"FollowerLoadOnSetWithoutBoundaryEdgeIsRefused", Level::problem,
+     "[sets.corner]\nnearest = [0.0, 0.0]\n[[load]]\nset = \"corner\"\ntype = \"traction\"\nty = "
+     "-1.0\n",
+     11,
+     7,
+     {"load[1].set", "no boundary edge"}},
+    {"FollowerLoadOnSetWithoutBoundaryEdgeIsRefused",
+     Level::problem,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
-     "[sets.corner]\nnearest = [0.0, 0.0]\n[[load]]\nset = \"corner\"\ntype = \"follower\"\nq = 1.0\n"
+     "[sets.corner]\nnearest = [0.0, 0.0]\n[[load]]\nset = \"corner\"\ntype = \"follower\"\nq = "
+     "1.0\n"
      "[analysis]\ntype = \"nonlinear\"\n",
-     11, 7, {"load[1].set", "no boundary edge"}},
-    {"UndefinedSetNameIsRefused", Level::problem,
+     11,
+     7,
+     {"load[1].set", "no boundary edge"}},
+    {"UndefinedSetNameIsRefused",
+     Level::problem,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[support]]\nset = \"clamp\"\nfix = [\"u\", \"v\"]\n",
-     9, 7, {"support[1].set", "\"clamp\" is neither a set of [sets]", "left, right"}},
-    {"ProbeOnUndefinedSetIsRefused", Level::problem,
+     9,
+     7,
+     {"support[1].set", "\"clamp\" is neither a set of [sets]", "left, right"}},
+    {"ProbeOnUndefinedSetIsRefused",
+     Level::problem,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[[probe]]\nname = \"tip\"\nset = \"tipp\"\nquantity = \"v\"\n",
-     10, 7, {"probe[1].set", "\"tipp\" is neither"}},
+     10,
+     7,
+     {"probe[1].set", "\"tipp\" is neither"}},
     // Checked with the mesh, before the solve, so that no solve is wasted on it.
-    {"SectionRotationOnOnePointIsRefused", Level::problem,
+    {"SectionRotationOnOnePointIsRefused",
+     Level::problem,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
      "[sets.tip]\nnearest = [2.0, 0.5]\n[[probe]]\nname = \"rot\"\nset = \"tip\"\n"
      "quantity = \"section_rotation\"\n",
-     12, 7, {"probe[1].set", "two different y"}},
+     12,
+     7,
+     {"probe[1].set", "two different y"}},
 };
 
 class DeckErrors : public ::testing::TestWithParam<BadDeck> {};
@@ -407,7 +699,8 @@ TEST_P(DeckErrors, IsRefusedAtItsPositionNamingTheKey) {
   }
   std::string prefix = "bad.toml:" + std::to_string(c.line) + ":";
   if (c.column > 0) prefix += std::to_string(c.column) + ":";
-  EXPECT_EQ(message.rfind(prefix, 0), 0u) << "message: " << message << "\nexpected prefix: " << prefix;
+  EXPECT_EQ(message.rfind(prefix, 0), 0u)
+      << "message: " << message << "\nexpected prefix: " << prefix;
   if (c.column == 0) {  // still a full "line:col:" position, whatever the column is
     const std::string rest = message.substr(std::min(prefix.size(), message.size()));
     EXPECT_TRUE(!rest.empty() && std::isdigit(static_cast<unsigned char>(rest[0])) &&
@@ -420,7 +713,9 @@ TEST_P(DeckErrors, IsRefusedAtItsPositionNamingTheKey) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Bad, DeckErrors, ::testing::ValuesIn(bad_decks),
-                         [](const ::testing::TestParamInfo<BadDeck>& i) { return std::string(i.param.name); });
+                         [](const ::testing::TestParamInfo<BadDeck>& i) {
+                           return std::string(i.param.name);
+                         });
 
 // --- accepted decks ------------------------------------------------------------------
 
@@ -470,10 +765,10 @@ TEST(DeckDefaults, PointsAreCellsPlusOne) {
 }
 
 TEST(DeckDefaults, LoadIsTotalAndProbeStatIsMeanByDefault) {
-  const lsma::Deck d = lsma::parse_deck(
-      std::string(minimal_deck) +
-          "[[load]]\nset = \"right\"\nfy = -1.0\n[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n",
-      "good.toml");
+  const lsma::Deck d = lsma::parse_deck(std::string(minimal_deck) +
+                                            "[[load]]\nset = \"right\"\nfy = -1.0\n[[probe]]\nname "
+                                            "= \"tip\"\nset = \"right\"\nquantity = \"v\"\n",
+                                        "good.toml");
   ASSERT_EQ(d.loads.size(), 1u);
   EXPECT_EQ(d.loads[0].kind, lsma::LoadSpec::Kind::total);
   EXPECT_EQ(d.loads[0].fx, 0.0);
@@ -483,9 +778,10 @@ TEST(DeckDefaults, LoadIsTotalAndProbeStatIsMeanByDefault) {
 }
 
 TEST(DeckDefaults, NuAtHalfIsAcceptedInPlaneStress) {
-  EXPECT_NO_THROW(lsma::parse_deck(
-      "[[material]]\nE = 1e9\nnu = 0.5\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [1, 1]\n",
-      "good.toml"));
+  EXPECT_NO_THROW(
+      lsma::parse_deck("[[material]]\nE = 1e9\nnu = 0.5\n[mesh]\nkind = \"rectangle\"\nsize = "
+                       "[1.0, 1.0]\ncells = [1, 1]\n",
+                       "good.toml"));
 }
 
 // An integer too large for an exact double is still a number (it used to escape as an
@@ -499,9 +795,10 @@ TEST(DeckDefaults, LargeIntegerModulusIsReadAsANumber) {
 }
 
 TEST(DeckDefaults, FixAndValuesCombinePerDof) {
-  const lsma::Deck d = lsma::parse_deck(
-      std::string(minimal_deck) + "[[support]]\nset = \"left\"\nfix = [\"u\", \"phi\"]\nv = 0.001\n",
-      "good.toml");
+  const lsma::Deck d =
+      lsma::parse_deck(std::string(minimal_deck) +
+                           "[[support]]\nset = \"left\"\nfix = [\"u\", \"phi\"]\nv = 0.001\n",
+                       "good.toml");
   ASSERT_EQ(d.supports.size(), 1u);
   EXPECT_EQ(d.supports[0].value[0], 0.0);
   EXPECT_EQ(d.supports[0].value[1], 0.001);
@@ -510,10 +807,9 @@ TEST(DeckDefaults, FixAndValuesCombinePerDof) {
 
 TEST(DeckProblem, RectangleGroupsAndSetsResolve) {
   const lsma::Problem p = lsma::build_problem(lsma::parse_deck(
-      std::string(minimal_deck) +
-          "[sets.mid]\nbox = [1.0, 0.0, 1.0, 1.0]\n"
-          "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
-          "[[load]]\nset = \"right\"\ntype = \"traction\"\nty = -1.0\n",
+      std::string(minimal_deck) + "[sets.mid]\nbox = [1.0, 0.0, 1.0, 1.0]\n"
+                                  "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
+                                  "[[load]]\nset = \"right\"\ntype = \"traction\"\nty = -1.0\n",
       "good.toml"));
   EXPECT_EQ(p.lattice.n_nodes(), 15);
   EXPECT_EQ(p.sets.at("left").size(), 3u);
@@ -523,10 +819,11 @@ TEST(DeckProblem, RectangleGroupsAndSetsResolve) {
 // cst has no phi: a support on phi is accepted and ignored, so a clamp copied from an lsma
 // deck still solves.
 TEST(DeckProblem, CstIgnoresPhiSupports) {
-  lsma::Problem p = lsma::build_problem(lsma::parse_deck(
-      "[model]\nelement = \"cst\"\n" + std::string(minimal_deck) +
-          "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n[[load]]\nset = \"right\"\nfy = -1.0\n",
-      "good.toml"));
+  lsma::Problem p = lsma::build_problem(
+      lsma::parse_deck("[model]\nelement = \"cst\"\n" + std::string(minimal_deck) +
+                           "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", "
+                           "\"phi\"]\n[[load]]\nset = \"right\"\nfy = -1.0\n",
+                       "good.toml"));
   const lsma::StaticRun run = lsma::run_static(p);
   EXPECT_LT(run.solution.relative_residual, 1e-10);
 }
@@ -534,10 +831,10 @@ TEST(DeckProblem, CstIgnoresPhiSupports) {
 // opt is Allman's nine DOFs with Felippa's optimal element: phi is a DOF (moments are
 // loads on it), and a clamp on u, v alone is enough (its uniform-phi mode carries energy).
 TEST(DeckProblem, OptIsAcceptedAndSolvesWithoutAPhiSupport) {
-  const lsma::Deck d = lsma::parse_deck(
-      "[model]\nelement = \"opt\"\n" + std::string(minimal_deck) +
-          "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\"]\n[[load]]\nset = \"right\"\nfy = -1.0\n",
-      "good.toml");
+  const lsma::Deck d = lsma::parse_deck("[model]\nelement = \"opt\"\n" + std::string(minimal_deck) +
+                                            "[[support]]\nset = \"left\"\nfix = [\"u\", "
+                                            "\"v\"]\n[[load]]\nset = \"right\"\nfy = -1.0\n",
+                                        "good.toml");
   EXPECT_EQ(d.model, lsma::ElementModel::opt);
   EXPECT_EQ(d.resolved()["model"]["element"], "opt");
   lsma::Problem p = lsma::build_problem(d);

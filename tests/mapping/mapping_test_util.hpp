@@ -13,7 +13,8 @@ inline FeModel fe_model(ElementModel m, PlaneState p = PlaneState::stress) {
   fe.model = m;
   fe.plane = p;
   fe.thickness = 0.02;
-  fe.region_material = {Material{"concrete", 36e9, 0.18, 2400}, Material{"steel", 210e9, 0.3, 7800}};
+  fe.region_material = {Material{"concrete", 36e9, 0.18, 2400},
+                        Material{"steel", 210e9, 0.3, 7800}};
   return fe;
 }
 

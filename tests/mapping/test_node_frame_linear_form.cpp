@@ -58,13 +58,16 @@ TEST(NodeFrameLinearForm, StepKernelEqualsTheReferenceForOpt) {
   std::vector<double> u(n), v(n), phi(n);
   for (int a = 0; a < n; ++a) u[a] = uni(rng), v[a] = uni(rng), phi[a] = uni(rng);
   for (double broken : {0.0, 0.2}) {
-    for (auto& st : lat.springs.state) st = uni(rng) < 2 * broken - 1 ? SpringState::broken : SpringState::intact;
+    for (auto& st : lat.springs.state)
+      st = uni(rng) < 2 * broken - 1 ? SpringState::broken : SpringState::intact;
     std::vector<double> fu(n), fv(n), fp(n), gu(n), gv(n), gp(n);
     linear_spring_forces(lat, u.data(), v.data(), phi.data(), fu.data(), fv.data(), fp.data());
-    SpringForceKernel().compute(lat, u.data(), v.data(), phi.data(), gu.data(), gv.data(), gp.data());
+    SpringForceKernel().compute(lat, u.data(), v.data(), phi.data(), gu.data(), gv.data(),
+                                gp.data());
     double diff = 0, scale = 0;
     for (int a = 0; a < n; ++a) {
-      diff = std::max({diff, std::abs(fu[a] - gu[a]), std::abs(fv[a] - gv[a]), std::abs(fp[a] - gp[a])});
+      diff = std::max(
+          {diff, std::abs(fu[a] - gu[a]), std::abs(fv[a] - gv[a]), std::abs(fp[a] - gp[a])});
       scale = std::max({scale, std::abs(fu[a]), std::abs(fv[a]), std::abs(fp[a])});
     }
     EXPECT_LT(diff / scale, 1e-13) << "broken fraction " << broken;

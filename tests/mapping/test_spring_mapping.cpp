@@ -36,11 +36,13 @@ TEST(SpringMapping, BlockRowsSumToZeroExceptForOpt) {
 // What K's rigid-motion null space gives every element: K_aa = sum_b S_ab (I - r_ab e_phi^T).
 TEST(SpringMapping, DiagonalBlocksFollowTheRigidMotionIdentityForEveryModel) {
   const TriMesh m = test::distorted_two_material_mesh(3);
-  for (auto model : models) EXPECT_LT(map_fe_to_springs(m, fe_model(model)).max_diagonal_identity, 1e-12);
+  for (auto model : models)
+    EXPECT_LT(map_fe_to_springs(m, fe_model(model)).max_diagonal_identity, 1e-12);
 }
 
 TEST(SpringMapping, SpringForcesEqualFeStiffnessTimesDeltaOnStructuredMeshes) {
-  for (auto d : {DiagonalPattern::one_way, DiagonalPattern::alternating, DiagonalPattern::crossed}) {
+  for (auto d :
+       {DiagonalPattern::one_way, DiagonalPattern::alternating, DiagonalPattern::crossed}) {
     RectangleSpec s;
     s.lx = 1.0;
     s.ly = 0.1;
@@ -51,7 +53,8 @@ TEST(SpringMapping, SpringForcesEqualFeStiffnessTimesDeltaOnStructuredMeshes) {
     for (auto model : models) {
       const FeModel fe = fe_model(model, PlaneState::strain);
       const auto r = map_fe_to_springs(m, fe);
-      EXPECT_LT(lattice_force_residual(m, fe, r.lattice, 7), 1e-12) << to_string(d) << " " << to_string(model);
+      EXPECT_LT(lattice_force_residual(m, fe, r.lattice, 7), 1e-12)
+          << to_string(d) << " " << to_string(model);
     }
   }
 }
@@ -64,7 +67,8 @@ TEST(SpringMapping, SpringForcesEqualFeStiffnessTimesDeltaOnTwoMaterialDistorted
     int interface = 0;
     for (auto f : r.lattice.springs.on_interface) interface += f;
     EXPECT_GT(interface, 0);
-    for (unsigned seed : {1u, 2u, 3u}) EXPECT_LT(lattice_force_residual(m, fe, r.lattice, seed), 1e-12);
+    for (unsigned seed : {1u, 2u, 3u})
+      EXPECT_LT(lattice_force_residual(m, fe, r.lattice, seed), 1e-12);
   }
 }
 
@@ -93,7 +97,8 @@ TEST(SpringMapping, FrameStiffnessesAreInvariantUnderRotatingTheMesh) {
     const auto r0 = map_fe_to_springs(m, fe_model(model));
     const auto r1 = map_fe_to_springs(turned, fe_model(model));
     for (int s = 0; s < r0.lattice.n_springs(); ++s) {
-      const auto k0 = spring_frame_stiffness(r0.lattice, s), k1 = spring_frame_stiffness(r1.lattice, s);
+      const auto k0 = spring_frame_stiffness(r0.lattice, s),
+                 k1 = spring_frame_stiffness(r1.lattice, s);
       const double scale = std::abs(k0.k_n) + std::abs(k0.k_s);
       EXPECT_NEAR(k0.k_n, k1.k_n, 1e-9 * scale);
       EXPECT_NEAR(k0.k_s, k1.k_s, 1e-9 * scale);
@@ -105,7 +110,8 @@ TEST(SpringMapping, FrameStiffnessesAreInvariantUnderRotatingTheMesh) {
 TEST(SpringMapping, CstSpringsCarryNoAngleStiffness) {
   const TriMesh m = test::distorted_two_material_mesh(2);
   const auto r = map_fe_to_springs(m, fe_model(ElementModel::cst));
-  for (int s = 0; s < r.lattice.n_springs(); ++s) EXPECT_EQ(spring_frame_stiffness(r.lattice, s).k_r, 0.0);
+  for (int s = 0; s < r.lattice.n_springs(); ++s)
+    EXPECT_EQ(spring_frame_stiffness(r.lattice, s).k_r, 0.0);
 }
 
 }  // namespace
@@ -124,7 +130,8 @@ TEST(SpringMapping, SpringForcesEqualFeStiffnessTimesDeltaOnUnstructuredGmshMesh
       fe.region_material.resize(m->region_names.size());
       const auto r = map_fe_to_springs(*m, fe);
       EXPECT_LT(r.max_diagonal_identity, 1e-12);
-      EXPECT_LT(lattice_force_residual(*m, fe, r.lattice, 5), 1e-12) << m->source << " " << to_string(model);
+      EXPECT_LT(lattice_force_residual(*m, fe, r.lattice, 5), 1e-12)
+          << m->source << " " << to_string(model);
     }
 }
 
@@ -155,12 +162,14 @@ TEST(BornModel, DeckOptionGivesNormalAndShearSpringsThatAreNotTheFeModel) {
   const Problem cst = build_problem(as_cst);
   EXPECT_GT(lattice_force_residual(born.mesh, born.fe, born.lattice, 1), 1e-3);
   for (int s = 0; s < born.lattice.n_springs(); ++s) {
-    const auto kb = spring_frame_stiffness(born.lattice, s), kc = spring_frame_stiffness(cst.lattice, s);
+    const auto kb = spring_frame_stiffness(born.lattice, s),
+               kc = spring_frame_stiffness(cst.lattice, s);
     EXPECT_NEAR(kb.k_n, kc.k_n, 1e-9 * std::abs(kc.k_n));
     EXPECT_NEAR(kb.k_s, kc.k_s, 1e-9 * (std::abs(kc.k_n) + std::abs(kc.k_s)));
   }
   bool negative_shear = false;
-  for (int s = 0; s < cst.lattice.n_springs(); ++s) negative_shear |= spring_frame_stiffness(cst.lattice, s).k_s < 0;
+  for (int s = 0; s < cst.lattice.n_springs(); ++s)
+    negative_shear |= spring_frame_stiffness(cst.lattice, s).k_s < 0;
   ASSERT_TRUE(negative_shear);
   try {
     run_static(born);

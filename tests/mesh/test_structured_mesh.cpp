@@ -17,7 +17,8 @@ double total_area(const TriMesh& m) {
 }
 
 TEST(RectangleMesh, CountsFollowTheDiagonalPattern) {
-  for (auto d : {DiagonalPattern::one_way, DiagonalPattern::alternating, DiagonalPattern::crossed}) {
+  for (auto d :
+       {DiagonalPattern::one_way, DiagonalPattern::alternating, DiagonalPattern::crossed}) {
     RectangleSpec s;
     s.lx = 2.0;
     s.ly = 0.5;

@@ -6,12 +6,12 @@
 
 #include <cmath>
 #include <cstdio>
-#include <utility>
 #include <string>
+#include <utility>
 
 #include "lsma/io/deck.hpp"
-#include "lsma/run/problem.hpp"
 #include "lsma/run/probes.hpp"
+#include "lsma/run/problem.hpp"
 #include "lsma/run/static_run.hpp"
 #include "lsma/verify/elastica.hpp"
 
@@ -40,7 +40,8 @@ std::string small_load_deck(const std::string& analysis) {
          "[[load]]\nset = \"right\"\nfy = -0.2\nmoment = 1e-4\n"
          "[[probe]]\nname = \"tip_v\"\nset = \"right\"\nquantity = \"v\"\n"
          "[[probe]]\nname = \"tip_rotation\"\nset = \"right\"\nquantity = \"section_rotation\"\n"
-         "[analysis]\n" + analysis;
+         "[analysis]\n" +
+         analysis;
 }
 
 TEST(NonlinearAnalysis, SmallLoadsGiveTheLinearSolve) {
@@ -48,8 +49,8 @@ TEST(NonlinearAnalysis, SmallLoadsGiveTheLinearSolve) {
   for (const char* forces : {"element", "node_frame"}) {
     // The default ten levels: the first carries a tenth of an already small load, which
     // converges only if the forces' round-off scales with the displacements.
-    const StaticRun nonlinear =
-        run_deck(small_load_deck("type = \"nonlinear\"\nforces = \"" + std::string(forces) + "\"\n"));
+    const StaticRun nonlinear = run_deck(
+        small_load_deck("type = \"nonlinear\"\nforces = \"" + std::string(forces) + "\"\n"));
     ASSERT_EQ(nonlinear.levels.size(), 10u);
     EXPECT_DOUBLE_EQ(nonlinear.levels[4].load_factor, 0.5);
     const double v_lin = probe(linear, "tip_v"), r_lin = probe(linear, "tip_rotation");
@@ -73,7 +74,8 @@ TEST(NonlinearAnalysis, PrescribedValuesAreScaledWithTheLoadFactor) {
            "[[support]]\nset = \"right\"\nv = 2e-7\n"
            "[[probe]]\nname = \"mid_v\"\nset = \"middle\"\nquantity = \"v\"\n"
            "[sets.middle]\nnearest = [0.1, 0.01]\n"
-           "[analysis]\n" + analysis;
+           "[analysis]\n" +
+           analysis;
   };
   const double linear = probe(run_deck(deck("type = \"static\"\n")), "mid_v");
   ASSERT_GT(std::abs(linear), 1e-8);
@@ -88,8 +90,9 @@ TEST(NonlinearAnalysis, PrescribedValuesAreScaledWithTheLoadFactor) {
 std::string follower_deck(int nx, int ny) {
   return "[model]\nelement = \"lsma\"\nthickness = 1.0\n"
          "[[material]]\nE = 1.2e6\nnu = 0.0\n"
-         "[mesh]\nkind = \"rectangle\"\nsize = [10.0, 0.1]\ncells = [" + std::to_string(nx) + ", " +
-         std::to_string(ny) + "]\n"
+         "[mesh]\nkind = \"rectangle\"\nsize = [10.0, 0.1]\ncells = [" +
+         std::to_string(nx) + ", " + std::to_string(ny) +
+         "]\n"
          "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
          "[[load]]\nset = \"top\"\ntype = \"follower\"\nq = 1.0\n"
          "[[probe]]\nname = \"tip_u\"\nset = \"right\"\nquantity = \"u\"\n"
@@ -107,8 +110,8 @@ TEST(NonlinearAnalysis, FollowerLoadedCantileverApproachesTheElastica) {
     const double ux = probe(run, "tip_u") / 10.0, uy = probe(run, "tip_v") / 10.0;
     errors[k] = std::max(std::abs(ux - (ref.tip_x - 1.0)), std::abs(uy - ref.tip_y));
     rotation_errors[k] = std::abs(probe(run, "tip_rotation") - ref.tip_rotation);
-    std::printf("%d x %d cells: tip error %.3f %% of l, tip rotation %.4f (elastica %.4f)\n", nx, ny,
-                100 * errors[k], probe(run, "tip_rotation"), ref.tip_rotation);
+    std::printf("%d x %d cells: tip error %.3f %% of l, tip rotation %.4f (elastica %.4f)\n", nx,
+                ny, 100 * errors[k], probe(run, "tip_rotation"), ref.tip_rotation);
     ++k;
   }
   EXPECT_LT(errors[1], 0.02);
@@ -121,7 +124,9 @@ TEST(NonlinearAnalysis, FollowerLoadedCantileverApproachesTheElastica) {
 // carry the rotation on continuously (opt is close to the elastica on a coarse lattice).
 TEST(NonlinearAnalysis, SectionRotationIsContinuousPastPi) {
   std::string deck = follower_deck(100, 2);
-  auto set = [&deck](const std::string& from, const std::string& to) { deck.replace(deck.find(from), from.size(), to); };
+  auto set = [&deck](const std::string& from, const std::string& to) {
+    deck.replace(deck.find(from), from.size(), to);
+  };
   set("element = \"lsma\"", "element = \"opt\"");
   set("q = 1.0", "q = 4.0");
   set("load_steps = 5", "load_steps = 20");
@@ -145,7 +150,8 @@ TEST(NonlinearAnalysis, FiniteSectionRotationIsTheRigidRotationAtAnyAngle) {
       u[a] = std::cos(theta) * X - std::sin(theta) * Y + 0.2 + 0.7 - mesh.x[a];
       v[a] = std::sin(theta) * X + std::cos(theta) * Y + 0.1 - 0.4 - mesh.y[a];
     }
-    EXPECT_NEAR(finite_section_rotation(nodes, mesh, u, v), std::remainder(theta, 2 * M_PI), 1e-12) << theta;
+    EXPECT_NEAR(finite_section_rotation(nodes, mesh, u, v), std::remainder(theta, 2 * M_PI), 1e-12)
+        << theta;
   }
 }
 

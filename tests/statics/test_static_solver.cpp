@@ -2,10 +2,10 @@
 
 #include <cmath>
 
+#include "../mapping/mapping_test_util.hpp"
 #include "lsma/core/error.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/statics/static_solver.hpp"
-#include "../mapping/mapping_test_util.hpp"
 
 namespace lsma {
 namespace {
@@ -44,8 +44,10 @@ TEST(StaticSolver, UniaxialTensionIsExactForEveryModelAndEveryDiagonal) {
       add_support(bc, {0, top_left}, 0, 0.0);
       add_support(bc, {0}, 1, 0.0);
       add_support(bc, {0}, 2, 0.0);
-      ASSERT_EQ(add_edge_traction(bc, m, m.node_groups.at("right"), sigma, 0.0, fe.thickness, model), 4);
-      ASSERT_EQ(add_edge_traction(bc, m, m.node_groups.at("left"), -sigma, 0.0, fe.thickness, model), 4);
+      ASSERT_EQ(
+          add_edge_traction(bc, m, m.node_groups.at("right"), sigma, 0.0, fe.thickness, model), 4);
+      ASSERT_EQ(
+          add_edge_traction(bc, m, m.node_groups.at("left"), -sigma, 0.0, fe.thickness, model), 4);
       const StaticSolution sol = solve_static(lat, bc);
       const double scale = sigma / E;
       for (int a = 0; a < m.n_nodes(); ++a) {
@@ -124,7 +126,8 @@ TEST(StaticSolver, LatticeStiffnessEqualsFeStiffness) {
   for (auto model : {ElementModel::lsma, ElementModel::cst, ElementModel::opt}) {
     const FeModel fe = test::fe_model(model);
     const Eigen::SparseMatrix<double> Kfe = assemble_fe_stiffness(m, fe);
-    const Eigen::SparseMatrix<double> Klat = assemble_lattice_stiffness(map_fe_to_springs(m, fe).lattice);
+    const Eigen::SparseMatrix<double> Klat =
+        assemble_lattice_stiffness(map_fe_to_springs(m, fe).lattice);
     EXPECT_LT(Eigen::MatrixXd(Kfe - Klat).norm(), 1e-12 * Eigen::MatrixXd(Kfe).norm());
   }
 }

@@ -1,9 +1,8 @@
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <cmath>
 
 #include "lsma/fem/fe_assembly.hpp"
 #include "lsma/run/problem.hpp"
@@ -36,7 +35,8 @@ double fe_tip_deflection(const CantileverCase& c) {
   std::vector<Eigen::Triplet<double>> trip;
   for (int col = 0; col < K.outerSize(); ++col)
     for (Eigen::SparseMatrix<double>::InnerIterator it(K, col); it; ++it)
-      if (index[it.row()] >= 0 && index[it.col()] >= 0) trip.emplace_back(index[it.row()], index[it.col()], it.value());
+      if (index[it.row()] >= 0 && index[it.col()] >= 0)
+        trip.emplace_back(index[it.row()], index[it.col()], it.value());
   Eigen::SparseMatrix<double> Kr(keep.size(), keep.size());
   Kr.setFromTriplets(trip.begin(), trip.end());
   Eigen::VectorXd f = Eigen::VectorXd::Zero(keep.size());
@@ -65,8 +65,10 @@ TEST(CantileverStudy, LatticeEqualsIndependentFeSolveOnTheSameMesh) {
 TEST(CantileverStudy, LsmaBeatsTheCstMappedLatticeAtEveryTableOneSize) {
   for (const char* reading : {"points", "cells"})
     for (const auto& l : table1) {
-      const auto lsma = run_cantilever({ElementModel::lsma, l[0], l[1], reading, DiagonalPattern::alternating});
-      const auto cst = run_cantilever({ElementModel::cst, l[0], l[1], reading, DiagonalPattern::alternating});
+      const auto lsma =
+          run_cantilever({ElementModel::lsma, l[0], l[1], reading, DiagonalPattern::alternating});
+      const auto cst =
+          run_cantilever({ElementModel::cst, l[0], l[1], reading, DiagonalPattern::alternating});
       EXPECT_LT(lsma.error_percent, cst.error_percent) << l[0] << "x" << l[1] << " " << reading;
     }
 }
@@ -76,10 +78,12 @@ TEST(CantileverStudy, LsmaBeatsTheCstMappedLatticeAtEveryTableOneSize) {
 // layer of triangles through the depth, where OPT overshoots: docs/opt.md).
 TEST(CantileverStudy, OptMeetsTheIssueTargetsAtEveryTableOneLattice) {
   for (const auto& l : table1) {
-    const auto r = run_cantilever({ElementModel::opt, l[0], l[1], "cells", DiagonalPattern::alternating});
+    const auto r =
+        run_cantilever({ElementModel::opt, l[0], l[1], "cells", DiagonalPattern::alternating});
     EXPECT_LT(r.error_percent, l[0] == 400 ? 0.3 : 1.5) << l[0] << "x" << l[1];
     if (l[1] == 2) continue;
-    const auto p = run_cantilever({ElementModel::opt, l[0], l[1], "points", DiagonalPattern::alternating});
+    const auto p =
+        run_cantilever({ElementModel::opt, l[0], l[1], "points", DiagonalPattern::alternating});
     EXPECT_LT(p.error_percent, l[0] == 400 ? 0.3 : 1.5) << l[0] << "x" << l[1] << " points";
   }
 }
@@ -90,7 +94,8 @@ TEST(CantileverStudy, ErrorFallsWithRefinement) {
   for (auto model : {ElementModel::lsma, ElementModel::cst}) {
     double previous = 1e300;
     for (const auto& l : seq) {
-      const double err = run_cantilever({model, l[0], l[1], "cells", DiagonalPattern::alternating}).error_percent;
+      const double err =
+          run_cantilever({model, l[0], l[1], "cells", DiagonalPattern::alternating}).error_percent;
       EXPECT_LT(err, previous) << to_string(model) << " " << l[0] << "x" << l[1];
       previous = err;
     }
@@ -99,9 +104,11 @@ TEST(CantileverStudy, ErrorFallsWithRefinement) {
 
 TEST(CantileverStudy, FineLsmaLatticeIsWithinOnePercentOfBeamTheory) {
   const CantileverData beam;
-  const auto r = run_cantilever({ElementModel::lsma, 800, 8, "cells", DiagonalPattern::alternating});
+  const auto r =
+      run_cantilever({ElementModel::lsma, 800, 8, "cells", DiagonalPattern::alternating});
   EXPECT_LT(std::abs(r.tip_deflection - beam.theory_deflection()) / beam.theory_deflection(), 0.01);
-  EXPECT_LT(std::abs(r.tip_rotation_section - beam.theory_rotation()) / beam.theory_rotation(), 0.01);
+  EXPECT_LT(std::abs(r.tip_rotation_section - beam.theory_rotation()) / beam.theory_rotation(),
+            0.01);
 }
 
 }  // namespace

@@ -20,13 +20,15 @@ TEST(FollowerElastica, SmallLoadLimitIsTheLinearCantilever) {
 TEST(FollowerElastica, AxisKeepsItsLengthAtLargeLoad) {
   const auto e = follower_elastica({40.0}, 2000, 0.25, 2001).at(0);
   double len = 0;
-  for (std::size_t k = 1; k < e.x.size(); ++k) len += std::hypot(e.x[k] - e.x[k - 1], e.y[k] - e.y[k - 1]);
+  for (std::size_t k = 1; k < e.x.size(); ++k)
+    len += std::hypot(e.x[k] - e.x[k - 1], e.y[k] - e.y[k - 1]);
   EXPECT_NEAR(len, 1.0, 1e-6);
 }
 
 // Fourth-order Runge-Kutta: halving the step changes the tip by 1/16 as much.
 TEST(FollowerElastica, RungeKuttaConvergesAtFourthOrder) {
-  const double a = follower_elastica({20.0}, 250).at(0).tip_x, b = follower_elastica({20.0}, 500).at(0).tip_x,
+  const double a = follower_elastica({20.0}, 250).at(0).tip_x,
+               b = follower_elastica({20.0}, 500).at(0).tip_x,
                c = follower_elastica({20.0}, 1000).at(0).tip_x;
   EXPECT_NEAR(std::log2((a - b) / (b - c)), 4.0, 0.2);
 }

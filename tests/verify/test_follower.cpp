@@ -16,9 +16,11 @@ TEST(FollowerStudy, LatticeApproachesTheElasticaWithRefinement) {
   const auto a = run_follower(coarse), b = run_follower(fine);
   ASSERT_EQ(a.rows.size(), 2u);
   for (int k = 0; k < 2; ++k) {
-    EXPECT_LT(b.rows[k].error_percent_of_l, 0.5 * a.rows[k].error_percent_of_l) << "q0 = " << a.rows[k].q0;
+    EXPECT_LT(b.rows[k].error_percent_of_l, 0.5 * a.rows[k].error_percent_of_l)
+        << "q0 = " << a.rows[k].q0;
     EXPECT_LT(b.rows[k].error_percent_of_l, 2.0);
-    EXPECT_NEAR(b.rows[k].tip_rotation, b.rows[k].ref_tip_rotation, 0.05 * b.rows[k].ref_tip_rotation);
+    EXPECT_NEAR(b.rows[k].tip_rotation, b.rows[k].ref_tip_rotation,
+                0.05 * b.rows[k].ref_tip_rotation);
   }
 }
 

@@ -29,7 +29,8 @@ TEST(ArrivalPicking, CrossCorrelationRecoversAKnownFractionalDelay) {
       const auto b = gaussian_derivative(1200, 150.0 + delay, width);
       const double picked = cross_correlation_delay(a, b, 0, 1199);
       // Parabolic refinement: the bias shrinks like (1/width)^2; 0.01 samples at width 8.
-      EXPECT_NEAR(picked, delay, width < 10 ? 1e-2 : 2e-3) << "delay " << delay << " width " << width;
+      EXPECT_NEAR(picked, delay, width < 10 ? 1e-2 : 2e-3)
+          << "delay " << delay << " width " << width;
     }
   }
 }
@@ -92,7 +93,8 @@ TEST(WaveDispersion, BlochPhaseVelocityTendsToTheoryAtLongWavelength) {
   for (ElementModel model : {ElementModel::lsma, ElementModel::cst, ElementModel::opt})
     for (WaveType w : {WaveType::p, WaveType::s}) {
       const auto d = bloch_dispersion(model, aluminium, w, 1e-3, 2, {25, 50, 100, 1000});
-      const double e25 = std::abs(d[0].ratio - 1), e50 = std::abs(d[1].ratio - 1), e100 = std::abs(d[2].ratio - 1);
+      const double e25 = std::abs(d[0].ratio - 1), e50 = std::abs(d[1].ratio - 1),
+                   e100 = std::abs(d[2].ratio - 1);
       EXPECT_LT(std::abs(d[3].ratio - 1), 1e-4) << to_string(model) << " " << to_string(w);
       // OPT's shear wave is far less dispersive at these wavelengths: its small error has no
       // clean second-order rate to check.
@@ -110,15 +112,18 @@ TEST(WaveDispersion, BlochCurveDoesNotDependOnTheCellsAcross) {
     for (WaveType w : {WaveType::p, WaveType::s}) {
       const auto a = bloch_dispersion(model, aluminium, w, 1e-3, 1, {6, 12, 40});
       const auto b = bloch_dispersion(model, aluminium, w, 1e-3, 3, {6, 12, 40});
-      for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k].ratio, b[k].ratio, 1e-10) << to_string(model) << to_string(w);
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(a[k].ratio, b[k].ratio, 1e-10) << to_string(model) << to_string(w);
     }
 }
 
 // For the P wave every lattice point lies on a symmetry line, so phi = 0 there, and Allman's
 // triangle with phi = 0 is the constant-strain triangle: both models give one P curve.
 TEST(WaveDispersion, PWaveBlochCurveOfLsmaEqualsCst) {
-  const auto a = bloch_dispersion(ElementModel::lsma, aluminium, WaveType::p, 1e-3, 2, {4, 8, 30, 120});
-  const auto b = bloch_dispersion(ElementModel::cst, aluminium, WaveType::p, 1e-3, 2, {4, 8, 30, 120});
+  const auto a =
+      bloch_dispersion(ElementModel::lsma, aluminium, WaveType::p, 1e-3, 2, {4, 8, 30, 120});
+  const auto b =
+      bloch_dispersion(ElementModel::cst, aluminium, WaveType::p, 1e-3, 2, {4, 8, 30, 120});
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(a[k].ratio, b[k].ratio, 1e-12);
 }
 
@@ -129,7 +134,8 @@ TEST(WaveDispersion, ToneBurstPhaseVelocityMatchesTheFullyDiscreteBlochCurve) {
       const DispersionPoint p = tone_burst_point(model, aluminium, w, 12.0);
       const auto b = bloch_dispersion(model, aluminium, w, 1e-3, 2, {p.wavelength_cells}, p.dt);
       EXPECT_NEAR(p.ratio, b[0].ratio, 2e-4) << to_string(model) << " " << to_string(w);
-      EXPECT_LT(p.ratio, 0.999) << "at 12 spacings per wavelength the lattice is visibly dispersive";
+      EXPECT_LT(p.ratio, 0.999)
+          << "at 12 spacings per wavelength the lattice is visibly dispersive";
     }
 }
 

@@ -6,7 +6,8 @@
 
 namespace lsma {
 
-FollowerLoad follower_load_on(const TriMesh& mesh, const std::vector<int>& nodes, double q, bool moments) {
+FollowerLoad follower_load_on(const TriMesh& mesh, const std::vector<int>& nodes, double q,
+                              bool moments) {
   std::vector<char> in_set(mesh.n_nodes(), 0);
   for (int a : nodes) in_set[a] = 1;
   FollowerLoad load;

@@ -24,7 +24,8 @@ struct FollowerLoad {
 };
 
 /// The boundary edges whose both ends are in `nodes`; empty if none.
-FollowerLoad follower_load_on(const TriMesh& mesh, const std::vector<int>& nodes, double q, bool moments);
+FollowerLoad follower_load_on(const TriMesh& mesh, const std::vector<int>& nodes, double q,
+                              bool moments);
 
 /// Adds the load (times scale) at displacement (u, v) to fx, fy, moment (node arrays).
 /// Generic in the scalar so that Newton's tangent can be taken by the complex step.

@@ -7,18 +7,24 @@ namespace lsma {
 
 std::string to_string(TimeFunction::Kind k) {
   switch (k) {
-    case TimeFunction::Kind::constant: return "constant";
-    case TimeFunction::Kind::ramp: return "ramp";
-    case TimeFunction::Kind::step: return "step";
-    case TimeFunction::Kind::table: return "table";
+    case TimeFunction::Kind::constant:
+      return "constant";
+    case TimeFunction::Kind::ramp:
+      return "ramp";
+    case TimeFunction::Kind::step:
+      return "step";
+    case TimeFunction::Kind::table:
+      return "table";
   }
   return "?";
 }
 
 double TimeFunction::operator()(double t) const {
   switch (kind) {
-    case Kind::constant: return 1.0;
-    case Kind::step: return t >= t0 ? 1.0 : 0.0;
+    case Kind::constant:
+      return 1.0;
+    case Kind::step:
+      return t >= t0 ? 1.0 : 0.0;
     case Kind::ramp:
       if (t <= t0) return 0.0;
       if (t >= t1) return 1.0;
@@ -27,7 +33,8 @@ double TimeFunction::operator()(double t) const {
       assert(!times.empty() && times.size() == values.size());
       if (t <= times.front()) return values.front();
       if (t >= times.back()) return values.back();
-      const auto k = static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin());
+      const auto k =
+          static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin());
       const double w = (t - times[k - 1]) / (times[k] - times[k - 1]);
       return (1 - w) * values[k - 1] + w * values[k];
     }
@@ -38,14 +45,16 @@ double TimeFunction::operator()(double t) const {
 namespace {
 
 // Integral from a to b (a <= b) of f, which is linear between the breakpoints x.
-double integrate_piecewise_linear(const std::vector<double>& x, double a, double b, const TimeFunction& f) {
+double integrate_piecewise_linear(const std::vector<double>& x, double a, double b,
+                                  const TimeFunction& f) {
   // Breakpoints inside (a, b) split the interval into linear pieces: trapezoids are exact.
   std::vector<double> pts = {a};
   for (double xi : x)
     if (xi > a && xi < b) pts.push_back(xi);
   pts.push_back(b);
   double s = 0;
-  for (std::size_t k = 1; k < pts.size(); ++k) s += 0.5 * (f(pts[k - 1]) + f(pts[k])) * (pts[k] - pts[k - 1]);
+  for (std::size_t k = 1; k < pts.size(); ++k)
+    s += 0.5 * (f(pts[k - 1]) + f(pts[k])) * (pts[k] - pts[k - 1]);
   return s;
 }
 
@@ -54,11 +63,14 @@ double integrate_piecewise_linear(const std::vector<double>& x, double a, double
 double TimeFunction::integral(double t) const {
   if (t <= 0) return 0.0;
   switch (kind) {
-    case Kind::constant: return t;
-    case Kind::step: return std::max(0.0, t - std::max(t0, 0.0));
+    case Kind::constant:
+      return t;
+    case Kind::step:
+      return std::max(0.0, t - std::max(t0, 0.0));
     case Kind::ramp:
       return integrate_piecewise_linear({t0, t1}, 0.0, t, *this);
-    case Kind::table: return integrate_piecewise_linear(times, 0.0, t, *this);
+    case Kind::table:
+      return integrate_piecewise_linear(times, 0.0, t, *this);
   }
   return 0.0;
 }

@@ -10,8 +10,8 @@ namespace lsma {
 
 struct TimeFunction {
   enum class Kind { constant, ramp, step, table } kind = Kind::constant;
-  double t0 = 0.0, t1 = 0.0;           // ramp: 0 before t0, linear to 1 at t1, 1 after; step: 1 from t0 [s]
-  std::vector<double> times, values;   // table: strictly increasing times [s]; held constant outside
+  double t0 = 0.0, t1 = 0.0;  // ramp: 0 before t0, linear to 1 at t1, 1 after; step: 1 from t0 [s]
+  std::vector<double> times, values;  // table: strictly increasing times [s]; held constant outside
 
   double operator()(double t) const;
   /// integral of f from 0 to t.

@@ -24,7 +24,8 @@ RelaxationResult relax_to_equilibrium(Lattice& lat, const BoundaryConditions& bc
       x[p.dof][p.node] = p.value;
     }
   std::vector<double> mass(3 * static_cast<std::size_t>(n), 0.0);
-  for (std::size_t r = 0; r < mass.size(); ++r) mass[r] = rows[r] > 0 ? rows[r] / (4.0 * s * s) : 1.0;
+  for (std::size_t r = 0; r < mass.size(); ++r)
+    mass[r] = rows[r] > 0 ? rows[r] / (4.0 * s * s) : 1.0;
   const std::array<const double*, 3> fext = {bc.fx.data(), bc.fy.data(), bc.moment.data()};
   std::array<std::vector<double>, 3> f, vel;
   for (int k = 0; k < 3; ++k) {
@@ -36,7 +37,8 @@ RelaxationResult relax_to_equilibrium(Lattice& lat, const BoundaryConditions& bc
   auto free_norm2 = [&](auto term) {
     double sum = 0;
     for (int k = 0; k < nd; ++k)
-      sum += deterministic_sum(n, [&](int a) { return fixed[3 * static_cast<std::size_t>(a) + k] ? 0.0 : term(a, k); });
+      sum += deterministic_sum(
+          n, [&](int a) { return fixed[3 * static_cast<std::size_t>(a) + k] ? 0.0 : term(a, k); });
     return sum;
   };
 
@@ -55,7 +57,9 @@ RelaxationResult relax_to_equilibrium(Lattice& lat, const BoundaryConditions& bc
   // mode the solution is made of. The first step from rest is half a kick.
   bool first = true;
   for (long it = 0; it < max_iterations; ++it) {
-    const double r = std::sqrt(free_norm2([&](int a, int k) { return residual(a, k) * residual(a, k); })) / scale;
+    const double r =
+        std::sqrt(free_norm2([&](int a, int k) { return residual(a, k) * residual(a, k); })) /
+        scale;
     out.iterations = it;
     out.relative_residual = r;
     if (r < tol) {
@@ -63,7 +67,9 @@ RelaxationResult relax_to_equilibrium(Lattice& lat, const BoundaryConditions& bc
       return out;
     }
     const double xkx = -free_norm2([&](int a, int k) { return x[k][a] * f[k][a]; });
-    const double xmx = free_norm2([&](int a, int k) { return mass[3 * static_cast<std::size_t>(a) + k] * x[k][a] * x[k][a]; });
+    const double xmx = free_norm2([&](int a, int k) {
+      return mass[3 * static_cast<std::size_t>(a) + k] * x[k][a] * x[k][a];
+    });
     const double c = (xkx > 0 && xmx > 0) ? std::min(1.9, 2.0 * std::sqrt(xkx / xmx)) : 0.0;
     const double keep = first ? 0.0 : (2.0 - c) / (2.0 + c);
     const double kick = first ? 0.5 : 2.0 / (2.0 + c);

@@ -3,9 +3,9 @@
 // lattices, nonlinear spring measures). Fictitious masses m_r = R_r dt^2 / (4 s^2), with
 // R_r the Gershgorin row sum of DOF r, dt = 1 and s = 0.9, equalise every DOF's stability
 // limit (Underwood's choice); the pseudo-dynamics are damped adaptively at the critical
-// damping of the Rayleigh-quotient frequency of the current displacement. Iterates until |f_int + f_ext| over the free DOFs falls
-// below tol times the load scale (|f_ext|, or |f_int| of the first iterate when only
-// prescribed displacements load the body).
+// damping of the Rayleigh-quotient frequency of the current displacement. Iterates until |f_int +
+// f_ext| over the free DOFs falls below tol times the load scale (|f_ext|, or |f_int| of the first
+// iterate when only prescribed displacements load the body).
 #pragma once
 
 #include "lsma/bc/boundary_conditions.hpp"
@@ -21,7 +21,7 @@ struct RelaxationResult {
 
 /// Relaxes lat.nodes.u, v, phi (start: their current values; prescribed DOFs are set to their
 /// values) under the supports and loads of bc.
-RelaxationResult relax_to_equilibrium(Lattice& lat, const BoundaryConditions& bc, double tol = 1e-10,
-                                      long max_iterations = 2'000'000);
+RelaxationResult relax_to_equilibrium(Lattice& lat, const BoundaryConditions& bc,
+                                      double tol = 1e-10, long max_iterations = 2'000'000);
 
 }  // namespace lsma

@@ -16,8 +16,10 @@ ElementBlocks element_blocks(const TriMesh& mesh, const FeModel& fe, const Latti
     int lo = 0, hi = sp.size();
     while (lo < hi) {
       const int mid = (lo + hi) / 2;
-      if (sp.i[mid] < a || (sp.i[mid] == a && sp.j[mid] < b)) lo = mid + 1;
-      else hi = mid;
+      if (sp.i[mid] < a || (sp.i[mid] == a && sp.j[mid] < b))
+        lo = mid + 1;
+      else
+        hi = mid;
     }
     return lo;
   };
@@ -31,7 +33,8 @@ ElementBlocks element_blocks(const TriMesh& mesh, const FeModel& fe, const Latti
     const Material& mat = fe.region_material.at(mesh.tri_region[e]);
     Corners c;
     for (int k = 0; k < 3; ++k) c[k] = {mesh.x[t[k]], mesh.y[t[k]]};
-    const Matrix9d ke = element_stiffness_3dof(fe.model, c, elasticity_matrix(mat.E, mat.nu, fe.plane), fe.thickness);
+    const Matrix9d ke = element_stiffness_3dof(
+        fe.model, c, elasticity_matrix(mat.E, mat.nu, fe.plane), fe.thickness);
     for (int k = 0; k < 6; ++k)
       for (int p = 0; p < 3; ++p)
         for (int q = 0; q < 3; ++q)
@@ -58,7 +61,8 @@ double max_corotated_edge_strain(const ElementBlocks& eb, const NodeArrays& node
       const int a = t[k], b = t[(k + 1) % 3];
       const double X = nodes.x0[b] - nodes.x0[a], Y = nodes.y0[b] - nodes.y0[a];
       const double ex = X + u[b] - u[a], ey = Y + v[b] - v[a];
-      worst = std::max(worst, std::hypot(c * ex + s * ey - X, -s * ex + c * ey - Y) / std::hypot(X, Y));
+      worst =
+          std::max(worst, std::hypot(c * ex + s * ey - X, -s * ex + c * ey - Y) / std::hypot(X, Y));
     }
   }
   return worst;

@@ -29,10 +29,13 @@ namespace lsma {
 
 struct ElementBlocks {
   std::vector<std::array<int, 3>> tri;  // corners, counter-clockwise
-  std::vector<double> block;            // 6 blocks of 9 per triangle: S^e_ab for (a, b) = (0,1),(0,2),(1,0),(1,2),(2,0),(2,1)
-  std::vector<std::array<int, 3>> spring;  // lattice spring of edge (0,1), (1,2), (2,0) per triangle
-  std::vector<std::uint8_t> broken;        // per triangle and edge (3 per triangle): 1 = the spring is broken
-  bool phi_offsets = false;                // opt: add (phi_a - omega_e) (Y_ab, -X_ab) to D_ab
+  std::vector<double>
+      block;  // 6 blocks of 9 per triangle: S^e_ab for (a, b) = (0,1),(0,2),(1,0),(1,2),(2,0),(2,1)
+  std::vector<std::array<int, 3>>
+      spring;  // lattice spring of edge (0,1), (1,2), (2,0) per triangle
+  std::vector<std::uint8_t>
+      broken;                // per triangle and edge (3 per triangle): 1 = the spring is broken
+  bool phi_offsets = false;  // opt: add (phi_a - omega_e) (Y_ab, -X_ab) to D_ab
 };
 
 /// The triangles' blocks and their edges' springs in `lat` (the lattice mapped from the same
@@ -49,8 +52,8 @@ void sync_broken_edges(ElementBlocks& eb, const Lattice& lat);
 
 /// Co-rotated element forces, generic in the scalar (complex step). Overwrites the outputs.
 template <class T>
-void element_corotated_forces(const ElementBlocks& eb, const NodeArrays& nodes, const T* u, const T* v,
-                              const T* phi, T* fu, T* fv, T* fphi) {
+void element_corotated_forces(const ElementBlocks& eb, const NodeArrays& nodes, const T* u,
+                              const T* v, const T* phi, T* fu, T* fv, T* fphi) {
   using std::cos;
   using std::sin;
   const int n = nodes.size();

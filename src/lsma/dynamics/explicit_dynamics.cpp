@@ -28,9 +28,13 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
       elements_(options.elements),
       fracture_(options.fracture) {
   if (fracture_ && force_model_ == SpringForceModel::element_corotated)
-    throw InputError("dynamics: fracture works with the linear or node-frame spring forces, not element co-rotation");
+    throw InputError(
+        "dynamics: fracture works with the linear or node-frame spring forces, not element "
+        "co-rotation");
   if (force_model_ == SpringForceModel::element_corotated && !elements_)
-    throw InputError("dynamics: element co-rotated forces need the triangles' blocks (DynamicsOptions::elements)");
+    throw InputError(
+        "dynamics: element co-rotated forces need the triangles' blocks "
+        "(DynamicsOptions::elements)");
   const int n = lat.n_nodes();
   nd_ = dofs_per_node(lat.model);
   bound_ = stable_time_step(lat);
@@ -40,7 +44,10 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
     std::snprintf(buf, sizeof buf,
                   "dynamics: dt = %.6g s exceeds the stable limit %.6g s (Gershgorin bound on "
                   "lambda_max(M^-1 K), set by lattice point %d, DOF %s)",
-                  options.dt, bound_.dt_limit, bound_.critical_node, bound_.critical_dof == 2 ? "phi" : bound_.critical_dof == 1 ? "v" : "u");
+                  options.dt, bound_.dt_limit, bound_.critical_node,
+                  bound_.critical_dof == 2   ? "phi"
+                  : bound_.critical_dof == 1 ? "v"
+                                             : "u");
     throw InputError(buf);
   }
   dt_ = options.dt > 0 ? options.dt : default_dt_safety * bound_.dt_limit;
@@ -114,13 +121,15 @@ void ExplicitDynamics::external_forces(double t, std::array<std::vector<double>,
 
 void ExplicitDynamics::forces_at_current_position() {
   if (force_model_ == SpringForceModel::element_corotated)
-    element_corotated_forces(*elements_, lat_.nodes, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(),
-                             fint_[2].data());
+    element_corotated_forces(*elements_, lat_.nodes, x_[0], x_[1], x_[2], fint_[0].data(),
+                             fint_[1].data(), fint_[2].data());
   else if (force_model_ == SpringForceModel::node_frame && has_rotation(lat_.model))
-    frame_kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(), fint_[2].data());
+    frame_kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(),
+                          fint_[2].data());
   else
     kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(), fint_[2].data());
-  if (fracture_) fracture_->add_contact_forces(lat_, x_[0], x_[1], fint_[0].data(), fint_[1].data());
+  if (fracture_)
+    fracture_->add_contact_forces(lat_, x_[0], x_[1], fint_[0].data(), fint_[1].data());
 }
 
 // The force the support exerts so that the DOF follows its history: m a = f_int + f_ext + R.
@@ -141,7 +150,8 @@ void ExplicitDynamics::start() {
   external_forces(0.0, fext_);
   if (lean_) {  // w(0) = v(0) + a(0) dt / 2, as Beeman's start a(-dt) = a(0) gives
     for (int k = 0; k < nd_; ++k)
-      for (int a = 0; a < n; ++a) drift_[k][a] = vel_[k][a] + (fint_[k][a] + fext_[k][a]) * inv_m_[k][a] * (0.5 * dt_);
+      for (int a = 0; a < n; ++a)
+        drift_[k][a] = vel_[k][a] + (fint_[k][a] + fext_[k][a]) * inv_m_[k][a] * (0.5 * dt_);
     fint_other_ = fint_;  // the forces "before" t = 0, for v(t) = ... + a(t - dt) dt / 6
     fext_new_ = fext_;
     velocities_current_ = true;
@@ -156,7 +166,9 @@ void ExplicitDynamics::start() {
   damping_power_ = 0;
   for (int k = 0; k < nd_; ++k)
     damping_power_ += deterministic_sum(n, [&](int a) {
-      return is_driven_[3 * static_cast<std::size_t>(a) + k] ? 0.0 : alpha_ * m_[k][a] * vel_[k][a] * vel_[k][a];
+      return is_driven_[3 * static_cast<std::size_t>(a) + k]
+                 ? 0.0
+                 : alpha_ * m_[k][a] * vel_[k][a] * vel_[k][a];
     });
   initial_total_ = energy().total();
 }
@@ -320,16 +332,24 @@ void ExplicitDynamics::step() {
   const double dt = dt_, t_new = time_ + dt;
 
   // Work of loads and supports over the step needs the old positions of their DOFs.
-  for (std::size_t r = 0; r < loaded_.size(); ++r) old_loaded_[r] = x_[loaded_[r].second][loaded_[r].first];
-  for (std::size_t r = 0; r < driven_.size(); ++r) old_driven_[r] = x_[driven_[r].dof][driven_[r].node];
+  for (std::size_t r = 0; r < loaded_.size(); ++r)
+    old_loaded_[r] = x_[loaded_[r].second][loaded_[r].first];
+  for (std::size_t r = 0; r < driven_.size(); ++r)
+    old_driven_[r] = x_[driven_[r].dof][driven_[r].node];
   double work = 0;
 
   // 1. positions; driven DOFs follow their histories
   if (lean_) {
-    if (nd_ == 3) drift<3>(); else drift<2>();
+    if (nd_ == 3)
+      drift<3>();
+    else
+      drift<2>();
     std::swap(fint_, fint_other_);  // fint_other_: the forces at t, for v(t + dt)
   } else {
-    if (nd_ == 3) move<3>(); else move<2>();
+    if (nd_ == 3)
+      move<3>();
+    else
+      move<2>();
   }
   for (const auto& d : driven_) x_[d.dof][d.node] = prescribed_value(d, t_new);
 
@@ -338,7 +358,8 @@ void ExplicitDynamics::step() {
   // before the break, the next step those after it (fint_other_); the elastic energy that
   // the break releases goes to the fracture term of the ledger.
   forces_at_current_position();
-  const bool broke = fracture_ && fracture_->break_pass(lat_, x_[0], x_[1], x_[2], t_new, steps_ + 1) > 0;
+  const bool broke =
+      fracture_ && fracture_->break_pass(lat_, x_[0], x_[1], x_[2], t_new, steps_ + 1) > 0;
   if (broke) {
     const double before = elastic_energy();
     std::swap(fint_, fint_other_);
@@ -354,22 +375,40 @@ void ExplicitDynamics::step() {
   // damping power at t + dt
   if (lean_) {
     if (nd_ == 3) {
-      if (loads) kick<3, true>(); else kick<3, false>();
+      if (loads)
+        kick<3, true>();
+      else
+        kick<3, false>();
     } else {
-      if (loads) kick<2, true>(); else kick<2, false>();
+      if (loads)
+        kick<2, true>();
+      else
+        kick<2, false>();
     }
     velocities_current_ = false;
   } else if (nd_ == 3) {
     if (loads) {
-      if (damping) accelerate<3, true, true>(); else accelerate<3, true, false>();
+      if (damping)
+        accelerate<3, true, true>();
+      else
+        accelerate<3, true, false>();
     } else {
-      if (damping) accelerate<3, false, true>(); else accelerate<3, false, false>();
+      if (damping)
+        accelerate<3, false, true>();
+      else
+        accelerate<3, false, false>();
     }
   } else {
     if (loads) {
-      if (damping) accelerate<2, true, true>(); else accelerate<2, true, false>();
+      if (damping)
+        accelerate<2, true, true>();
+      else
+        accelerate<2, true, false>();
     } else {
-      if (damping) accelerate<2, false, true>(); else accelerate<2, false, false>();
+      if (damping)
+        accelerate<2, false, true>();
+      else
+        accelerate<2, false, false>();
     }
   }
   std::swap(fext_, fext_new_);
@@ -401,7 +440,8 @@ void ExplicitDynamics::step() {
     double power = 0;
     for (int k = 0; k < nd_; ++k) {
       double p = 0;
-      for (int b = 0; b < blocks; ++b) p += damping_partial_[static_cast<std::size_t>(k) * blocks + b];
+      for (int b = 0; b < blocks; ++b)
+        p += damping_partial_[static_cast<std::size_t>(k) * blocks + b];
       power += p;
     }
     damping_dissipation_ += 0.5 * (damping_power_ + power) * dt;
@@ -435,9 +475,11 @@ EnergyLedger ExplicitDynamics::energy() const {
   const double* m = lat_.nodes.mass.data();
   const double* J = lat_.nodes.inertia.data();
   e.kinetic_translational = 0.5 * deterministic_sum(n, [&](int a) {
-    return m[a] * (vel_[0][a] * vel_[0][a] + vel_[1][a] * vel_[1][a]);
-  });
-  if (nd_ == 3) e.kinetic_rotational = 0.5 * deterministic_sum(n, [&](int a) { return J[a] * vel_[2][a] * vel_[2][a]; });
+                              return m[a] * (vel_[0][a] * vel_[0][a] + vel_[1][a] * vel_[1][a]);
+                            });
+  if (nd_ == 3)
+    e.kinetic_rotational =
+        0.5 * deterministic_sum(n, [&](int a) { return J[a] * vel_[2][a] * vel_[2][a]; });
   e.elastic = elastic_energy();
   e.external_work = external_work_;
   e.fracture_dissipation = fracture_dissipation_;

@@ -21,11 +21,11 @@
 #include <utility>
 #include <vector>
 
+#include "lsma/bc/histories.hpp"
 #include "lsma/dynamics/element_corotated_forces.hpp"
 #include "lsma/dynamics/node_frame_forces.hpp"
 #include "lsma/dynamics/spring_forces.hpp"
 #include "lsma/dynamics/stable_time_step.hpp"
-#include "lsma/bc/histories.hpp"
 #include "lsma/lattice/lattice.hpp"
 
 namespace lsma {
@@ -43,7 +43,7 @@ struct DynamicsOptions {
   double dt = 0.0;            // [s]; 0 = default_dt_safety * the stable limit
   double mass_damping = 0.0;  // alpha [1/s] of f_d = -alpha m v (and -alpha J omega)
   SpringForceModel forces = SpringForceModel::linear;
-  NodeFrame frame = NodeFrame::chords;  // for node_frame forces
+  NodeFrame frame = NodeFrame::chords;      // for node_frame forces
   const ElementBlocks* elements = nullptr;  // for element_corotated forces
   /// Spring breaking (fracture/): a break pass after the positions of every step, contact
   /// of broken springs, and the released energy in the ledger. Not owned.
@@ -62,7 +62,7 @@ struct DynamicsOptions {
 struct EnergyLedger {
   double time = 0;
   double kinetic_translational = 0, kinetic_rotational = 0, elastic = 0;
-  double external_work = 0;         // loads and prescribed motions (reactions)
+  double external_work = 0;  // loads and prescribed motions (reactions)
   double damping_dissipation = 0;
   double fracture_dissipation = 0;
   double initial_total = 0;
@@ -77,8 +77,8 @@ class ExplicitDynamics {
   /// Takes the lattice's current u, v, phi as the initial state, at rest (set_velocity
   /// changes that before the first step). Throws InputError if options.dt exceeds the
   /// stable limit (the message gives the limit) or a node has no mass.
-  ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads, std::vector<PrescribedMotion> motions,
-                   DynamicsOptions options);
+  ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
+                   std::vector<PrescribedMotion> motions, DynamicsOptions options);
 
   /// Initial velocity of one DOF (0 u, 1 v, 2 phi); ignored after the first step.
   void set_velocity(int node, int dof, double value);
@@ -145,8 +145,8 @@ class ExplicitDynamics {
   // The second internal-force buffer: with fracture, the forces after a step's breaks; in the
   // lean form, the previous step's forces (for v).
   std::array<std::vector<double>, 3> fint_other_;
-  std::vector<double> reaction_;  // per driven DOF, at the current time
-  std::vector<std::pair<int, int>> loaded_;  // (node, dof) that some load acts on
+  std::vector<double> reaction_;                 // per driven DOF, at the current time
+  std::vector<std::pair<int, int>> loaded_;      // (node, dof) that some load acts on
   std::vector<double> old_loaded_, old_driven_;  // positions at the start of a step
   double fracture_dissipation_ = 0;
   double external_work_ = 0, damping_dissipation_ = 0, damping_power_ = 0, initial_total_ = 0;

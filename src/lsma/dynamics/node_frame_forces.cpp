@@ -26,8 +26,9 @@ void node_frame_relative_displacement(const Lattice& lat, int s, const double* u
 // turns its own angle into (cos - 1, sin) and sums its springs in CSR order. Same operations
 // in the same order as the former two-pass form with a slot buffer: the same bits, without
 // the 48 bytes per spring written and read back every step.
-void NodeFrameForceKernel::compute(const Lattice& lat, const double* __restrict u, const double* __restrict v,
-                                   const double* __restrict phi, double* __restrict fu, double* __restrict fv,
+void NodeFrameForceKernel::compute(const Lattice& lat, const double* __restrict u,
+                                   const double* __restrict v, const double* __restrict phi,
+                                   double* __restrict fu, double* __restrict fv,
                                    double* __restrict fphi) {
   const int n = lat.n_nodes();
   const double* __restrict x0 = lat.nodes.x0.data();
@@ -44,7 +45,8 @@ void NodeFrameForceKernel::compute(const Lattice& lat, const double* __restrict 
 
 #pragma omp parallel for schedule(static)
   for (int a = 0; a < n; ++a) {
-    const double angle = frame == NodeFrame::chords ? chord_frame_angle(lat, a, u, v, phi[a]) : phi[a];
+    const double angle =
+        frame == NodeFrame::chords ? chord_frame_angle(lat, a, u, v, phi[a]) : phi[a];
     // cos - 1 = -2 sin^2(angle/2): with it, R^T e - X = d + (c - 1) e + ... has no
     // cancellation of the reference vector X against the (small) relative displacement d.
     const double h = std::sin(0.5 * angle);
@@ -75,7 +77,8 @@ void NodeFrameForceKernel::compute(const Lattice& lat, const double* __restrict 
       const __m128d exy = _mm_add_pd(XY, dxy);
       const double dphi = phi[j] - phi[i];
       // (Y, -X) (phi - angle) for opt's chord frames, else zeros
-      const __m128d o = offsets ? _mm_mul_pd(_mm_xor_pd(_mm_shuffle_pd(XY, XY, 1), flip), offv) : _mm_setzero_pd();
+      const __m128d o = offsets ? _mm_mul_pd(_mm_xor_pd(_mm_shuffle_pd(XY, XY, 1), flip), offv)
+                                : _mm_setzero_pd();
       // d = d + (cm1 e) + sn (ey, -ex) + o, the relative displacement in this node's frame
       __m128d d = _mm_add_pd(dxy, _mm_mul_pd(cm1v, exy));
       d = _mm_add_pd(d, _mm_mul_pd(snv, _mm_xor_pd(_mm_shuffle_pd(exy, exy, 1), flip)));
@@ -83,15 +86,20 @@ void NodeFrameForceKernel::compute(const Lattice& lat, const double* __restrict 
       const __m128d d0 = _mm_unpacklo_pd(d, d), d1 = _mm_unpackhi_pd(d, d), dp = _mm_set1_pd(dphi);
       const double d0s = _mm_cvtsd_f64(d), d1s = _mm_cvtsd_f64(d1);
       if (sl & 1) {  // a is node j: f_j = -Rhat S^T D_j
-        const __m128d hj = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(S), d0), _mm_mul_pd(_mm_loadu_pd(S + 3), d1)),
-                                      _mm_mul_pd(_mm_loadu_pd(S + 6), dp));
-        const __m128d r = _mm_add_pd(_mm_mul_pd(c_sn, _mm_unpacklo_pd(hj, hj)), _mm_mul_pd(msn_c, _mm_unpackhi_pd(hj, hj)));
+        const __m128d hj = _mm_add_pd(
+            _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(S), d0), _mm_mul_pd(_mm_loadu_pd(S + 3), d1)),
+            _mm_mul_pd(_mm_loadu_pd(S + 6), dp));
+        const __m128d r = _mm_add_pd(_mm_mul_pd(c_sn, _mm_unpacklo_pd(hj, hj)),
+                                     _mm_mul_pd(msn_c, _mm_unpackhi_pd(hj, hj)));
         xy = _mm_sub_pd(xy, r);
         z += -(S[2] * d0s + S[5] * d1s + S[8] * dphi);
       } else {  // a is node i: f_i = Rhat S D_i
-        const __m128d s03 = _mm_set_pd(S[3], S[0]), s14 = _mm_set_pd(S[4], S[1]), s25 = _mm_set_pd(S[5], S[2]);
-        const __m128d g = _mm_add_pd(_mm_add_pd(_mm_mul_pd(s03, d0), _mm_mul_pd(s14, d1)), _mm_mul_pd(s25, dp));
-        xy = _mm_add_pd(xy, _mm_add_pd(_mm_mul_pd(c_sn, _mm_unpacklo_pd(g, g)), _mm_mul_pd(msn_c, _mm_unpackhi_pd(g, g))));
+        const __m128d s03 = _mm_set_pd(S[3], S[0]), s14 = _mm_set_pd(S[4], S[1]),
+                      s25 = _mm_set_pd(S[5], S[2]);
+        const __m128d g =
+            _mm_add_pd(_mm_add_pd(_mm_mul_pd(s03, d0), _mm_mul_pd(s14, d1)), _mm_mul_pd(s25, dp));
+        xy = _mm_add_pd(xy, _mm_add_pd(_mm_mul_pd(c_sn, _mm_unpacklo_pd(g, g)),
+                                       _mm_mul_pd(msn_c, _mm_unpackhi_pd(g, g))));
         z += S[6] * d0s + S[7] * d1s + S[8] * dphi;
       }
     }

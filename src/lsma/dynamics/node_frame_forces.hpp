@@ -75,7 +75,9 @@ inline std::complex<double> frame_atan2(std::complex<double> y, std::complex<dou
 
 /// phi - angle brought into [-pi, pi]: a frame angle from atan2 lives there while phi, a
 /// total rotation, does not (the offsets of opt's chord frames and element frames).
-inline double frame_offset(double phi, double angle) { return std::remainder(phi - angle, 2.0 * M_PI); }
+inline double frame_offset(double phi, double angle) {
+  return std::remainder(phi - angle, 2.0 * M_PI);
+}
 inline std::complex<double> frame_offset(std::complex<double> phi, std::complex<double> angle) {
   const std::complex<double> d = phi - angle;
   return d - 2.0 * M_PI * std::round(d.real() / (2.0 * M_PI));
@@ -105,8 +107,8 @@ T chord_frame_angle(const Lattice& lat, int a, const T* u, const T* v, T fallbac
 }
 
 template <class T>
-void node_frame_forces_generic(const Lattice& lat, const T* u, const T* v, const T* phi, T* fu, T* fv, T* fphi,
-                               NodeFrame frame = NodeFrame::phi) {
+void node_frame_forces_generic(const Lattice& lat, const T* u, const T* v, const T* phi, T* fu,
+                               T* fv, T* fphi, NodeFrame frame = NodeFrame::phi) {
   using std::cos;
   using std::sin;
   const int n = lat.n_nodes();

@@ -1,11 +1,11 @@
 #include "lsma/dynamics/spring_forces.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdlib>
 #include <string_view>
-
-#include <omp.h>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -20,9 +20,14 @@ namespace {
 
 struct SpringForceArrays {
   explicit SpringForceArrays(const Lattice& lat)
-      : si(lat.springs.i.data()), sj(lat.springs.j.data()), block(lat.springs.block.data()),
-        state(lat.springs.state.data()), offset(lat.adjacency.offset.data()), slot(lat.adjacency.slot.data()),
-        x0(lat.nodes.x0.data()), y0(lat.nodes.y0.data()) {}
+      : si(lat.springs.i.data()),
+        sj(lat.springs.j.data()),
+        block(lat.springs.block.data()),
+        state(lat.springs.state.data()),
+        offset(lat.adjacency.offset.data()),
+        slot(lat.adjacency.slot.data()),
+        x0(lat.nodes.x0.data()),
+        y0(lat.nodes.y0.data()) {}
   const int* si;
   const int* sj;
   const double* block;
@@ -39,9 +44,10 @@ struct SpringForceArrays {
 // With SSE2 (every x86-64) the (u, v) pair goes through one 2-lane register; each lane does
 // exactly the scalar operations in the scalar order (no FMA on this baseline), so both paths
 // give the same bits.
-void node_spring_forces(const SpringForceArrays& L, const double* __restrict u, const double* __restrict v,
-                               const double* __restrict phi, double* __restrict fu, double* __restrict fv,
-                               double* __restrict fphi, int a) {
+void node_spring_forces(const SpringForceArrays& L, const double* __restrict u,
+                        const double* __restrict v, const double* __restrict phi,
+                        double* __restrict fu, double* __restrict fv, double* __restrict fphi,
+                        int a) {
   const double pa = phi[a];
   double z = 0.0;
   const int end = L.offset[a + 1];
@@ -58,9 +64,9 @@ void node_spring_forces(const SpringForceArrays& L, const double* __restrict u, 
       const __m128d d = _mm_sub_pd(da, _mm_loadh_pd(_mm_load_sd(u + b), v + b));
       const double d0 = _mm_cvtsd_f64(d), d2 = pa - phi[b];
       const __m128d d1 = _mm_unpackhi_pd(d, d);
-      const __m128d t = _mm_add_pd(
-          _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(S), _mm_unpacklo_pd(d, d)), _mm_mul_pd(_mm_loadu_pd(S + 3), d1)),
-          _mm_mul_pd(_mm_loadu_pd(S + 6), _mm_set1_pd(d2)));
+      const __m128d t = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(S), _mm_unpacklo_pd(d, d)),
+                                              _mm_mul_pd(_mm_loadu_pd(S + 3), d1)),
+                                   _mm_mul_pd(_mm_loadu_pd(S + 6), _mm_set1_pd(d2)));
       xy = _mm_sub_pd(xy, t);
       z -= S[2] * d0 + S[5] * _mm_cvtsd_f64(d1) + S[8] * d2;
     } else {  // a is node i: (x, y) += d0 (S0, S3) + d1 (S1, S4) + d2 (S2, S5)
@@ -72,7 +78,8 @@ void node_spring_forces(const SpringForceArrays& L, const double* __restrict u, 
       const __m128d c1 = _mm_loadh_pd(_mm_load_sd(S + 1), S + 4);
       const __m128d c2 = _mm_loadh_pd(_mm_load_sd(S + 2), S + 5);
       const __m128d t =
-          _mm_add_pd(_mm_add_pd(_mm_mul_pd(c0, _mm_unpacklo_pd(d, d)), _mm_mul_pd(c1, d1)), _mm_mul_pd(c2, _mm_set1_pd(d2)));
+          _mm_add_pd(_mm_add_pd(_mm_mul_pd(c0, _mm_unpacklo_pd(d, d)), _mm_mul_pd(c1, d1)),
+                     _mm_mul_pd(c2, _mm_set1_pd(d2)));
       xy = _mm_add_pd(xy, t);
       z += S[6] * d0 + S[7] * _mm_cvtsd_f64(d1) + S[8] * d2;
     }
@@ -117,8 +124,9 @@ void node_spring_forces(const SpringForceArrays& L, const double* __restrict u, 
 // Each node's sum still has one fixed order, so results do not depend on the thread count;
 // they differ from the SSE2 path in the last bits (fused multiply-adds, another order).
 // sum_r D_r (row r of S): the term S^T D of a spring at its node j, rows s0, s1, s2.
-__attribute__((target("avx2,fma"))) inline __m256d j_side_term_avx2(__m256d s0, __m256d s1, __m256d s2, double d0,
-                                                                     double d1, double d2) {
+__attribute__((target("avx2,fma"))) inline __m256d j_side_term_avx2(__m256d s0, __m256d s1,
+                                                                    __m256d s2, double d0,
+                                                                    double d1, double d2) {
   __m256d t = _mm256_mul_pd(s0, _mm256_set1_pd(d0));
   t = _mm256_fmadd_pd(s1, _mm256_set1_pd(d1), t);
   return _mm256_fmadd_pd(s2, _mm256_set1_pd(d2), t);
@@ -127,25 +135,24 @@ __attribute__((target("avx2,fma"))) inline __m256d j_side_term_avx2(__m256d s0, 
 // Node a's force from its i-side row sums r0, r1, r2 (lanes summed here; their fourth lanes
 // are 0, D has no fourth component) and its j-side sum fj. The node loop and the sweep both
 // end with it, so they combine the lanes in one order.
-__attribute__((target("avx2,fma"))) inline void store_node_force_avx2(__m256d r0, __m256d r1, __m256d r2, __m256d fj,
-                                                                       double* __restrict fu, double* __restrict fv,
-                                                                       double* __restrict fphi, int a) {
+__attribute__((target("avx2,fma"))) inline void store_node_force_avx2(
+    __m256d r0, __m256d r1, __m256d r2, __m256d fj, double* __restrict fu, double* __restrict fv,
+    double* __restrict fphi, int a) {
   const __m256d h01 = _mm256_hadd_pd(r0, r1);  // (r0_0+r0_1, r1_0+r1_1, r0_2+r0_3, r1_2+r1_3)
   const __m256d h2 = _mm256_hadd_pd(r2, r2);   // (r2_0+r2_1, -, r2_2+r2_3, -)
   const __m128d xy = _mm_add_pd(_mm256_castpd256_pd128(h01), _mm256_extractf128_pd(h01, 1));
-  const double z = _mm_cvtsd_f64(_mm256_castpd256_pd128(h2)) + _mm_cvtsd_f64(_mm256_extractf128_pd(h2, 1));
+  const double z =
+      _mm_cvtsd_f64(_mm256_castpd256_pd128(h2)) + _mm_cvtsd_f64(_mm256_extractf128_pd(h2, 1));
   const __m128d f = _mm_add_pd(xy, _mm256_castpd256_pd128(fj));
   _mm_store_sd(fu + a, f);
   _mm_storeh_pd(fv + a, f);
   fphi[a] = z + _mm_cvtsd_f64(_mm256_extractf128_pd(fj, 1));
 }
 
-__attribute__((target("avx2,fma"))) inline void node_spring_forces_avx2(const SpringForceArrays& L,
-                                                                 const double* __restrict u,
-                                                                 const double* __restrict v,
-                                                                 const double* __restrict phi,
-                                                                 double* __restrict fu, double* __restrict fv,
-                                                                 double* __restrict fphi, int a) {
+__attribute__((target("avx2,fma"))) inline void node_spring_forces_avx2(
+    const SpringForceArrays& L, const double* __restrict u, const double* __restrict v,
+    const double* __restrict phi, double* __restrict fu, double* __restrict fv,
+    double* __restrict fphi, int a) {
   const double ua = u[a], va = v[a], pa = phi[a];
   const __m256d da = _mm256_set_pd(0.0, pa, va, ua);
   const __m256i first3 = _mm256_set_epi64x(0, -1, -1, -1);
@@ -159,7 +166,7 @@ __attribute__((target("avx2,fma"))) inline void node_spring_forces_avx2(const Sp
     const double* S = L.block + 9 * static_cast<std::size_t>(s);
     const __m256d s0 = _mm256_loadu_pd(S), s1 = _mm256_loadu_pd(S + 3);
     const __m256d s2 = _mm256_maskload_pd(S + 6, first3);  // no read past the last block
-    if (sl & 1) {  // a is node j, b is node i
+    if (sl & 1) {                                          // a is node j, b is node i
       const int b = L.si[s];
       // one add per slot on the loop-carried chain
       fj = _mm256_add_pd(fj, j_side_term_avx2(s0, s1, s2, u[b] - ua, v[b] - va, phi[b] - pa));
@@ -174,8 +181,9 @@ __attribute__((target("avx2,fma"))) inline void node_spring_forces_avx2(const Sp
   store_node_force_avx2(r0, r1, r2, fj, fu, fv, fphi, a);
 }
 
-__attribute__((target("avx2,fma"))) void spring_forces_avx2(const SpringForceArrays& L, const double* u,
-                                                            const double* v, const double* phi, double* fu,
+__attribute__((target("avx2,fma"))) void spring_forces_avx2(const SpringForceArrays& L,
+                                                            const double* u, const double* v,
+                                                            const double* phi, double* fu,
                                                             double* fv, double* fphi, int n) {
 #pragma omp parallel for schedule(static)
   for (int a = 0; a < n; ++a) node_spring_forces_avx2(L, u, v, phi, fu, fv, fphi, a);
@@ -184,9 +192,11 @@ __attribute__((target("avx2,fma"))) void spring_forces_avx2(const SpringForceArr
 // j-side term of spring s at its node j, from D = d_j - d_i: S^T (-D) = -j_side_term(D),
 // with the bits of the node loop's term at node j (negation is exact), subtracted from j's
 // entry of the ring (4 lanes per node).
-__attribute__((target("avx2,fma"))) inline void subtract_j_side(double* __restrict entry, __m256d s0, __m256d s1,
-                                                                  __m256d s2, double du, double dv, double dp) {
-  _mm256_storeu_pd(entry, _mm256_sub_pd(_mm256_loadu_pd(entry), j_side_term_avx2(s0, s1, s2, du, dv, dp)));
+__attribute__((target("avx2,fma"))) inline void subtract_j_side(double* __restrict entry,
+                                                                __m256d s0, __m256d s1, __m256d s2,
+                                                                double du, double dv, double dp) {
+  _mm256_storeu_pd(entry,
+                   _mm256_sub_pd(_mm256_loadu_pd(entry), j_side_term_avx2(s0, s1, s2, du, dv, dp)));
 }
 
 // The same forces as spring_forces_avx2, bit for bit, with each spring visited once instead
@@ -200,12 +210,10 @@ __attribute__((target("avx2,fma"))) inline void subtract_j_side(double* __restri
 // `span` nodes before `begin` that reach into [begin, end) are computed again by thread t
 // first (their j-side terms only), so every node's sum has the one order it has on one
 // thread: the results do not depend on the thread count.
-__attribute__((target("avx2,fma"))) void spring_sweep_avx2(const SpringForceArrays& L, const int* __restrict first,
-                                                           int span, const double* __restrict u,
-                                                           const double* __restrict v, const double* __restrict phi,
-                                                           double* __restrict fu, double* __restrict fv,
-                                                           double* __restrict fphi, int n, double* rings,
-                                                           int ring_size) {
+__attribute__((target("avx2,fma"))) void spring_sweep_avx2(
+    const SpringForceArrays& L, const int* __restrict first, int span, const double* __restrict u,
+    const double* __restrict v, const double* __restrict phi, double* __restrict fu,
+    double* __restrict fv, double* __restrict fphi, int n, double* rings, int ring_size) {
 #pragma omp parallel
   {
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
@@ -251,8 +259,9 @@ __attribute__((target("avx2,fma"))) void spring_sweep_avx2(const SpringForceArra
 // LSMA_KERNEL=sse2 in the environment keeps the SSE2 path on an AVX2 machine, e.g. to get
 // the same bits as on a CPU without AVX2 (docs/dynamics.md, "Determinism").
 bool cpu_has_avx2_fma() {
-  static const bool yes = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-                          !(std::getenv("LSMA_KERNEL") && std::string_view(std::getenv("LSMA_KERNEL")) == "sse2");
+  static const bool yes =
+      __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+      !(std::getenv("LSMA_KERNEL") && std::string_view(std::getenv("LSMA_KERNEL")) == "sse2");
   return yes;
 }
 #endif
@@ -260,8 +269,9 @@ bool cpu_has_avx2_fma() {
 // The node-frame form (opt; lattice.hpp): the relative displacement seen at node a gains
 // phi_a (Y_ij, -X_ij) for the chord i -> j, i.e. phi_a (y0_b - y0_a, -(x0_b - x0_a)) in the
 // orientation of d_b - d_a. Scalar code; lsma and cst keep the tuned kernel above.
-void node_spring_forces_framed(const SpringForceArrays& L, const double* __restrict u, const double* __restrict v,
-                               const double* __restrict phi, double* __restrict fu, double* __restrict fv,
+void node_spring_forces_framed(const SpringForceArrays& L, const double* __restrict u,
+                               const double* __restrict v, const double* __restrict phi,
+                               double* __restrict fu, double* __restrict fv,
                                double* __restrict fphi, int a) {
   const double ua = u[a], va = v[a], pa = phi[a], xa = L.x0[a], ya = L.y0[a];
   double x = 0.0, y = 0.0, z = 0.0;
@@ -273,7 +283,8 @@ void node_spring_forces_framed(const SpringForceArrays& L, const double* __restr
     const double* S = L.block + 9 * static_cast<std::size_t>(s);
     const int b = (sl & 1) ? L.si[s] : L.sj[s];
     // d_b - d_a as seen from a
-    const double e0 = u[b] - ua + pa * (L.y0[b] - ya), e1 = v[b] - va - pa * (L.x0[b] - xa), e2 = phi[b] - pa;
+    const double e0 = u[b] - ua + pa * (L.y0[b] - ya), e1 = v[b] - va - pa * (L.x0[b] - xa),
+                 e2 = phi[b] - pa;
     if (sl & 1) {  // a is node j: f_j -= S^T (d_j - d_i + ...) = S^T e
       x += S[0] * e0 + S[3] * e1 + S[6] * e2;
       y += S[1] * e0 + S[4] * e1 + S[7] * e2;
@@ -299,8 +310,8 @@ bool SpringForceKernel::avx2_available() {
 #endif
 }
 
-void SpringForceKernel::compute(const Lattice& lat, const double* u, const double* v, const double* phi, double* fu,
-                                double* fv, double* fphi) {
+void SpringForceKernel::compute(const Lattice& lat, const double* u, const double* v,
+                                const double* phi, double* fu, double* fv, double* fphi) {
   const SpringForceArrays arrays(lat);
   const int n = lat.n_nodes();
   if (linear_forces_in_node_frames(lat)) {
@@ -311,16 +322,18 @@ void SpringForceKernel::compute(const Lattice& lat, const double* u, const doubl
 #if defined(LSMA_SPRING_FORCES_AVX2)
   if (instructions_ != KernelInstructions::sse2 && cpu_has_avx2_fma()) {
     const auto& adj = lat.adjacency;
-    if (instructions_ == KernelInstructions::best && !adj.first_as_i.empty() && adj.max_span < max_sweep_span) {
+    if (instructions_ == KernelInstructions::best && !adj.first_as_i.empty() &&
+        adj.max_span < max_sweep_span) {
       int ring_size = 1;
       while (ring_size <= adj.max_span) ring_size *= 2;
       const std::size_t needed = 4 * static_cast<std::size_t>(ring_size) * omp_get_max_threads();
-      if (ring_size != ring_size_ || rings_.size() < needed) {  // only when the lattice or thread count grows
+      if (ring_size != ring_size_ ||
+          rings_.size() < needed) {  // only when the lattice or thread count grows
         ring_size_ = ring_size;
         rings_.assign(needed, 0.0);
       }
-      spring_sweep_avx2(arrays, adj.first_as_i.data(), adj.max_span, u, v, phi, fu, fv, fphi, n, rings_.data(),
-                        ring_size_);
+      spring_sweep_avx2(arrays, adj.first_as_i.data(), adj.max_span, u, v, phi, fu, fv, fphi, n,
+                        rings_.data(), ring_size_);
       return;
     }
     spring_forces_avx2(arrays, u, v, phi, fu, fv, fphi, n);

@@ -35,8 +35,8 @@ std::vector<double> gershgorin_row_sums(const Lattice& lat) {
     const int i = sp.i[s], j = sp.j[s];
     for (int p = 0; p < 3; ++p)
       for (int q = 0; q < 3; ++q) {
-        diag[9 * i + 3 * p + q] += S[3 * p + q];  // K_ii += S
-        diag[9 * j + 3 * q + p] += S[3 * p + q];  // K_jj += S^T
+        diag[9 * i + 3 * p + q] += S[3 * p + q];    // K_ii += S
+        diag[9 * j + 3 * q + p] += S[3 * p + q];    // K_jj += S^T
         rows[3 * i + p] += std::abs(S[3 * p + q]);  // |K_ij| = |S|
         rows[3 * j + q] += std::abs(S[3 * p + q]);  // |K_ji| = |S^T|
       }
@@ -59,9 +59,9 @@ TimeStepBound stable_time_step(const Lattice& lat) {
     for (int k = 0; k < nd; ++k) {
       const double m = k < 2 ? nodes.mass[a] : nodes.inertia[a];
       if (rows[3 * a + k] > 0.0 && !(m > 0.0))
-        throw InputError("dynamics: lattice point " + std::to_string(a) + " at (" + std::to_string(nodes.x0[a]) +
-                         ", " + std::to_string(nodes.y0[a]) + ") has no " +
-                         (k < 2 ? "mass" : "rotational inertia") +
+        throw InputError("dynamics: lattice point " + std::to_string(a) + " at (" +
+                         std::to_string(nodes.x0[a]) + ", " + std::to_string(nodes.y0[a]) +
+                         ") has no " + (k < 2 ? "mass" : "rotational inertia") +
                          ": give every material a density > 0 for a dynamic analysis");
       mass[3 * a + k] = m;
     }
@@ -90,7 +90,8 @@ TimeStepBound stable_time_step(const Lattice& lat) {
       if (!(mass[3 * a + p] > 0.0)) continue;
       double r = row[3 * a + p];
       for (int q = 0; q < nd; ++q)
-        if (mass[3 * a + q] > 0.0) r += std::abs(diag[9 * a + 3 * p + q]) / std::sqrt(mass[3 * a + p] * mass[3 * a + q]);
+        if (mass[3 * a + q] > 0.0)
+          r += std::abs(diag[9 * a + 3 * p + q]) / std::sqrt(mass[3 * a + p] * mass[3 * a + q]);
       if (r > b.lambda_bound) {
         b.lambda_bound = r;
         b.critical_node = a;

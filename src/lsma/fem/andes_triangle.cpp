@@ -93,7 +93,8 @@ Eigen::Matrix3d andes_rosette(const Corners& c) {
   return Te / (4.0 * a * a);
 }
 
-std::array<Eigen::Matrix3d, 3> andes_corner_strain_matrices(const Corners& c, const AndesSignature& sig) {
+std::array<Eigen::Matrix3d, 3> andes_corner_strain_matrices(const Corners& c,
+                                                            const AndesSignature& sig) {
   const Projections p{c};
   const double f = 2.0 * triangle_area(c) / 3.0;
   const auto& b = sig.beta;
@@ -109,7 +110,8 @@ std::array<Eigen::Matrix3d, 3> andes_corner_strain_matrices(const Corners& c, co
   return Q;
 }
 
-Matrix9d andes_basic_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness, double alpha_b) {
+Matrix9d andes_basic_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness,
+                               double alpha_b) {
   const Eigen::Matrix<double, 3, 9> B = andes_basic_strain(c, alpha_b);
   return thickness * triangle_area(c) * B.transpose() * D * B;
 }
@@ -130,8 +132,10 @@ Matrix9d andes_higher_order_stiffness(const Corners& c, const Eigen::Matrix3d& D
   return 0.75 * sig.beta0 * T.transpose() * k_theta * T;
 }
 
-Matrix9d andes_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness, const AndesSignature& sig) {
-  Matrix9d K = andes_basic_stiffness(c, D, thickness, sig.alpha_b) + andes_higher_order_stiffness(c, D, thickness, sig);
+Matrix9d andes_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness,
+                         const AndesSignature& sig) {
+  Matrix9d K = andes_basic_stiffness(c, D, thickness, sig.alpha_b) +
+               andes_higher_order_stiffness(c, D, thickness, sig);
   return 0.5 * (K + K.transpose());  // exact symmetry
 }
 

@@ -28,9 +28,9 @@ namespace lsma {
 
 /// The free parameters of the ANDES template (Felippa 2003, Sec. 4-5).
 struct AndesSignature {
-  double alpha_b = 0.0;                // scales the corner moments of the force lumping
-  double beta0 = 0.0;                  // scales the higher-order stiffness
-  std::array<double, 9> beta{};        // beta1..beta9, the corner natural-strain weights
+  double alpha_b = 0.0;          // scales the corner moments of the force lumping
+  double beta0 = 0.0;            // scales the higher-order stiffness
+  std::array<double, 9> beta{};  // beta1..beta9, the corner natural-strain weights
 };
 
 /// OPT's alpha_b: its corner moments of a constant stress are 3/2 of Allman's.
@@ -54,16 +54,19 @@ Eigen::Matrix<double, 3, 9> andes_deviatoric_rotations(const Corners& c);
 Eigen::Matrix3d andes_rosette(const Corners& c);
 
 /// Q1, Q2, Q3: natural strains at corner k = Q_k (deviatoric corner rotations).
-std::array<Eigen::Matrix3d, 3> andes_corner_strain_matrices(const Corners& c, const AndesSignature& sig);
+std::array<Eigen::Matrix3d, 3> andes_corner_strain_matrices(const Corners& c,
+                                                            const AndesSignature& sig);
 
 /// B = L^T / V: the mean strain of the element from its nine DOFs.
 Eigen::Matrix<double, 3, 9> andes_basic_strain(const Corners& c, double alpha_b);
 
-Matrix9d andes_basic_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness, double alpha_b);
+Matrix9d andes_basic_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness,
+                               double alpha_b);
 Matrix9d andes_higher_order_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness,
                                       const AndesSignature& sig);
 /// K_b + K_h of the template with the given signature.
-Matrix9d andes_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness, const AndesSignature& sig);
+Matrix9d andes_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness,
+                         const AndesSignature& sig);
 /// The OPT element: andes_stiffness with opt_signature(D).
 Matrix9d opt_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness);
 

@@ -6,10 +6,14 @@ namespace lsma {
 
 std::string to_string(ElementModel m) {
   switch (m) {
-    case ElementModel::lsma: return "lsma";
-    case ElementModel::cst: return "cst";
-    case ElementModel::born: return "born";
-    case ElementModel::opt: return "opt";
+    case ElementModel::lsma:
+      return "lsma";
+    case ElementModel::cst:
+      return "cst";
+    case ElementModel::born:
+      return "born";
+    case ElementModel::opt:
+      return "opt";
   }
   return "?";
 }
@@ -22,7 +26,9 @@ std::optional<ElementModel> parse_element_model(std::string_view name) {
   return std::nullopt;
 }
 
-int dofs_per_node(ElementModel m) { return m == ElementModel::lsma || m == ElementModel::opt ? 3 : 2; }
+int dofs_per_node(ElementModel m) {
+  return m == ElementModel::lsma || m == ElementModel::opt ? 3 : 2;
+}
 
 Matrix9d element_stiffness_3dof(ElementModel m, const Corners& c, const Eigen::Matrix3d& D,
                                 double thickness) {

@@ -4,9 +4,8 @@
 // An element knows nothing of springs.
 #pragma once
 
-#include <array>
-
 #include <Eigen/Dense>
+#include <array>
 
 namespace lsma {
 

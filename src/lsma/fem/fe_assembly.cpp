@@ -20,8 +20,8 @@ Eigen::SparseMatrix<double> assemble_fe_stiffness(const TriMesh& mesh, const FeM
         for (int b = 0; b < 6; ++b)
           trip.emplace_back(2 * t[a / 2] + a % 2, 2 * t[b / 2] + b % 2, k6(a, b));
     } else {
-      const Matrix9d k9 =
-          fe.model == ElementModel::opt ? opt_stiffness(c, D, fe.thickness) : allman_stiffness(c, D, fe.thickness);
+      const Matrix9d k9 = fe.model == ElementModel::opt ? opt_stiffness(c, D, fe.thickness)
+                                                        : allman_stiffness(c, D, fe.thickness);
       for (int a = 0; a < 9; ++a)
         for (int b = 0; b < 9; ++b)
           trip.emplace_back(nd * t[a / 3] + a % 3, nd * t[b / 3] + b % 3, k9(a, b));

@@ -3,9 +3,8 @@
 // network must reproduce K*delta (spec §4).
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Sparse>
+#include <vector>
 
 #include "lsma/fem/element_model.hpp"
 #include "lsma/fem/material.hpp"

@@ -1,9 +1,8 @@
 // Isotropic linear elasticity in 2D: the D matrix of spec §2 for plane stress or strain.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Dense>
+#include <string>
 
 namespace lsma {
 

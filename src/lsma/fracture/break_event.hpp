@@ -14,12 +14,12 @@ enum class BreakMode : std::uint8_t {
 };
 
 struct BreakEvent {
-  double time = 0;   // [s]
-  long step = 0;     // integration step in which the spring broke
-  int spring = -1;   // spring id (Lattice::springs)
-  double x = 0, y = 0;  // reference midpoint of the spring [m]
-  double strain = 0;    // the measure that passed the threshold
-  double threshold = 0; // the spring's critical strain
+  double time = 0;       // [s]
+  long step = 0;         // integration step in which the spring broke
+  int spring = -1;       // spring id (Lattice::springs)
+  double x = 0, y = 0;   // reference midpoint of the spring [m]
+  double strain = 0;     // the measure that passed the threshold
+  double threshold = 0;  // the spring's critical strain
   BreakMode mode = BreakMode::normal;
 };
 

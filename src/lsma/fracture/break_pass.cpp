@@ -10,8 +10,8 @@
 
 namespace lsma {
 
-BreakEvent make_break_event(const Lattice& lat, int s, double time, long step, double strain, double threshold,
-                            BreakMode mode) {
+BreakEvent make_break_event(const Lattice& lat, int s, double time, long step, double strain,
+                            double threshold, BreakMode mode) {
   const auto& nd = lat.nodes;
   const int i = lat.springs.i[s], j = lat.springs.j[s];
   BreakEvent ev;
@@ -28,11 +28,13 @@ BreakEvent make_break_event(const Lattice& lat, int s, double time, long step, d
 
 BreakPass::BreakPass(const Lattice& lat, const TriMesh& mesh, std::vector<double> critical_strain,
                      StrainMeasure measure)
-    : measure_(measure), critical_(std::move(critical_strain)), rotation_dof_(has_rotation(lat.model)) {
+    : measure_(measure),
+      critical_(std::move(critical_strain)),
+      rotation_dof_(has_rotation(lat.model)) {
   const int m = lat.n_springs();
   if (static_cast<int>(critical_.size()) != m)
-    throw InputError("fracture: critical strains given for " + std::to_string(critical_.size()) + " springs, the lattice has " +
-                     std::to_string(m));
+    throw InputError("fracture: critical strains given for " + std::to_string(critical_.size()) +
+                     " springs, the lattice has " + std::to_string(m));
   for (int s = 0; s < m; ++s)
     if (std::isfinite(critical_[s])) {
       breakable_.push_back(s);
@@ -66,7 +68,8 @@ BreakPass::BreakPass(const Lattice& lat, const TriMesh& mesh, std::vector<double
 }
 
 // Polar angle of the deformation gradient of triangle e: atan2(F21 - F12, F11 + F22).
-double BreakPass::triangle_rotation(int e, const Lattice& lat, const double* u, const double* v) const {
+double BreakPass::triangle_rotation(int e, const Lattice& lat, const double* u,
+                                    const double* v) const {
   const auto& t = tri_[e];
   const auto& nd = lat.nodes;
   auto cx = [&](int k) { return nd.x0[t[k]] + u[t[k]] - nd.x0[t[0]] - u[t[0]]; };
@@ -77,14 +80,15 @@ double BreakPass::triangle_rotation(int e, const Lattice& lat, const double* u, 
   return std::atan2(F21 - F12, F11 + F22);
 }
 
-double BreakPass::strain(const Lattice& lat, int s, const double* u, const double* v, const double* phi,
-                         StrainMeasure measure) const {
+double BreakPass::strain(const Lattice& lat, int s, const double* u, const double* v,
+                         const double* phi, StrainMeasure measure) const {
   const auto& nd = lat.nodes;
   const int i = lat.springs.i[s], j = lat.springs.j[s];
   const double X = nd.x0[j] - nd.x0[i], Y = nd.y0[j] - nd.y0[i];
   const double cx = X + u[j] - u[i], cy = Y + v[j] - v[i];
   const double L0 = lat.springs.length0[s];
-  const double eps_n = (std::sqrt(cx * cx + cy * cy) - L0) / L0;  // no hypot: no overflow here, and 3x faster
+  const double eps_n =
+      (std::sqrt(cx * cx + cy * cy) - L0) / L0;  // no hypot: no overflow here, and 3x faster
   if (measure == StrainMeasure::normal) return eps_n;
   const double chord_rotation = std::atan2(X * cy - Y * cx, X * cx + Y * cy);
   double reference = 0;
@@ -93,14 +97,15 @@ double BreakPass::strain(const Lattice& lat, int s, const double* u, const doubl
   } else if (!spring_tris_.empty()) {
     const auto& st = spring_tris_[s];
     reference = triangle_rotation(st[0], lat, u, v);
-    if (st[1] >= 0) reference += 0.5 * std::remainder(triangle_rotation(st[1], lat, u, v) - reference, 2 * M_PI);
+    if (st[1] >= 0)
+      reference += 0.5 * std::remainder(triangle_rotation(st[1], lat, u, v) - reference, 2 * M_PI);
   }
   const double g = std::remainder(chord_rotation - reference, 2 * M_PI);
   return 0.5 * eps_n + std::sqrt(0.25 * eps_n * eps_n + g * g);
 }
 
-int BreakPass::run(Lattice& lat, const double* u, const double* v, const double* phi, double time, long step,
-                   std::vector<BreakEvent>& log) {
+int BreakPass::run(Lattice& lat, const double* u, const double* v, const double* phi, double time,
+                   long step, std::vector<BreakEvent>& log) {
   const int nb = static_cast<int>(breakable_.size());
   const SpringState* state = lat.springs.state.data();
   const bool normal = measure_ == StrainMeasure::normal;
@@ -133,8 +138,9 @@ int BreakPass::run(Lattice& lat, const double* u, const double* v, const double*
     if (!over_[k]) continue;
     const int s = breakable_[k];
     lat.springs.state[s] = SpringState::broken;
-    const BreakEvent ev = make_break_event(lat, s, time, step, over_strain_[k], critical_[s],
-                                           measure_ == StrainMeasure::normal ? BreakMode::normal : BreakMode::principal);
+    const BreakEvent ev = make_break_event(
+        lat, s, time, step, over_strain_[k], critical_[s],
+        measure_ == StrainMeasure::normal ? BreakMode::normal : BreakMode::principal);
     log.push_back(ev);
     ++broken;
   }

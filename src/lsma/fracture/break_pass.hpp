@@ -31,14 +31,15 @@ namespace lsma {
 enum class StrainMeasure { normal, principal };
 
 /// The event of spring s breaking (its reference midpoint from the lattice).
-BreakEvent make_break_event(const Lattice& lat, int s, double time, long step, double strain, double threshold,
-                            BreakMode mode);
+BreakEvent make_break_event(const Lattice& lat, int s, double time, long step, double strain,
+                            double threshold, BreakMode mode);
 
 class BreakPass {
  public:
   /// critical_strain: per spring (fracture/strength.hpp; unbreakable where it never breaks).
   /// The mesh supplies the triangles of each edge (principal measure of cst).
-  BreakPass(const Lattice& lat, const TriMesh& mesh, std::vector<double> critical_strain, StrainMeasure measure);
+  BreakPass(const Lattice& lat, const TriMesh& mesh, std::vector<double> critical_strain,
+            StrainMeasure measure);
 
   /// Breaks the springs above their threshold at displacements (u, v, phi) and appends
   /// one event per broken spring to `log`, in increasing spring id. Returns their number.
@@ -63,8 +64,8 @@ class BreakPass {
   // the strain, so this filter changes no decision; it only skips the square root and the
   // division for the springs far from breaking (nearly all, every step).
   std::vector<double> surely_intact_length2_;
-  std::vector<std::uint8_t> over_;       // per breakable spring, scratch of run()
-  std::vector<double> over_strain_;      // its strain, scratch of run()
+  std::vector<std::uint8_t> over_;   // per breakable spring, scratch of run()
+  std::vector<double> over_strain_;  // its strain, scratch of run()
   bool rotation_dof_ = true;
   // cst principal measure: up to two triangles per spring, their corners and the inverse of
   // the reference edge matrix [X1 - X0, X2 - X0] (row-major).

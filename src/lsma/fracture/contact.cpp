@@ -12,7 +12,8 @@ void BrokenSpringContact::add(int s, double k_n) {
   fy_.push_back(0.0);
 }
 
-void BrokenSpringContact::add_forces(const Lattice& lat, const double* u, const double* v, double* fu, double* fv) {
+void BrokenSpringContact::add_forces(const Lattice& lat, const double* u, const double* v,
+                                     double* fu, double* fv) {
   const auto& nd = lat.nodes;
   energy_ = 0;
   active_ = 0;
@@ -34,7 +35,8 @@ void BrokenSpringContact::add_forces(const Lattice& lat, const double* u, const 
   }
 }
 
-double BrokenSpringContact::dot_displacement(const Lattice& lat, const double* u, const double* v) const {
+double BrokenSpringContact::dot_displacement(const Lattice& lat, const double* u,
+                                             const double* v) const {
   double sum = 0;
   for (std::size_t k = 0; k < springs_.size(); ++k) {
     if (fx_[k] == 0.0 && fy_[k] == 0.0) continue;

@@ -3,8 +3,8 @@
 // shorter than L0 pushes its ends apart with k_n (L0 - l) along the chord: a central pair of
 // forces, so momentum and angular momentum are kept, and it derives from the energy
 // 1/2 k_n (L0 - l)^2 (kept in the ledger's elastic term). k_n = n^T S n, the spring's own
-// normal stiffness (spec §4) in the intact lattice, floored at 0. The loop is serial over the broken springs in
-// the order they broke: deterministic, and cheap next to the force kernel.
+// normal stiffness (spec §4) in the intact lattice, floored at 0. The loop is serial over the
+// broken springs in the order they broke: deterministic, and cheap next to the force kernel.
 #pragma once
 
 #include <vector>

@@ -4,12 +4,11 @@
 #include <cmath>
 #include <functional>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <queue>
 #include <string>
 #include <tuple>
 #include <utility>
-
-#include <nlohmann/json.hpp>
 
 #include "lsma/core/error.hpp"
 
@@ -31,13 +30,15 @@ struct Frame {
 
 Frame checked_frame(const CrackFrame& f) {
   const double nd = std::hypot(f.dir_x, f.dir_y);
-  if (!(nd > 0) || !std::isfinite(nd)) throw InputError("crack analytics: the centre-line direction is zero");
+  if (!(nd > 0) || !std::isfinite(nd))
+    throw InputError("crack analytics: the centre-line direction is zero");
   Frame r{f.tip_x, f.tip_y, f.dir_x / nd, f.dir_y / nd, 0, 0};
   const double along = f.loaded_x * r.dx + f.loaded_y * r.dy;
   const double px = f.loaded_x - along * r.dx, py = f.loaded_y - along * r.dy;
   const double np = std::hypot(px, py);
   if (!(np > 1e-9 * std::hypot(f.loaded_x, f.loaded_y)) || !std::isfinite(np))
-    throw InputError("crack analytics: the loaded-side direction is zero or parallel to the centre line");
+    throw InputError(
+        "crack analytics: the loaded-side direction is zero or parallel to the centre line");
   r.lx = px / np;
   r.ly = py / np;
   if (!(f.speed_window > 0) || !std::isfinite(f.speed_window))
@@ -105,8 +106,9 @@ Graph crack_graph(const TriMesh& mesh, const Lattice& lat, const std::vector<Bre
     for (int k = 0; k < 3; ++k) {
       const int s = edges.find(t[k], t[(k + 1) % 3]);
       if (s < 0)
-        throw InputError("crack analytics: edge {" + std::to_string(t[k]) + ", " + std::to_string(t[(k + 1) % 3]) +
-                         "} of triangle " + std::to_string(e) + " is no spring of the lattice");
+        throw InputError("crack analytics: edge {" + std::to_string(t[k]) + ", " +
+                         std::to_string(t[(k + 1) % 3]) + "} of triangle " + std::to_string(e) +
+                         " is no spring of the lattice");
       if (vertex[s] >= 0) broken[nb++] = vertex[s];
     }
     for (int p = 0; p < nb; ++p)
@@ -134,7 +136,8 @@ double mean_spring_length(const Lattice& lat) {
 
 /// Shortest-path tree from `root`: distances (inf outside the root's component) and parents
 /// (-1 for the root and outside). Ties of distance go to the lower parent vertex.
-void shortest_path_tree(const Graph& g, int root, std::vector<double>& dist, std::vector<int>& parent) {
+void shortest_path_tree(const Graph& g, int root, std::vector<double>& dist,
+                        std::vector<int>& parent) {
   dist.assign(g.size(), inf);
   parent.assign(g.size(), -1);
   std::vector<char> done(g.size(), 0);
@@ -163,8 +166,8 @@ void shortest_path_tree(const Graph& g, int root, std::vector<double>& dist, std
 
 /// Prunes spurs shorter than `min_length` (header: Branches). `alive` and `nchild` describe
 /// the pruned tree on return.
-void prune_spurs(const Graph& g, int root, int keep, const std::vector<int>& parent, double min_length,
-                 std::vector<char>& alive, std::vector<int>& nchild) {
+void prune_spurs(const Graph& g, int root, int keep, const std::vector<int>& parent,
+                 double min_length, std::vector<char>& alive, std::vector<int>& nchild) {
   // Spur of a leaf: its length and the junction it hangs from; inf when it reaches the root
   // without one. Junction: degree >= 3, i.e. >= 2 children (the root counts the notch).
   const auto spur = [&](int leaf) {
@@ -211,7 +214,8 @@ double max_window_speed(const std::vector<std::array<double, 2>>& h, double t0, 
   if (t1 - t0 < w) return fallback;
   const double a0 = h.front()[1];
   const auto a_at = [&](double t) {
-    const auto it = std::upper_bound(h.begin(), h.end(), t, [](double x, const std::array<double, 2>& s) { return x < s[0]; });
+    const auto it = std::upper_bound(
+        h.begin(), h.end(), t, [](double x, const std::array<double, 2>& s) { return x < s[0]; });
     return it == h.begin() ? a0 : (*std::prev(it))[1];
   };
   // a(t) - a(t - w) is constant between the times t_k and t_k + w: try each piece's start.
@@ -223,12 +227,13 @@ double max_window_speed(const std::vector<std::array<double, 2>>& h, double t0, 
   return growth / w;
 }
 
-CrackAnalysis analyse_crack(const TriMesh& mesh, const Lattice& lat, const std::vector<BreakEvent>& events,
-                            const CrackFrame& frame) {
+CrackAnalysis analyse_crack(const TriMesh& mesh, const Lattice& lat,
+                            const std::vector<BreakEvent>& events, const CrackFrame& frame) {
   const Frame f = checked_frame(frame);
   CrackAnalysis r;
   r.mean_spring_length = mean_spring_length(lat);
-  r.min_branch_length = frame.min_branch_length > 0 ? frame.min_branch_length : 3 * r.mean_spring_length;
+  r.min_branch_length =
+      frame.min_branch_length > 0 ? frame.min_branch_length : 3 * r.mean_spring_length;
   r.tip_tolerance = frame.tip_tolerance > 0 ? frame.tip_tolerance : 3 * r.mean_spring_length;
 
   const Graph g = crack_graph(mesh, lat, events);
@@ -269,7 +274,8 @@ CrackAnalysis analyse_crack(const TriMesh& mesh, const Lattice& lat, const std::
   for (int u = end; u >= 0; u = parent[u]) main.push_back(u);
   std::reverse(main.begin(), main.end());
   for (int u : main) r.main_path.push_back({g.x[u], g.y[u]});
-  for (std::size_t k = 1; k < main.size(); ++k) r.main_path_length += g.weight(main[k - 1], main[k]);
+  for (std::size_t k = 1; k < main.size(); ++k)
+    r.main_path_length += g.weight(main[k - 1], main[k]);
 
   // Branches: prune, count the leaves, decompose the pruned tree.
   prune_spurs(g, root, end, parent, r.min_branch_length, alive, nchild);
@@ -306,7 +312,8 @@ CrackAnalysis analyse_crack(const TriMesh& mesh, const Lattice& lat, const std::
   std::vector<int> order;
   for (int v = 0; v < g.size(); ++v)
     if (dist[v] != inf) order.push_back(v);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return std::tie(g.time[a], a) < std::tie(g.time[b], b); });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return std::tie(g.time[a], a) < std::tie(g.time[b], b); });
   TipStep tip{0, -1, 0, 0};
   for (std::size_t k = 0; k < order.size();) {
     const double t = g.time[order[k]];
@@ -340,8 +347,10 @@ CrackAnalysis analyse_crack(const TriMesh& mesh, const Lattice& lat, const std::
   for (std::size_t k = 0; k < main.size(); ++k) {
     a_k = std::max(a_k, f.distance(g.x[main[k]], g.y[main[k]]));
     reached = std::max(reached, g.time[main[k]]);
-    if (!running.empty() && running.back()[0] == reached) running.back()[1] = a_k;
-    else running.push_back({reached, a_k});
+    if (!running.empty() && running.back()[0] == reached)
+      running.back()[1] = a_k;
+    else
+      running.push_back({reached, a_k});
   }
   const double m0 = running.front()[0], m1 = running.back()[0];
   const double main_mean = m1 > m0 ? (running.back()[1] - running.front()[1]) / (m1 - m0) : 0;

@@ -61,9 +61,8 @@
 
 #include <array>
 #include <limits>
-#include <vector>
-
 #include <nlohmann/json_fwd.hpp>
+#include <vector>
 
 #include "lsma/fracture/break_event.hpp"
 #include "lsma/lattice/lattice.hpp"
@@ -72,8 +71,8 @@
 namespace lsma {
 
 struct CrackFrame {
-  double tip_x = 0, tip_y = 0;      // notch tip [m], reference configuration
-  double dir_x = 1, dir_y = 0;      // centre line into the ligament (mode-I crack direction)
+  double tip_x = 0, tip_y = 0;        // notch tip [m], reference configuration
+  double dir_x = 1, dir_y = 0;        // centre line into the ligament (mode-I crack direction)
   double loaded_x = 0, loaded_y = 1;  // toward the loaded side, perpendicular to dir
   // Shortest spur that counts as a branch [m]; <= 0: 3 mean spring lengths.
   double min_branch_length = 0;
@@ -96,18 +95,18 @@ struct CrackAnalysis {
   double deviation_deg = 0;
   double max_deviation_deg = 0;
   int branches = 0;
-  double max_tip_speed = 0;   // [m/s] of the main crack's running tip (see Speeds)
-  double max_front_speed = 0; // [m/s] of a(t), the farthest broken spring of the notch crack
-  double mean_tip_speed = 0;  // [m/s]
-  double crack_length = 0;    // a at the last break [m]
+  double max_tip_speed = 0;     // [m/s] of the main crack's running tip (see Speeds)
+  double max_front_speed = 0;   // [m/s] of a(t), the farthest broken spring of the notch crack
+  double mean_tip_speed = 0;    // [m/s]
+  double crack_length = 0;      // a at the last break [m]
   double main_path_length = 0;  // arc length of main_path [m]
   int broken_in_crack = 0;
   int isolated_broken = 0;
-  Polyline main_path;                 // root first
-  std::vector<Polyline> branch_paths; // branch_paths[0] == main_path when branches >= 1
+  Polyline main_path;                  // root first
+  std::vector<Polyline> branch_paths;  // branch_paths[0] == main_path when branches >= 1
   std::vector<TipStep> tip_history;
   std::vector<std::array<double, 2>> main_tip_history;  // (time, a_run) of the running tip
-  std::vector<int> crack_springs;     // the notch crack's springs, sorted
+  std::vector<int> crack_springs;                       // the notch crack's springs, sorted
   int root_spring = -1, main_end_spring = -1;
   // The values used (defaults resolved) [m].
   double mean_spring_length = 0, min_branch_length = 0, tip_tolerance = 0;
@@ -122,7 +121,7 @@ struct CrackAnalysis {
 /// Analyses the broken springs of `events` (spring ids of `lat`, whose springs are the edges of
 /// `mesh`). Throws InputError for a spring id out of range, a zero or parallel frame direction,
 /// or a missing / non-positive speed_window.
-CrackAnalysis analyse_crack(const TriMesh& mesh, const Lattice& lat, const std::vector<BreakEvent>& events,
-                            const CrackFrame& frame);
+CrackAnalysis analyse_crack(const TriMesh& mesh, const Lattice& lat,
+                            const std::vector<BreakEvent>& events, const CrackFrame& frame);
 
 }  // namespace lsma

@@ -6,13 +6,15 @@
 
 namespace lsma {
 
-Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, const FeModel& fe, const FractureOptions& options)
+Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, const FeModel& fe,
+                   const FractureOptions& options)
     : pass_(lat, mesh, spring_critical_strains(lat, options.strength), options.measure),
       contact_on_(options.contact),
       release_(options.release_triangles),
       elements_(element_blocks(mesh, fe, lat)) {
   if (lat.model == ElementModel::born)
-    throw InputError("fracture: the Born model's springs are not made of triangle blocks; use lsma, opt or cst");
+    throw InputError(
+        "fracture: the Born model's springs are not made of triangle blocks; use lsma, opt or cst");
   const int m = lat.n_springs();
   intact_k_n_.resize(static_cast<std::size_t>(m));
   for (int s = 0; s < m; ++s) intact_k_n_[s] = spring_frame_stiffness(lat, s).k_n;
@@ -29,8 +31,8 @@ Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, const FeModel& fe, c
 
 // Subtracts triangle e's blocks from its three springs. Pair k of ElementBlocks is
 // (a, b) = (0,1),(0,2),(1,0),(1,2),(2,0),(2,1); a lattice spring's block is S_ij, i < j.
-void Fracture::release_triangle(Lattice& lat, int e, const double* u, const double* v, const double* phi,
-                                double time, long step) {
+void Fracture::release_triangle(Lattice& lat, int e, const double* u, const double* v,
+                                const double* phi, double time, long step) {
   static constexpr int pair_index[3][3] = {{-1, 0, 1}, {2, -1, 3}, {4, 5, -1}};
   released_[e] = 1;
   const auto& t = elements_.tri[e];
@@ -44,9 +46,11 @@ void Fracture::release_triangle(Lattice& lat, int e, const double* u, const doub
       for (int q = 0; q < 9; ++q) S[q] = 0.0;  // exactly nothing left, not round-off
       if (lat.springs.state[s] == SpringState::intact) {
         lat.springs.state[s] = SpringState::broken;
-        log_.push_back(make_break_event(lat, s, time, step, pass_.strain(lat, s, u, v, phi, pass_.measure()),
+        log_.push_back(make_break_event(lat, s, time, step,
+                                        pass_.strain(lat, s, u, v, phi, pass_.measure()),
                                         pass_.critical_strain()[s], BreakMode::released));
-        if (contact_on_) contact_.add(s, intact_k_n_[s]);  // a released spring resists interpenetration too
+        if (contact_on_)
+          contact_.add(s, intact_k_n_[s]);  // a released spring resists interpenetration too
       }
     } else {
       for (int q = 0; q < 9; ++q) S[q] -= Se[q];
@@ -54,12 +58,14 @@ void Fracture::release_triangle(Lattice& lat, int e, const double* u, const doub
   }
 }
 
-int Fracture::break_pass(Lattice& lat, const double* u, const double* v, const double* phi, double time, long step) {
+int Fracture::break_pass(Lattice& lat, const double* u, const double* v, const double* phi,
+                         double time, long step) {
   const std::size_t first = log_.size();
   const int n = pass_.run(lat, u, v, phi, time, step, log_);
   if (n == 0) return 0;
   if (contact_on_)
-    for (std::size_t k = first; k < log_.size(); ++k) contact_.add(log_[k].spring, intact_k_n_[log_[k].spring]);
+    for (std::size_t k = first; k < log_.size(); ++k)
+      contact_.add(log_[k].spring, intact_k_n_[log_[k].spring]);
   if (!release_) return n;
   const std::size_t broken_end = log_.size();
   for (std::size_t k = first; k < broken_end; ++k)

@@ -42,14 +42,17 @@ class Fracture {
   /// The lattice must be the one mapped from (mesh, fe), intact. The Born model is refused
   /// (InputError): its blocks are not the sum of triangle blocks, so there is nothing
   /// consistent to release.
-  Fracture(const Lattice& lat, const TriMesh& mesh, const FeModel& fe, const FractureOptions& options);
+  Fracture(const Lattice& lat, const TriMesh& mesh, const FeModel& fe,
+           const FractureOptions& options);
 
   /// Breaks what passes its threshold (see BreakPass), releases the triangles on both sides
   /// of each broken spring, and hands the broken springs to the contact. Returns the number
   /// of springs broken by their strain (released ones are logged, not counted).
-  int break_pass(Lattice& lat, const double* u, const double* v, const double* phi, double time, long step);
+  int break_pass(Lattice& lat, const double* u, const double* v, const double* phi, double time,
+                 long step);
   /// Adds the contact forces of broken springs in compression (no-op without contact).
-  void add_contact_forces(const Lattice& lat, const double* u, const double* v, double* fu, double* fv) {
+  void add_contact_forces(const Lattice& lat, const double* u, const double* v, double* fu,
+                          double* fv) {
     if (contact_on_) contact_.add_forces(lat, u, v, fu, fv);
   }
   const BrokenSpringContact& contact() const { return contact_; }
@@ -59,18 +62,18 @@ class Fracture {
   const std::vector<std::uint8_t>& released_triangles() const { return released_; }
 
  private:
-  void release_triangle(Lattice& lat, int e, const double* u, const double* v, const double* phi, double time,
-                        long step);
+  void release_triangle(Lattice& lat, int e, const double* u, const double* v, const double* phi,
+                        double time, long step);
   BreakPass pass_;
   BrokenSpringContact contact_;
   bool contact_on_ = true;
   bool release_ = true;
   std::vector<BreakEvent> log_;
-  ElementBlocks elements_;                   // each triangle's blocks and springs
+  ElementBlocks elements_;                       // each triangle's blocks and springs
   std::vector<std::array<int, 2>> spring_tris_;  // up to two triangles per spring (-1: none)
-  std::vector<std::uint8_t> released_;       // per triangle
-  std::vector<int> live_tris_;               // per spring: triangles not yet released
-  std::vector<double> intact_k_n_;           // per spring: normal stiffness before any release, for contact
+  std::vector<std::uint8_t> released_;           // per triangle
+  std::vector<int> live_tris_;                   // per spring: triangles not yet released
+  std::vector<double> intact_k_n_;  // per spring: normal stiffness before any release, for contact
 };
 
 }  // namespace lsma

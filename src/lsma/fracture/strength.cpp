@@ -31,7 +31,8 @@ std::vector<double> spring_critical_strains(const Lattice& lat, const StrengthOp
     if (!(e > 0) || std::isinf(e)) continue;
     if (options.bonded_interfaces && lat.springs.on_interface[s]) continue;
     double w = 1.0;
-    if (wm > 0) w = lambda * std::pow(-std::log1p(-strength_uniform(options.weibull_seed, s)), 1.0 / wm);
+    if (wm > 0)
+      w = lambda * std::pow(-std::log1p(-strength_uniform(options.weibull_seed, s)), 1.0 / wm);
     eps[s] = e * w;
   }
   return eps;

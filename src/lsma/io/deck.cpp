@@ -13,44 +13,61 @@ namespace lsma {
 
 std::string to_string(ProbeSpec::Quantity q) {
   switch (q) {
-    case ProbeSpec::Quantity::u: return "u";
-    case ProbeSpec::Quantity::v: return "v";
-    case ProbeSpec::Quantity::phi: return "phi";
-    case ProbeSpec::Quantity::section_rotation: return "section_rotation";
+    case ProbeSpec::Quantity::u:
+      return "u";
+    case ProbeSpec::Quantity::v:
+      return "v";
+    case ProbeSpec::Quantity::phi:
+      return "phi";
+    case ProbeSpec::Quantity::section_rotation:
+      return "section_rotation";
   }
   return "?";
 }
 
 std::string to_string(ProbeSpec::Stat s) {
   switch (s) {
-    case ProbeSpec::Stat::mean: return "mean";
-    case ProbeSpec::Stat::min: return "min";
-    case ProbeSpec::Stat::max: return "max";
+    case ProbeSpec::Stat::mean:
+      return "mean";
+    case ProbeSpec::Stat::min:
+      return "min";
+    case ProbeSpec::Stat::max:
+      return "max";
   }
   return "?";
 }
 
 std::string to_string(LoadSpec::Kind k) {
   switch (k) {
-    case LoadSpec::Kind::total: return "total";
-    case LoadSpec::Kind::nodal: return "nodal";
-    case LoadSpec::Kind::traction: return "traction";
-    case LoadSpec::Kind::follower: return "follower";
+    case LoadSpec::Kind::total:
+      return "total";
+    case LoadSpec::Kind::nodal:
+      return "nodal";
+    case LoadSpec::Kind::traction:
+      return "traction";
+    case LoadSpec::Kind::follower:
+      return "follower";
   }
   return "?";
 }
 
 std::string to_string(AnalysisSpec::Kind k) {
   switch (k) {
-    case AnalysisSpec::Kind::static_solve: return "static";
-    case AnalysisSpec::Kind::dynamic: return "dynamic";
-    case AnalysisSpec::Kind::relaxation: return "relaxation";
-    case AnalysisSpec::Kind::nonlinear: return "nonlinear";
+    case AnalysisSpec::Kind::static_solve:
+      return "static";
+    case AnalysisSpec::Kind::dynamic:
+      return "dynamic";
+    case AnalysisSpec::Kind::relaxation:
+      return "relaxation";
+    case AnalysisSpec::Kind::nonlinear:
+      return "nonlinear";
   }
   return "?";
 }
 
-std::string to_string(AnalysisSpec::Forces f) { return f == AnalysisSpec::Forces::element ? "element" : "node_frame"; }
+std::string to_string(AnalysisSpec::Forces f) {
+  return f == AnalysisSpec::Forces::element ? "element" : "node_frame";
+}
 
 nlohmann::json to_json(const TimeFunction& f) {
   nlohmann::json j = {{"kind", to_string(f.kind)}};
@@ -81,7 +98,8 @@ std::string num(double x) {
 void read_model(const TomlTable& root, Deck& deck) {
   const auto t = root.table("model");
   if (!t) return;  // all defaults
-  if (auto e = t->choice("element", {"lsma", "cst", "born", "opt"})) deck.model = *parse_element_model(*e);
+  if (auto e = t->choice("element", {"lsma", "cst", "born", "opt"}))
+    deck.model = *parse_element_model(*e);
   if (auto p = t->choice("plane", {"stress", "strain"}))
     deck.plane = *p == "stress" ? PlaneState::stress : PlaneState::strain;
   deck.thickness = t->number("thickness", deck.thickness);
@@ -99,9 +117,11 @@ void read_materials(const TomlTable& root, Deck& deck) {
     MaterialSpec m;
     m.pos = t.table_pos();
     m.region = t.string("region").value_or("");
-    m.material.name = t.string("name").value_or(m.region.empty() ? "material" + std::to_string(k + 1) : m.region);
+    m.material.name =
+        t.string("name").value_or(m.region.empty() ? "material" + std::to_string(k + 1) : m.region);
     m.material.E = t.required_number("E");
-    if (m.material.E <= 0) t.fail("E", "Young's modulus must be > 0 (got " + num(m.material.E) + ")");
+    if (m.material.E <= 0)
+      t.fail("E", "Young's modulus must be > 0 (got " + num(m.material.E) + ")");
     m.material.nu = t.required_number("nu");
     if (!poisson_ratio_admissible(m.material.nu, deck.plane))
       t.fail("nu", "Poisson's ratio " + num(m.material.nu) + " is outside " +
@@ -111,12 +131,14 @@ void read_materials(const TomlTable& root, Deck& deck) {
     if (m.material.density < 0) t.fail("density", "must be >= 0");
     m.material.critical_strain = t.number("critical_strain", 0.0);
     if (!(m.material.critical_strain >= 0) || std::isinf(m.material.critical_strain))
-      t.fail("critical_strain", "must be a finite strain >= 0 (0: the material never breaks), got " +
-                                    num(m.material.critical_strain));
+      t.fail("critical_strain",
+             "must be a finite strain >= 0 (0: the material never breaks), got " +
+                 num(m.material.critical_strain));
     if (!regions.insert(m.region).second)
       t.fail(t.has("region") ? "region" : "E",
-             m.region.empty() ? "a second material without 'region': only one default material is allowed"
-                              : "region \"" + m.region + "\" already has a material");
+             m.region.empty()
+                 ? "a second material without 'region': only one default material is allowed"
+                 : "region \"" + m.region + "\" already has a material");
     t.finish();
     deck.materials.push_back(m);
   }
@@ -158,8 +180,7 @@ void read_mesh(const TomlTable& root, Deck& deck) {
     const std::string key = has_points ? "points" : "cells";
     const auto counts = *t->integers<2>(key);
     const long long lo = has_points ? 2 : 1;
-    if (counts[0] < lo || counts[1] < lo)
-      t->fail(key, "counts must be >= " + std::to_string(lo));
+    if (counts[0] < lo || counts[1] < lo) t->fail(key, "counts must be >= " + std::to_string(lo));
     // Each count is bounded first so that the product cannot overflow.
     if (counts[0] > max_lattice_points || counts[1] > max_lattice_points ||
         (counts[0] + 1) * (counts[1] + 1) > max_lattice_points)
@@ -202,17 +223,15 @@ void read_sets(const TomlTable& root, Deck& deck) {
       ++selectors;
     }
     if (selectors != 1)
-      throw InputError(s->table_pos(), "set '" + s->path() +
-                                           "': give exactly one of 'group', 'box' or 'nearest'");
+      throw InputError(s->table_pos(),
+                       "set '" + s->path() + "': give exactly one of 'group', 'box' or 'nearest'");
     s->finish();
     deck.sets.push_back(spec);
   }
   t->finish();
 }
 
-SetRef read_set_ref(const TomlTable& t) {
-  return SetRef{t.required_string("set"), t.pos("set")};
-}
+SetRef read_set_ref(const TomlTable& t) { return SetRef{t.required_string("set"), t.pos("set")}; }
 
 void read_supports(const TomlTable& root, Deck& deck) {
   for (const TomlTable& t : root.table_array("support")) {
@@ -269,10 +288,11 @@ void read_loads(const TomlTable& root, Deck& deck) {
   for (const TomlTable& t : root.table_array("load")) {
     LoadSpec l;
     l.set = read_set_ref(t);
-    const std::string type = t.choice("type", {"total", "nodal", "traction", "follower"}).value_or("total");
+    const std::string type =
+        t.choice("type", {"total", "nodal", "traction", "follower"}).value_or("total");
     l.type_pos = t.has("type") ? t.pos("type") : t.table_pos();
-    l.kind = type == "total"   ? LoadSpec::Kind::total
-             : type == "nodal" ? LoadSpec::Kind::nodal
+    l.kind = type == "total"      ? LoadSpec::Kind::total
+             : type == "nodal"    ? LoadSpec::Kind::nodal
              : type == "traction" ? LoadSpec::Kind::traction
                                   : LoadSpec::Kind::follower;
     if (l.kind == LoadSpec::Kind::traction) {
@@ -285,7 +305,8 @@ void read_loads(const TomlTable& root, Deck& deck) {
       l.fy = t.number("fy", 0.0);
       l.moment = t.number("moment", 0.0);
       if (l.moment != 0.0 && !has_rotation(deck.model))
-        t.fail("moment", "the " + to_string(deck.model) + " model has no rotation DOF to carry a moment");
+        t.fail("moment",
+               "the " + to_string(deck.model) + " model has no rotation DOF to carry a moment");
     }
     l.time = read_time_function(t);
     t.finish();
@@ -303,12 +324,12 @@ void read_probes(const TomlTable& root, Deck& deck) {
     p.set = read_set_ref(t);
     const auto q = t.choice("quantity", {"u", "v", "phi", "section_rotation"});
     if (!q) t.fail("quantity", "missing (\"u\", \"v\", \"phi\" or \"section_rotation\")");
-    p.quantity = *q == "u" ? ProbeSpec::Quantity::u
-                 : *q == "v" ? ProbeSpec::Quantity::v
+    p.quantity = *q == "u"     ? ProbeSpec::Quantity::u
+                 : *q == "v"   ? ProbeSpec::Quantity::v
                  : *q == "phi" ? ProbeSpec::Quantity::phi
                                : ProbeSpec::Quantity::section_rotation;
     const std::string stat = t.choice("stat", {"mean", "min", "max"}).value_or("mean");
-    p.stat = stat == "mean" ? ProbeSpec::Stat::mean
+    p.stat = stat == "mean"  ? ProbeSpec::Stat::mean
              : stat == "min" ? ProbeSpec::Stat::min
                              : ProbeSpec::Stat::max;
     if (p.quantity == ProbeSpec::Quantity::section_rotation && stat != "mean")
@@ -341,7 +362,8 @@ void read_analysis(const TomlTable& root, Deck& deck) {
   AnalysisSpec& a = deck.analysis;
   if (!t) return;
   a.pos = t->table_pos();
-  const std::string type = t->choice("type", {"static", "dynamic", "relaxation", "nonlinear"}).value_or("static");
+  const std::string type =
+      t->choice("type", {"static", "dynamic", "relaxation", "nonlinear"}).value_or("static");
   a.kind = type == "static"       ? AnalysisSpec::Kind::static_solve
            : type == "dynamic"    ? AnalysisSpec::Kind::dynamic
            : type == "relaxation" ? AnalysisSpec::Kind::relaxation
@@ -351,7 +373,8 @@ void read_analysis(const TomlTable& root, Deck& deck) {
     if (!(a.end_time > 0)) t->fail("end_time", "must be > 0");
     a.dt = t->number("dt", 0.0);
     if (t->has("dt")) a.pos = t->pos("dt");
-    if (a.dt < 0 || (t->has("dt") && a.dt == 0)) t->fail("dt", "must be > 0 (omit it for 0.9 x the stable limit)");
+    if (a.dt < 0 || (t->has("dt") && a.dt == 0))
+      t->fail("dt", "must be > 0 (omit it for 0.9 x the stable limit)");
     a.mass_damping = t->number("mass_damping", 0.0);
     if (a.mass_damping < 0) t->fail("mass_damping", "must be >= 0");
   }
@@ -365,8 +388,10 @@ void read_analysis(const TomlTable& root, Deck& deck) {
   }
   if (a.kind == AnalysisSpec::Kind::nonlinear) {
     if (deck.model == ElementModel::born)
-      t->fail("type", "the born model is not objective (it is the contrast of the rotation study): a nonlinear "
-                      "analysis needs lsma, cst or opt");
+      t->fail(
+          "type",
+          "the born model is not objective (it is the contrast of the rotation study): a nonlinear "
+          "analysis needs lsma, cst or opt");
     if (auto steps = t->integer("load_steps")) {
       if (*steps < 1) t->fail("load_steps", "must be >= 1");
       a.load_steps = static_cast<long>(*steps);
@@ -381,21 +406,25 @@ void read_analysis(const TomlTable& root, Deck& deck) {
     if (!(a.tolerance > 0 && a.tolerance < 1)) t->fail("tolerance", "must lie in (0, 1)");
     a.max_iterations = 25;
     if (auto it = t->integer("max_iterations")) {
-      if (*it < 1 || *it > 100000) t->fail("max_iterations", "must lie in [1, 100000] (Newton iterations per solve)");
+      if (*it < 1 || *it > 100000)
+        t->fail("max_iterations", "must lie in [1, 100000] (Newton iterations per solve)");
       a.max_iterations = static_cast<long>(*it);
     }
   }
   t->finish();
   if (a.kind != AnalysisSpec::Kind::dynamic && !deck.motions.empty())
-    throw InputError(t->pos("type"), "key 'analysis.type': [[motion]] histories need type = \"dynamic\"");
+    throw InputError(t->pos("type"),
+                     "key 'analysis.type': [[motion]] histories need type = \"dynamic\"");
 }
 
 // Follower loads depend on the deformed shape: only the nonlinear analysis follows it.
 void check_follower_loads(const Deck& deck) {
   for (std::size_t k = 0; k < deck.loads.size(); ++k)
-    if (deck.loads[k].kind == LoadSpec::Kind::follower && deck.analysis.kind != AnalysisSpec::Kind::nonlinear)
-      throw InputError(deck.loads[k].type_pos, "key 'load[" + std::to_string(k + 1) +
-                                                   "].type': a follower load needs [analysis] type = \"nonlinear\"");
+    if (deck.loads[k].kind == LoadSpec::Kind::follower &&
+        deck.analysis.kind != AnalysisSpec::Kind::nonlinear)
+      throw InputError(deck.loads[k].type_pos,
+                       "key 'load[" + std::to_string(k + 1) +
+                           "].type': a follower load needs [analysis] type = \"nonlinear\"");
 }
 
 void read_fracture(const TomlTable& root, Deck& deck) {
@@ -409,7 +438,8 @@ void read_fracture(const TomlTable& root, Deck& deck) {
   f.contact = t->boolean("contact").value_or(true);
   f.weibull_modulus = t->number("weibull_modulus", 0.0);
   if (!(f.weibull_modulus >= 0) || std::isinf(f.weibull_modulus))
-    t->fail("weibull_modulus", "must be a finite number >= 0 (0: every spring of a material has its critical_strain)");
+    t->fail("weibull_modulus",
+            "must be a finite number >= 0 (0: every spring of a material has its critical_strain)");
   if (auto seed = t->integer("weibull_seed")) {
     if (*seed < 0) t->fail("weibull_seed", "must be >= 0");
     f.weibull_seed = static_cast<long>(*seed);
@@ -418,11 +448,14 @@ void read_fracture(const TomlTable& root, Deck& deck) {
   if (deck.analysis.kind != AnalysisSpec::Kind::dynamic)
     throw InputError(f.pos, "[fracture]: spring breaking needs [analysis] type = \"dynamic\"");
   if (deck.model == ElementModel::born)
-    throw InputError(f.pos, "[fracture]: element = \"born\" cannot break (its springs are not made of triangles); use lsma, opt or cst");
+    throw InputError(f.pos,
+                     "[fracture]: element = \"born\" cannot break (its springs are not made of "
+                     "triangles); use lsma, opt or cst");
   bool breakable = false;
   for (const auto& m : deck.materials) breakable = breakable || m.material.critical_strain > 0;
   if (!breakable)
-    throw InputError(f.pos, "[fracture]: no material can break (give a [[material]] a critical_strain > 0)");
+    throw InputError(
+        f.pos, "[fracture]: no material can break (give a [[material]] a critical_strain > 0)");
   deck.fracture = f;
 }
 
@@ -432,8 +465,11 @@ void read_output(const TomlTable& root, Deck& deck) {
   deck.output.vtu = t->boolean("vtu").value_or(true);
   for (const char* key : {"vtu_interval", "csv_interval"})
     if (auto v = t->integer(key)) {
-      if (*v < 0 || (*v == 0 && std::string(key) == "csv_interval")) t->fail(key, std::string("must be ") + (std::string(key) == "csv_interval" ? ">= 1" : ">= 0"));
-      (std::string(key) == "vtu_interval" ? deck.output.vtu_interval : deck.output.csv_interval) = static_cast<long>(*v);
+      if (*v < 0 || (*v == 0 && std::string(key) == "csv_interval"))
+        t->fail(key,
+                std::string("must be ") + (std::string(key) == "csv_interval" ? ">= 1" : ">= 0"));
+      (std::string(key) == "vtu_interval" ? deck.output.vtu_interval : deck.output.csv_interval) =
+          static_cast<long>(*v);
     }
   t->finish();
 }
@@ -445,7 +481,8 @@ Deck parse_deck(const std::string& toml_text, const std::string& path) {
   try {
     tbl = toml::parse(toml_text, path);
   } catch (const toml::parse_error& e) {
-    throw InputError(source_pos(path, e.source()), "TOML syntax error: " + std::string(e.description()));
+    throw InputError(source_pos(path, e.source()),
+                     "TOML syntax error: " + std::string(e.description()));
   }
   Deck deck;
   deck.path = path;
@@ -479,18 +516,26 @@ nlohmann::json Deck::resolved() const {
   using nlohmann::json;
   json j;
   j["title"] = title;
-  j["model"] = {{"element", to_string(model)}, {"plane", to_string(plane)}, {"thickness", thickness}};
+  j["model"] = {
+      {"element", to_string(model)}, {"plane", to_string(plane)}, {"thickness", thickness}};
   for (const auto& m : materials)
-    j["material"].push_back({{"name", m.material.name}, {"region", m.region}, {"E", m.material.E},
-                             {"nu", m.material.nu}, {"density", m.material.density},
+    j["material"].push_back({{"name", m.material.name},
+                             {"region", m.region},
+                             {"E", m.material.E},
+                             {"nu", m.material.nu},
+                             {"density", m.material.density},
                              {"critical_strain", m.material.critical_strain}});
   if (mesh.kind == MeshSpec::Kind::gmsh) {
     j["mesh"] = {{"kind", "gmsh"}, {"file", mesh.file}};
   } else {
     const auto& r = mesh.rectangle;
-    j["mesh"] = {{"kind", "rectangle"}, {"origin", {r.x0, r.y0}}, {"size", {r.lx, r.ly}},
-                 {"cells", {r.nx, r.ny}}, {"points", {r.nx + 1, r.ny + 1}},
-                 {"counts_given_as", mesh.count_reading}, {"diagonal", to_string(r.diagonal)}};
+    j["mesh"] = {{"kind", "rectangle"},
+                 {"origin", {r.x0, r.y0}},
+                 {"size", {r.lx, r.ly}},
+                 {"cells", {r.nx, r.ny}},
+                 {"points", {r.nx + 1, r.ny + 1}},
+                 {"counts_given_as", mesh.count_reading},
+                 {"diagonal", to_string(r.diagonal)}};
   }
   j["sets"] = json::object();
   for (const auto& s : sets) {
@@ -523,20 +568,28 @@ nlohmann::json Deck::resolved() const {
   }
   j["probe"] = json::array();
   for (const auto& p : probes)
-    j["probe"].push_back({{"name", p.name}, {"set", p.set.name}, {"quantity", to_string(p.quantity)},
+    j["probe"].push_back({{"name", p.name},
+                          {"set", p.set.name},
+                          {"quantity", to_string(p.quantity)},
                           {"stat", to_string(p.stat)}});
   j["motion"] = json::array();
   for (const auto& m : motions)
-    j["motion"].push_back({{"set", m.set.name}, {"dof", m.dof == 0 ? "u" : m.dof == 1 ? "v" : "phi"},
-                           {"kind", m.kind == MotionSpec::Kind::velocity ? "velocity" : "displacement"},
-                           {"value", m.value}, {"time", to_json(m.time)}});
+    j["motion"].push_back(
+        {{"set", m.set.name},
+         {"dof", m.dof == 0   ? "u"
+                 : m.dof == 1 ? "v"
+                              : "phi"},
+         {"kind", m.kind == MotionSpec::Kind::velocity ? "velocity" : "displacement"},
+         {"value", m.value},
+         {"time", to_json(m.time)}});
   j["analysis"] = {{"type", to_string(analysis.kind)}};
   if (analysis.kind == AnalysisSpec::Kind::dynamic) {
     j["analysis"]["end_time"] = analysis.end_time;
     j["analysis"]["dt"] = analysis.dt;
     j["analysis"]["mass_damping"] = analysis.mass_damping;
   }
-  if (analysis.kind == AnalysisSpec::Kind::relaxation || analysis.kind == AnalysisSpec::Kind::nonlinear) {
+  if (analysis.kind == AnalysisSpec::Kind::relaxation ||
+      analysis.kind == AnalysisSpec::Kind::nonlinear) {
     j["analysis"]["tolerance"] = analysis.tolerance;
     j["analysis"]["max_iterations"] = analysis.max_iterations;
   }
@@ -545,10 +598,15 @@ nlohmann::json Deck::resolved() const {
     j["analysis"]["forces"] = to_string(analysis.forces);
   }
   if (fracture)
-    j["fracture"] = {{"measure", fracture->measure == StrainMeasure::normal ? "normal" : "principal"},
-                     {"bonded_interfaces", fracture->bonded_interfaces}, {"contact", fracture->contact},
-                     {"weibull_modulus", fracture->weibull_modulus}, {"weibull_seed", fracture->weibull_seed}};
-  j["output"] = {{"vtu", output.vtu}, {"vtu_interval", output.vtu_interval}, {"csv_interval", output.csv_interval}};
+    j["fracture"] = {
+        {"measure", fracture->measure == StrainMeasure::normal ? "normal" : "principal"},
+        {"bonded_interfaces", fracture->bonded_interfaces},
+        {"contact", fracture->contact},
+        {"weibull_modulus", fracture->weibull_modulus},
+        {"weibull_seed", fracture->weibull_seed}};
+  j["output"] = {{"vtu", output.vtu},
+                 {"vtu_interval", output.vtu_interval},
+                 {"csv_interval", output.csv_interval}};
   return j;
 }
 

@@ -13,13 +13,20 @@ namespace {
 
 const char* type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date/time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date/time";
   }
 }
 
@@ -118,8 +125,7 @@ std::optional<std::array<double, N>> TomlTable::numbers(const std::string& key) 
   const toml::node* n = get(key);
   if (!n) return std::nullopt;
   const toml::array* a = n->as_array();
-  if (!a || a->size() != N)
-    fail(key, "expected an array of " + std::to_string(N) + " numbers");
+  if (!a || a->size() != N) fail(key, "expected an array of " + std::to_string(N) + " numbers");
   std::array<double, N> out{};
   for (std::size_t k = 0; k < N; ++k) {
     if (!(*a)[k].is_number()) fail(key, "expected an array of " + std::to_string(N) + " numbers");
@@ -134,8 +140,7 @@ std::optional<std::array<long long, N>> TomlTable::integers(const std::string& k
   const toml::node* n = get(key);
   if (!n) return std::nullopt;
   const toml::array* a = n->as_array();
-  if (!a || a->size() != N)
-    fail(key, "expected an array of " + std::to_string(N) + " integers");
+  if (!a || a->size() != N) fail(key, "expected an array of " + std::to_string(N) + " integers");
   std::array<long long, N> out{};
   for (std::size_t k = 0; k < N; ++k) {
     if (!(*a)[k].is_integer()) fail(key, "expected an array of " + std::to_string(N) + " integers");

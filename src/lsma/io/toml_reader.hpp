@@ -4,13 +4,13 @@
 // reader enforces "unknown key, wrong type, out of range: file:line:col and the key".
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <array>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "lsma/core/error.hpp"
 

@@ -32,9 +32,10 @@ std::string lattice_vtu(const Lattice& lat, const double* u, const double* v, co
   const auto& sp = lat.springs;
   std::string out;
   out.reserve(static_cast<std::size_t>(n + m) * 80);
-  out += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-         "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\"" +
-         std::to_string(n) + "\" NumberOfCells=\"" + std::to_string(m) + "\">\n";
+  out +=
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+      "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\"" +
+      std::to_string(n) + "\" NumberOfCells=\"" + std::to_string(m) + "\">\n";
   out += "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (int a = 0; a < n; ++a) {
     append_number(out, nd.x0[a]);
@@ -51,7 +52,9 @@ std::string lattice_vtu(const Lattice& lat, const double* u, const double* v, co
   out += "\n</DataArray>\n</Cells>\n";
 
   out += "<PointData Vectors=\"displacement\" Scalars=\"rotation\">\n";
-  out += "<DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  out +=
+      "<DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" "
+      "format=\"ascii\">\n";
   for (int a = 0; a < n; ++a) {
     append_number(out, u[a]);
     append_number(out, v[a]);

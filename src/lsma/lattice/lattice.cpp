@@ -35,7 +35,8 @@ void Lattice::build_adjacency() {
     adjacency.slot[fill[springs.j[s]]++] = 2 * s + 1;
   }
   adjacency.max_span = 0;
-  for (int s = 0; s < m; ++s) adjacency.max_span = std::max(adjacency.max_span, springs.j[s] - springs.i[s]);
+  for (int s = 0; s < m; ++s)
+    adjacency.max_span = std::max(adjacency.max_span, springs.j[s] - springs.i[s]);
   adjacency.first_as_i.clear();
   bool i_before_j = true;
   for (int s = 0; s < m; ++s) i_before_j = i_before_j && springs.i[s] < springs.j[s];
@@ -83,8 +84,8 @@ double spring_force_scale(const Lattice& lat) {
   return scale;
 }
 
-void linear_spring_forces(const Lattice& lat, const double* u, const double* v,
-                          const double* phi, double* fu, double* fv, double* fphi) {
+void linear_spring_forces(const Lattice& lat, const double* u, const double* v, const double* phi,
+                          double* fu, double* fv, double* fphi) {
   linear_forces_generic(lat, u, v, phi, fu, fv, fphi);
 }
 

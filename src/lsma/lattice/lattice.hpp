@@ -16,11 +16,11 @@ namespace lsma {
 enum DofBit : std::uint8_t { dof_u = 1, dof_v = 2, dof_phi = 4 };
 
 struct NodeArrays {
-  std::vector<double> x0, y0;    // reference position [m], length n
-  std::vector<double> u, v;      // displacement [m], length n
-  std::vector<double> phi;       // rotation [rad], length n
-  std::vector<double> mass;      // lumped translational mass [kg], length n (spec §5)
-  std::vector<double> inertia;   // rotational inertia of phi [kg m^2], length n
+  std::vector<double> x0, y0;       // reference position [m], length n
+  std::vector<double> u, v;         // displacement [m], length n
+  std::vector<double> phi;          // rotation [rad], length n
+  std::vector<double> mass;         // lumped translational mass [kg], length n (spec §5)
+  std::vector<double> inertia;      // rotational inertia of phi [kg m^2], length n
   std::vector<std::uint8_t> fixed;  // DofBit mask of prescribed DOFs, length n
 
   int size() const { return static_cast<int>(x0.size()); }
@@ -30,15 +30,15 @@ struct NodeArrays {
 enum class SpringState : std::uint8_t { intact = 0, broken = 1 };
 
 struct SpringArrays {
-  std::vector<int> i, j;          // end nodes, i < j, length m
+  std::vector<int> i, j;  // end nodes, i < j, length m
   // The spring's 3x3 block S_ij = -K_ij of the assembled FE stiffness (spec §4, Eq. 20),
   // global frame, row-major, 9 values per spring (length 9m). Internal forces:
   //   f_i += S (d_j - d_i),   f_j -= S^T (d_j - d_i),   d = (u, v, phi).
   std::vector<double> block;
-  std::vector<double> length0;    // reference length [m], length m
-  std::vector<int> region;        // lowest mesh region of the triangles on the edge, length m
+  std::vector<double> length0;  // reference length [m], length m
+  std::vector<int> region;      // lowest mesh region of the triangles on the edge, length m
   std::vector<std::uint8_t> on_interface;  // 1 if the edge separates two regions, length m
-  std::vector<SpringState> state; // length m
+  std::vector<SpringState> state;          // length m
 
   int size() const { return static_cast<int>(i.size()); }
   void resize(int m);
@@ -80,7 +80,9 @@ SpringFrameStiffness spring_frame_stiffness(const Lattice& lat, int s);
 
 /// Whether the lattice's linear forces take the node-frame form (below): for a model whose
 /// uniform-phi mode carries energy (opt), whose block rows do not sum to zero.
-inline bool linear_forces_in_node_frames(const Lattice& lat) { return uniform_phi_carries_energy(lat.model); }
+inline bool linear_forces_in_node_frames(const Lattice& lat) {
+  return uniform_phi_carries_energy(lat.model);
+}
 
 /// The terms the node-frame form adds to the phi columns of the diagonal blocks of the
 /// lattice stiffness, for spring s: K_ii(:, phi) += at_i, K_jj(:, phi) += at_j (see below).
@@ -106,12 +108,13 @@ double spring_force_scale(const Lattice& lat);
 /// exactly what is missing. For lsma and cst the same terms sum to zero at an intact node,
 /// so those models keep the simpler form (and their results after breakage).
 /// The serial reference; the step kernel is dynamics/spring_forces.
-void linear_spring_forces(const Lattice& lat, const double* u, const double* v,
-                          const double* phi, double* fu, double* fv, double* fphi);
+void linear_spring_forces(const Lattice& lat, const double* u, const double* v, const double* phi,
+                          double* fu, double* fv, double* fphi);
 
 /// The same, generic in the scalar (the Newton solver differentiates it by the complex step).
 template <class T>
-void linear_forces_generic(const Lattice& lat, const T* u, const T* v, const T* phi, T* fu, T* fv, T* fphi) {
+void linear_forces_generic(const Lattice& lat, const T* u, const T* v, const T* phi, T* fu, T* fv,
+                           T* fphi) {
   const int n = lat.n_nodes();
   const bool framed = linear_forces_in_node_frames(lat);
   for (int a = 0; a < n; ++a) fu[a] = fv[a] = fphi[a] = T(0.0);

@@ -10,8 +10,8 @@ SpringMeasures spring_measures(const Lattice& lat, const double* u, const double
   const auto& nd = lat.nodes;
   const int m = sp.size();
   SpringMeasures out;
-  for (auto* a : {&out.normal_strain, &out.shear_strain, &out.normal_force, &out.shear_force,
-                  &out.moment_i})
+  for (auto* a :
+       {&out.normal_strain, &out.shear_strain, &out.normal_force, &out.shear_force, &out.moment_i})
     a->assign(m, 0.0);
   for (int s = 0; s < m; ++s) {
     const int i = sp.i[s], j = sp.j[s];
@@ -24,7 +24,8 @@ SpringMeasures spring_measures(const Lattice& lat, const double* u, const double
     const double* S = &sp.block[9 * static_cast<std::size_t>(s)];
     // The force on node i as the lattice's linear forces take it (node-frame form for opt).
     const bool framed = linear_forces_in_node_frames(lat);
-    const double ei = framed ? du + phi[i] * ny * len : du, fi = framed ? dv - phi[i] * nx * len : dv;
+    const double ei = framed ? du + phi[i] * ny * len : du,
+                 fi = framed ? dv - phi[i] * nx * len : dv;
     const double fx = S[0] * ei + S[1] * fi + S[2] * dphi;
     const double fy = S[3] * ei + S[4] * fi + S[5] * dphi;
     out.normal_force[s] = fx * nx + fy * ny;

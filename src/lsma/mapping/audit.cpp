@@ -75,8 +75,8 @@ std::string to_text(const MappingAudit& a, ElementModel model) {
                 "k_s [N/m]           min %.6e  max %.6e\n"
                 "k_r [N m/rad]       min %.6e  max %.6e\n",
                 to_string(model).c_str(), a.nodes, a.springs, a.triangles, a.force_residual,
-                a.max_block_row_sum, a.max_diagonal_identity, a.k_n_min, a.k_n_max, a.k_s_min, a.k_s_max, a.k_r_min,
-                a.k_r_max);
+                a.max_block_row_sum, a.max_diagonal_identity, a.k_n_min, a.k_n_max, a.k_s_min,
+                a.k_s_max, a.k_r_min, a.k_r_max);
   return buf;
 }
 

@@ -14,8 +14,8 @@ namespace lsma {
 
 struct MappingAudit {
   int nodes = 0, springs = 0, triangles = 0;
-  double force_residual = 0;     // |f_lattice + K delta| / |K delta|
-  double max_block_row_sum = 0;  // from the mapping (Eq. 19; not round-off for opt)
+  double force_residual = 0;         // |f_lattice + K delta| / |K delta|
+  double max_block_row_sum = 0;      // from the mapping (Eq. 19; not round-off for opt)
   double max_diagonal_identity = 0;  // from the mapping (any model; see MappingResult)
   double k_n_min = 0, k_n_max = 0, k_s_min = 0, k_s_max = 0, k_r_min = 0, k_r_max = 0;
 };

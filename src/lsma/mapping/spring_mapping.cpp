@@ -1,10 +1,10 @@
 #include "lsma/mapping/spring_mapping.hpp"
 
-#include "lsma/mapping/born_model.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+
+#include "lsma/mapping/born_model.hpp"
 
 namespace lsma {
 
@@ -42,7 +42,8 @@ MappingResult map_fe_to_springs(const TriMesh& mesh, const FeModel& fe) {
   for (int s = 0; s < m; ++s) {
     sp.i[s] = static_cast<int>(keys[s] >> 32);
     sp.j[s] = static_cast<int>(keys[s] & 0xffffffffu);
-    sp.length0[s] = std::hypot(mesh.x[sp.j[s]] - mesh.x[sp.i[s]], mesh.y[sp.j[s]] - mesh.y[sp.i[s]]);
+    sp.length0[s] =
+        std::hypot(mesh.x[sp.j[s]] - mesh.x[sp.i[s]], mesh.y[sp.j[s]] - mesh.y[sp.i[s]]);
     sp.region[s] = -1;
   }
 
@@ -54,13 +55,14 @@ MappingResult map_fe_to_springs(const TriMesh& mesh, const FeModel& fe) {
     const Material& mat = fe.region_material.at(r);
     Corners c;
     for (int k = 0; k < 3; ++k) c[k] = {mesh.x[t[k]], mesh.y[t[k]]};
-    const Matrix9d ke = element_stiffness_3dof(fe.model, c, elasticity_matrix(mat.E, mat.nu, fe.plane),
-                                               fe.thickness);
+    const Matrix9d ke = element_stiffness_3dof(
+        fe.model, c, elasticity_matrix(mat.E, mat.nu, fe.plane), fe.thickness);
     const double area = triangle_area(c);
     const double lumped = mat.density * fe.thickness * area / 3.0;
     // Rotational inertia (docs/dynamics.md): each corner gets one third of the triangle's
     // polar moment of inertia about its centroid, rho t A (a^2 + b^2 + c^2) / 36.
-    const double sides2 = (c[1] - c[0]).squaredNorm() + (c[2] - c[1]).squaredNorm() + (c[0] - c[2]).squaredNorm();
+    const double sides2 =
+        (c[1] - c[0]).squaredNorm() + (c[2] - c[1]).squaredNorm() + (c[0] - c[2]).squaredNorm();
     const double polar = mat.density * fe.thickness * area * sides2 / 36.0;
     for (int a = 0; a < 3; ++a) {
       diag[t[a]] += ke.block<3, 3>(3 * a, 3 * a);
@@ -70,8 +72,8 @@ MappingResult map_fe_to_springs(const TriMesh& mesh, const FeModel& fe) {
         if (a == b) continue;
         const int na = t[a], nb = t[b];
         if (na > nb) continue;  // each pair once, in the spring's own (i < j) orientation
-        const int s = static_cast<int>(std::lower_bound(keys.begin(), keys.end(), edge_key(na, nb)) -
-                                       keys.begin());
+        const int s = static_cast<int>(
+            std::lower_bound(keys.begin(), keys.end(), edge_key(na, nb)) - keys.begin());
         double* S = &sp.block[9 * static_cast<std::size_t>(s)];
         for (int p = 0; p < 3; ++p)
           for (int q = 0; q < 3; ++q) S[3 * p + q] -= ke(3 * a + p, 3 * b + q);  // S_ij = -K_ij
@@ -84,9 +86,11 @@ MappingResult map_fe_to_springs(const TriMesh& mesh, const FeModel& fe) {
 
   // Eq. 19: K_aa = sum_{b != a} S_ab (S_ab of node a's row: S for a = i, S^T for a = j).
   // The general identity adds the node-frame form's phi columns.
-  std::vector<Eigen::Matrix3d> sum_s(n, Eigen::Matrix3d::Zero()), phi_cols(n, Eigen::Matrix3d::Zero());
+  std::vector<Eigen::Matrix3d> sum_s(n, Eigen::Matrix3d::Zero()),
+      phi_cols(n, Eigen::Matrix3d::Zero());
   for (int s = 0; s < m; ++s) {
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> S(&sp.block[9 * static_cast<std::size_t>(s)]);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> S(
+        &sp.block[9 * static_cast<std::size_t>(s)]);
     sum_s[sp.i[s]] += S;
     sum_s[sp.j[s]] += S.transpose();
     const NodeFramePhiColumns c = node_frame_phi_columns(lat, s);

@@ -8,9 +8,12 @@ namespace lsma {
 
 std::string to_string(DiagonalPattern d) {
   switch (d) {
-    case DiagonalPattern::one_way: return "one-way";
-    case DiagonalPattern::alternating: return "alternating";
-    case DiagonalPattern::crossed: return "crossed";
+    case DiagonalPattern::one_way:
+      return "one-way";
+    case DiagonalPattern::alternating:
+      return "alternating";
+    case DiagonalPattern::crossed:
+      return "crossed";
   }
   return "?";
 }

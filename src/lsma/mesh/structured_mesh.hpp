@@ -19,9 +19,9 @@ std::string to_string(DiagonalPattern d);
 std::optional<DiagonalPattern> parse_diagonal_pattern(std::string_view name);
 
 struct RectangleSpec {
-  double x0 = 0.0, y0 = 0.0;    // lower-left corner [m]
-  double lx = 1.0, ly = 1.0;    // side lengths [m]
-  int nx = 1, ny = 1;           // cells along x and y (lattice points: nx+1, ny+1)
+  double x0 = 0.0, y0 = 0.0;  // lower-left corner [m]
+  double lx = 1.0, ly = 1.0;  // side lengths [m]
+  int nx = 1, ny = 1;         // cells along x and y (lattice points: nx+1, ny+1)
   DiagonalPattern diagonal = DiagonalPattern::alternating;
 };
 

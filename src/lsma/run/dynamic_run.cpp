@@ -58,7 +58,8 @@ class TimeSeriesCsv {
 };
 
 std::string pvd_index(const std::vector<std::pair<double, std::string>>& frames) {
-  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  std::string s =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
   for (const auto& [t, file] : frames) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.9e", t);
@@ -86,7 +87,8 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     fo.strength.bonded_interfaces = fs.bonded_interfaces;
     fo.strength.weibull_modulus = fs.weibull_modulus;
     fo.strength.weibull_seed = static_cast<std::uint64_t>(fs.weibull_seed);
-    for (const Material& m : p.fe.region_material) fo.strength.critical_strain_by_region.push_back(m.critical_strain);
+    for (const Material& m : p.fe.region_material)
+      fo.strength.critical_strain_by_region.push_back(m.critical_strain);
     fracture.emplace(p.lattice, p.mesh, p.fe, fo);
     options.fracture = &*fracture;
     options.forces = SpringForceModel::node_frame;
@@ -98,7 +100,8 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
   try {
     made.emplace(p.lattice, p.timed_loads, p.motions, options);
   } catch (const InputError& e) {
-    throw InputError(an.pos, std::string(an.dt > 0 ? "key 'analysis.dt': " : "analysis: ") + e.what());
+    throw InputError(an.pos,
+                     std::string(an.dt > 0 ? "key 'analysis.dt': " : "analysis: ") + e.what());
   }
   ExplicitDynamics& sim = *made;
 
@@ -110,7 +113,8 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
   const bool series = out.vtu && out.vtu_interval > 0;
 
   std::error_code ec;
-  std::filesystem::create_directories(series ? std::filesystem::path(out_dir) / "frames" : std::filesystem::path(out_dir), ec);
+  std::filesystem::create_directories(
+      series ? std::filesystem::path(out_dir) / "frames" : std::filesystem::path(out_dir), ec);
   if (ec) throw InputError(out_dir + ": cannot create output directory: " + ec.message());
   TimeSeriesCsv csv((std::filesystem::path(out_dir) / "timeseries.csv").string(), p.deck.probes);
   std::vector<std::pair<double, std::string>> frames;
@@ -121,7 +125,8 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     write_file_atomically((std::filesystem::path(out_dir) / name).string(),
                           lattice_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data()));
     frames.emplace_back(sim.time(), name);
-    write_file_atomically((std::filesystem::path(out_dir) / "lattice.pvd").string(), pvd_index(frames));
+    write_file_atomically((std::filesystem::path(out_dir) / "lattice.pvd").string(),
+                          pvd_index(frames));
   };
 
   csv.row(0, sim.energy(), evaluate_probes(p));
@@ -148,7 +153,8 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     write_file_atomically((std::filesystem::path(out_dir) / "lattice.vtu").string(),
                           lattice_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data()));
   if (fracture)
-    write_file_atomically((std::filesystem::path(out_dir) / "breaks.csv").string(), break_log_csv(fracture->log()));
+    write_file_atomically((std::filesystem::path(out_dir) / "breaks.csv").string(),
+                          break_log_csv(fracture->log()));
   r.seconds = seconds_since(t_start);
 
   nlohmann::json j = summary_header(p);
@@ -160,22 +166,31 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
                    {"frames", r.frames},
                    {"steps_per_second", r.steps / std::max(1e-9, p.times.solve)}};
   const EnergyLedger& e = r.energy;
-  j["energy"] = {{"kinetic_translational", e.kinetic_translational}, {"kinetic_rotational", e.kinetic_rotational},
-                 {"elastic", e.elastic}, {"external_work", e.external_work},
+  j["energy"] = {{"kinetic_translational", e.kinetic_translational},
+                 {"kinetic_rotational", e.kinetic_rotational},
+                 {"elastic", e.elastic},
+                 {"external_work", e.external_work},
                  {"damping_dissipation", e.damping_dissipation},
-                 {"fracture_dissipation", e.fracture_dissipation}, {"initial_total", e.initial_total},
+                 {"fracture_dissipation", e.fracture_dissipation},
+                 {"initial_total", e.initial_total},
                  {"balance", e.balance()}};
   if (fracture) {
     int by_strain = 0, released = 0;
-    for (const auto& ev : fracture->log()) (ev.mode == BreakMode::released ? released : by_strain) += 1;
-    j["fracture"] = {{"broken", by_strain}, {"released", released}, {"log", "breaks.csv"},
+    for (const auto& ev : fracture->log())
+      (ev.mode == BreakMode::released ? released : by_strain) += 1;
+    j["fracture"] = {{"broken", by_strain},
+                     {"released", released},
+                     {"log", "breaks.csv"},
                      {"breakable_springs", fracture->pass().breakable().size()}};
   }
-  j["timings_seconds"] = {{"mesh", p.times.mesh}, {"mapping", p.times.mapping}, {"steps", p.times.solve},
+  j["timings_seconds"] = {{"mesh", p.times.mesh},
+                          {"mapping", p.times.mapping},
+                          {"steps", p.times.solve},
                           {"total_run", r.seconds}};
   j["probes"] = nlohmann::json::object();
   for (const auto& pr : r.probes) j["probes"][pr.name] = pr.value;
-  write_file_atomically((std::filesystem::path(out_dir) / "summary.json").string(), j.dump(2) + "\n");
+  write_file_atomically((std::filesystem::path(out_dir) / "summary.json").string(),
+                        j.dump(2) + "\n");
   return r;
 }
 

@@ -34,6 +34,7 @@ struct DynamicRunResult {
   double seconds = 0;
 };
 
-DynamicRunResult run_dynamic(Problem& problem, const std::string& out_dir, const ProgressFn& progress);
+DynamicRunResult run_dynamic(Problem& problem, const std::string& out_dir,
+                             const ProgressFn& progress);
 
 }  // namespace lsma

@@ -25,8 +25,10 @@ double evaluate_probe(const ProbeSpec& probe, const std::vector<int>& nodes, con
       syu += (mesh.y[a] - ym) * (u[a] - um);
     }
     if (syy <= 0)
-      throw InputError(probe.set.pos, "probe '" + probe.name + "': section_rotation needs points at "
-                                      "two different y in set \"" + probe.set.name + "\"");
+      throw InputError(probe.set.pos, "probe '" + probe.name +
+                                          "': section_rotation needs points at "
+                                          "two different y in set \"" +
+                                          probe.set.name + "\"");
     return -syu / syy;
   }
   const double* f = probe.quantity == ProbeSpec::Quantity::u   ? u
@@ -43,7 +45,8 @@ double evaluate_probe(const ProbeSpec& probe, const std::vector<int>& nodes, con
   return probe.stat == ProbeSpec::Stat::mean ? acc / nodes.size() : acc;
 }
 
-double finite_section_rotation(const std::vector<int>& nodes, const TriMesh& mesh, const double* u, const double* v) {
+double finite_section_rotation(const std::vector<int>& nodes, const TriMesh& mesh, const double* u,
+                               const double* v) {
   // The rotation of the best rigid fit (2D Procrustes) of the set's current points to their
   // reference points: theta = atan2(sum X' x x', sum X' . x'), primes relative to centroids.
   double X = 0, Y = 0, x = 0, y = 0;
@@ -56,7 +59,8 @@ double finite_section_rotation(const std::vector<int>& nodes, const TriMesh& mes
   X /= nodes.size(), Y /= nodes.size(), x /= nodes.size(), y /= nodes.size();
   double cross = 0, dot = 0;
   for (int a : nodes) {
-    const double RX = mesh.x[a] - X, RY = mesh.y[a] - Y, cx = mesh.x[a] + u[a] - x, cy = mesh.y[a] + v[a] - y;
+    const double RX = mesh.x[a] - X, RY = mesh.y[a] - Y, cx = mesh.x[a] + u[a] - x,
+                 cy = mesh.y[a] + v[a] - y;
     cross += RX * cy - RY * cx;
     dot += RX * cx + RY * cy;
   }
@@ -72,7 +76,8 @@ std::vector<ProbeValue> evaluate_probes(const Problem& p) {
     if (finite && probe.quantity == ProbeSpec::Quantity::section_rotation)
       out.push_back({probe.name, finite_section_rotation(nodes, p.mesh, nd.u.data(), nd.v.data())});
     else
-      out.push_back({probe.name, evaluate_probe(probe, nodes, p.mesh, nd.u.data(), nd.v.data(), nd.phi.data())});
+      out.push_back({probe.name, evaluate_probe(probe, nodes, p.mesh, nd.u.data(), nd.v.data(),
+                                                nd.phi.data())});
   }
   return out;
 }

@@ -22,7 +22,8 @@ double evaluate_probe(const ProbeSpec& probe, const std::vector<int>& nodes, con
 
 /// The rotation [rad, in (-pi, pi]] of the best rigid fit of the set's current points to
 /// their reference points (2D Procrustes); -du/dy of the fit above in the small limit.
-double finite_section_rotation(const std::vector<int>& nodes, const TriMesh& mesh, const double* u, const double* v);
+double finite_section_rotation(const std::vector<int>& nodes, const TriMesh& mesh, const double* u,
+                               const double* v);
 
 /// Every probe of the deck, at the lattice's current state. In a nonlinear analysis
 /// section_rotation is the finite rotation (finite_section_rotation).

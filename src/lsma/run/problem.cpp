@@ -37,7 +37,8 @@ std::vector<int> select_nodes(const NodeSetSpec& spec, const TriMesh& mesh) {
     case NodeSetSpec::Kind::box:
       ids = nodes_in_box(mesh, spec.box[0], spec.box[1], spec.box[2], spec.box[3]);
       if (ids.empty())
-        throw InputError(spec.pos, "key 'sets." + spec.name + ".box': no lattice point lies in the box");
+        throw InputError(spec.pos,
+                         "key 'sets." + spec.name + ".box': no lattice point lies in the box");
       break;
     case NodeSetSpec::Kind::nearest:
       ids = {nearest_node(mesh, spec.point[0], spec.point[1])};
@@ -95,8 +96,10 @@ std::vector<Material> region_materials(const Deck& deck, const TriMesh& mesh) {
       for (const auto& r : mesh.region_names)
         if (!r.empty()) names += (names.empty() ? "\"" : ", \"") + r + "\"";
       // The message names the key, as every deck error does; a rectangle has one unnamed region.
-      throw InputError(spec.pos, "key 'material[" + std::to_string(k + 1) + "].region': the mesh has no region \"" +
-                                     spec.region + "\" (its regions: " + (names.empty() ? "none named" : names) + ")");
+      throw InputError(spec.pos, "key 'material[" + std::to_string(k + 1) +
+                                     "].region': the mesh has no region \"" + spec.region +
+                                     "\" (its regions: " + (names.empty() ? "none named" : names) +
+                                     ")");
     }
   }
   for (const auto& r : mesh.region_names) {
@@ -107,8 +110,10 @@ std::vector<Material> region_materials(const Deck& deck, const TriMesh& mesh) {
       for (const auto& spec : deck.materials)
         if (spec.region.empty()) chosen = &spec;
     if (!chosen)
-      throw InputError(deck.mesh.pos, "mesh region \"" + r + "\" has no material: add a [[material]] "
-                                      "with region = \"" + r + "\" or one without 'region'");
+      throw InputError(deck.mesh.pos, "mesh region \"" + r +
+                                          "\" has no material: add a [[material]] "
+                                          "with region = \"" +
+                                          r + "\" or one without 'region'");
     out.push_back(chosen->material);
   }
   return out;
@@ -139,7 +144,8 @@ Problem build_problem(const Deck& deck) {
   p.bc = BoundaryConditions(p.mesh.n_nodes());
   for (std::size_t k = 0; k < deck.supports.size(); ++k) {
     const auto& s = deck.supports[k];
-    const auto& nodes = resolve_set(s.set, deck, p.mesh, p.sets, "support[" + std::to_string(k + 1) + "].set");
+    const auto& nodes =
+        resolve_set(s.set, deck, p.mesh, p.sets, "support[" + std::to_string(k + 1) + "].set");
     for (int d = 0; d < 3; ++d)
       if (s.value[d]) add_support(p.bc, nodes, d, *s.value[d]);
   }
@@ -157,15 +163,20 @@ Problem build_problem(const Deck& deck) {
     }
     BoundaryConditions one(p.mesh.n_nodes());  // this load alone, for its time function
     switch (l.kind) {
-      case LoadSpec::Kind::total: add_total_load(one, nodes, l.fx, l.fy, l.moment); break;
-      case LoadSpec::Kind::nodal: add_nodal_load(one, nodes, l.fx, l.fy, l.moment); break;
+      case LoadSpec::Kind::total:
+        add_total_load(one, nodes, l.fx, l.fy, l.moment);
+        break;
+      case LoadSpec::Kind::nodal:
+        add_nodal_load(one, nodes, l.fx, l.fy, l.moment);
+        break;
       case LoadSpec::Kind::traction:
         if (add_edge_traction(one, p.mesh, nodes, l.tx, l.ty, deck.thickness, deck.model) == 0)
           throw InputError(l.set.pos, "key '" + key + "': set \"" + l.set.name +
                                           "\" holds no boundary edge (a traction needs two "
                                           "neighbouring boundary points)");
         break;
-      case LoadSpec::Kind::follower: break;  // above
+      case LoadSpec::Kind::follower:
+        break;  // above
     }
     TimedLoad timed;
     timed.fn = l.time;
@@ -196,9 +207,11 @@ Problem build_problem(const Deck& deck) {
   }
   for (std::size_t k = 0; k < deck.motions.size(); ++k) {
     const auto& m = deck.motions[k];
-    const auto& nodes = resolve_set(m.set, deck, p.mesh, p.sets, "motion[" + std::to_string(k + 1) + "].set");
-    p.motions.push_back({m.kind == MotionSpec::Kind::velocity ? PrescribedMotion::Kind::velocity
-                                                              : PrescribedMotion::Kind::displacement,
+    const auto& nodes =
+        resolve_set(m.set, deck, p.mesh, p.sets, "motion[" + std::to_string(k + 1) + "].set");
+    p.motions.push_back({m.kind == MotionSpec::Kind::velocity
+                             ? PrescribedMotion::Kind::velocity
+                             : PrescribedMotion::Kind::displacement,
                          nodes, m.dof, m.value, m.time});
   }
   for (std::size_t k = 0; k < deck.probes.size(); ++k) {
@@ -210,12 +223,15 @@ Problem build_problem(const Deck& deck) {
       bool two_y = false;
       for (int a : nodes) two_y = two_y || p.mesh.y[a] != p.mesh.y[nodes.front()];
       if (!two_y)
-        throw InputError(probe.set.pos, "key '" + key + "': section_rotation needs points at two "
-                                        "different y in set \"" + probe.set.name + "\"");
+        throw InputError(probe.set.pos, "key '" + key +
+                                            "': section_rotation needs points at two "
+                                            "different y in set \"" +
+                                            probe.set.name + "\"");
     }
   }
   for (int a = 0; a < p.mesh.n_nodes(); ++a) p.lattice.nodes.fixed[a] = 0;
-  for (const auto& pd : p.bc.prescribed) p.lattice.nodes.fixed[pd.node] |= static_cast<std::uint8_t>(1u << pd.dof);
+  for (const auto& pd : p.bc.prescribed)
+    p.lattice.nodes.fixed[pd.node] |= static_cast<std::uint8_t>(1u << pd.dof);
   return p;
 }
 

@@ -28,10 +28,12 @@ struct Problem {
   Lattice lattice;
   double max_block_row_sum = 0;                  // Eq. 19 check of the mapping
   std::map<std::string, std::vector<int>> sets;  // every set the deck refers to, resolved
-  BoundaryConditions bc;                 // supports and loads at full amplitude (static)
-  std::vector<TimedLoad> timed_loads;    // one per deck load (follower loads aside), with its time function
-  std::vector<PrescribedMotion> motions; // supports (held at their value) and [[motion]]s
-  std::vector<FollowerLoad> follower_loads;  // type = "follower" loads (nonlinear analysis), not in bc
+  BoundaryConditions bc;                         // supports and loads at full amplitude (static)
+  std::vector<TimedLoad>
+      timed_loads;  // one per deck load (follower loads aside), with its time function
+  std::vector<PrescribedMotion> motions;  // supports (held at their value) and [[motion]]s
+  std::vector<FollowerLoad>
+      follower_loads;  // type = "follower" loads (nonlinear analysis), not in bc
   PhaseTimes times;
 };
 

@@ -1,10 +1,9 @@
 #include "lsma/run/static_run.hpp"
 
-
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "lsma/core/error.hpp"
@@ -33,13 +32,15 @@ void run_nonlinear(Problem& p, StaticRun& run) {
     options.elements = &*elements;
   }
   const LoadsAtFactor loads_at = [&p](double lambda) -> ExternalForces {
-    return [&p, lambda](const Lattice& L, const Complex* u, const Complex* v, Complex* fx, Complex* fy, Complex* m) {
+    return [&p, lambda](const Lattice& L, const Complex* u, const Complex* v, Complex* fx,
+                        Complex* fy, Complex* m) {
       for (int i = 0; i < L.n_nodes(); ++i) {
         fx[i] += lambda * p.bc.fx[i];
         fy[i] += lambda * p.bc.fy[i];
         m[i] += lambda * p.bc.moment[i];
       }
-      for (const auto& f : p.follower_loads) add_follower_forces(f, L.nodes, u, v, lambda, fx, fy, m);
+      for (const auto& f : p.follower_loads)
+        add_follower_forces(f, L.nodes, u, v, lambda, fx, fy, m);
     };
   };
   double lambda_done = 0;
@@ -76,12 +77,14 @@ StaticRun run_static(Problem& p) {
   if (p.deck.analysis.kind == AnalysisSpec::Kind::nonlinear) {
     run_nonlinear(p, run);
   } else if (p.deck.analysis.kind == AnalysisSpec::Kind::relaxation) {
-    run.relaxation = relax_to_equilibrium(p.lattice, p.bc, p.deck.analysis.tolerance, p.deck.analysis.max_iterations);
+    run.relaxation = relax_to_equilibrium(p.lattice, p.bc, p.deck.analysis.tolerance,
+                                          p.deck.analysis.max_iterations);
     if (!run.relaxation->converged)
       throw SolveError("dynamic relaxation did not converge: relative force residual " +
                        std::to_string(run.relaxation->relative_residual) + " after " +
                        std::to_string(run.relaxation->iterations) + " iterations (tolerance " +
-                       std::to_string(p.deck.analysis.tolerance) + "); raise analysis.max_iterations");
+                       std::to_string(p.deck.analysis.tolerance) +
+                       "); raise analysis.max_iterations");
     run.solution.u = p.lattice.nodes.u;
     run.solution.v = p.lattice.nodes.v;
     run.solution.phi = p.lattice.nodes.phi;
@@ -118,8 +121,10 @@ nlohmann::json run_summary(const Problem& p, const StaticRun& run) {
                    {"unknowns", run.solution.n_free},
                    {"relative_residual", run.solution.relative_residual},
                    {"backward_error", run.solution.backward_error}};
-  j["timings_seconds"] = {{"mesh", p.times.mesh}, {"mapping", p.times.mapping},
-                          {"solve", p.times.solve}, {"output", p.times.output}};
+  j["timings_seconds"] = {{"mesh", p.times.mesh},
+                          {"mapping", p.times.mapping},
+                          {"solve", p.times.solve},
+                          {"output", p.times.output}};
   j["probes"] = nlohmann::json::object();
   for (const auto& pr : run.probes) j["probes"][pr.name] = pr.value;
   return j;
@@ -137,8 +142,8 @@ void write_static_outputs(const std::string& dir, Problem& p, const StaticRun& r
     csv += "\n";
     char buf[64];
     for (const auto& l : run.levels) {
-      std::snprintf(buf, sizeof buf, "%.9g,%d,%d,%.3e", l.load_factor, l.newton_iterations, l.step_cuts,
-                    l.relative_residual);
+      std::snprintf(buf, sizeof buf, "%.9g,%d,%d,%.3e", l.load_factor, l.newton_iterations,
+                    l.step_cuts, l.relative_residual);
       csv += buf;
       for (const auto& pr : l.probes) {
         std::snprintf(buf, sizeof buf, ",%.12g", pr.value);

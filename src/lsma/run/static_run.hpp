@@ -1,11 +1,10 @@
 // The static analysis of a problem, its probes, and its output directory.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "lsma/dynamics/dynamic_relaxation.hpp"
 #include "lsma/run/probes.hpp"

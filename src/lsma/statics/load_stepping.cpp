@@ -33,10 +33,12 @@ LoadStepResult step_load_factor(Lattice& lat, const std::vector<PrescribedDof>& 
     ++out.cuts;
     if (target - from < min_step) {
       char buf[300];
-      std::snprintf(buf, sizeof buf,
-                    "Newton failed to go beyond load factor %.6g on the way to %.6g (the first attempt ended at "
-                    "relative residual %.3g after %d iterations; %d halvings of the step did not help)",
-                    from, to, first_failure.relative_residual, first_failure.iterations, out.cuts);
+      std::snprintf(
+          buf, sizeof buf,
+          "Newton failed to go beyond load factor %.6g on the way to %.6g (the first attempt ended "
+          "at "
+          "relative residual %.3g after %d iterations; %d halvings of the step did not help)",
+          from, to, first_failure.relative_residual, first_failure.iterations, out.cuts);
       throw SolveError(buf);
     }
   }

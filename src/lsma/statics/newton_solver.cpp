@@ -1,10 +1,9 @@
 #include "lsma/statics/newton_solver.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
 
 #include "lsma/core/error.hpp"
 #include "lsma/dynamics/node_frame_forces.hpp"
@@ -55,17 +54,31 @@ struct Residual {
   NodeFrame frame_kind;
   const ElementBlocks* elements;
   Residual(const Lattice& l, const ExternalForces& e, NodeFrame f, const ElementBlocks* eb)
-      : lat(l), external(e), cu(l.n_nodes()), cv(l.n_nodes()), cphi(l.n_nodes()), fu(l.n_nodes()),
-        fv(l.n_nodes()), fphi(l.n_nodes()), ru(l.n_nodes()), rv(l.n_nodes()), rphi(l.n_nodes()), frame(f),
-        frame_kind(f), elements(eb) {}
+      : lat(l),
+        external(e),
+        cu(l.n_nodes()),
+        cv(l.n_nodes()),
+        cphi(l.n_nodes()),
+        fu(l.n_nodes()),
+        fv(l.n_nodes()),
+        fphi(l.n_nodes()),
+        ru(l.n_nodes()),
+        rv(l.n_nodes()),
+        rphi(l.n_nodes()),
+        frame(f),
+        frame_kind(f),
+        elements(eb) {}
   void evaluate_value() {
     const auto& nd = lat.nodes;
     if (elements)
-      element_corotated_forces(*elements, nd, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(), rv.data(), rphi.data());
+      element_corotated_forces(*elements, nd, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(),
+                               rv.data(), rphi.data());
     else if (has_rotation(lat.model))
-      frame.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(), rv.data(), rphi.data());
+      frame.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(), rv.data(),
+                    rphi.data());
     else
-      linear.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(), rv.data(), rphi.data());
+      linear.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(), rv.data(),
+                     rphi.data());
     if (!external) return;
     load_state();
     for (int a = 0; a < lat.n_nodes(); ++a) fu[a] = fv[a] = fphi[a] = 0.0;
@@ -85,11 +98,14 @@ struct Residual {
   }
   void evaluate() {
     if (elements)
-      element_corotated_forces(*elements, lat.nodes, cu.data(), cv.data(), cphi.data(), fu.data(), fv.data(), fphi.data());
+      element_corotated_forces(*elements, lat.nodes, cu.data(), cv.data(), cphi.data(), fu.data(),
+                               fv.data(), fphi.data());
     else if (has_rotation(lat.model))
-      node_frame_forces_generic(lat, cu.data(), cv.data(), cphi.data(), fu.data(), fv.data(), fphi.data(), frame_kind);
+      node_frame_forces_generic(lat, cu.data(), cv.data(), cphi.data(), fu.data(), fv.data(),
+                                fphi.data(), frame_kind);
     else
-      linear_forces_generic(lat, cu.data(), cv.data(), cphi.data(), fu.data(), fv.data(), fphi.data());
+      linear_forces_generic(lat, cu.data(), cv.data(), cphi.data(), fu.data(), fv.data(),
+                            fphi.data());
     if (external) external(lat, cu.data(), cv.data(), fu.data(), fv.data(), fphi.data());
   }
   Complex& x(int a, int k) { return k == 0 ? cu[a] : k == 1 ? cv[a] : cphi[a]; }
@@ -152,7 +168,8 @@ NewtonResult solve_nonlinear_static(Lattice& lat, const std::vector<PrescribedDo
     out.iterations = it;
     out.relative_residual = free_norm() / scale;
     if (out.relative_residual < options.tolerance ||
-        (out.relative_residual > 0.5 * previous && out.relative_residual < options.floor_tolerance)) {
+        (out.relative_residual > 0.5 * previous &&
+         out.relative_residual < options.floor_tolerance)) {
       out.converged = true;
       return out;
     }
@@ -192,7 +209,9 @@ NewtonResult solve_nonlinear_static(Lattice& lat, const std::vector<PrescribedDo
     Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
     lu.compute(T);
     if (lu.info() != Eigen::Success) {
-      if (it == 0) throw SolveError("nonlinear static: the tangent stiffness is singular (are the supports enough?)");
+      if (it == 0)
+        throw SolveError(
+            "nonlinear static: the tangent stiffness is singular (are the supports enough?)");
       return out;  // lost: the caller may take a smaller load step
     }
     const Eigen::VectorXd step = lu.solve(rhs);  // T step = r  ->  d += step

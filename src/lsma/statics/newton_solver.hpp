@@ -22,8 +22,8 @@ namespace lsma {
 /// Adds the external forces at displacement (u, v) (complex: the solver differentiates them
 /// by the complex step) to fx, fy, moment. Configuration-independent loads ignore u, v.
 using Complex = std::complex<double>;
-using ExternalForces = std::function<void(const Lattice&, const Complex* u, const Complex* v, Complex* fx,
-                                          Complex* fy, Complex* moment)>;
+using ExternalForces = std::function<void(const Lattice&, const Complex* u, const Complex* v,
+                                          Complex* fx, Complex* fy, Complex* moment)>;
 
 /// Converged when |r|_free / |f_ext|_free < tolerance, or when the residual has reached its
 /// round-off floor: it stopped falling (a Newton step gained less than a factor 2) while

@@ -1,11 +1,10 @@
 #include "lsma/statics/static_solver.hpp"
 
+#include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
-
-#include <Eigen/Dense>
 
 #include "lsma/core/error.hpp"
 
@@ -68,8 +67,8 @@ std::string free_modes(const Lattice& lat, const std::vector<char>& is_prescribe
   Eigen::MatrixXd R(rows.size(), n_modes);
   for (std::size_t r = 0; r < rows.size(); ++r) R.row(r) = rows[r].transpose();
   // Null space of R: the combinations of modes that every support leaves untouched.
-  Eigen::MatrixXd gram = rows.empty() ? Eigen::MatrixXd::Zero(n_modes, n_modes)
-                                      : Eigen::MatrixXd(R.transpose() * R);
+  Eigen::MatrixXd gram =
+      rows.empty() ? Eigen::MatrixXd::Zero(n_modes, n_modes) : Eigen::MatrixXd(R.transpose() * R);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(gram);
   const double tol = 1e-10 * std::max(1.0, es.eigenvalues().cwiseAbs().maxCoeff());
   std::string out;
@@ -107,8 +106,9 @@ void check_supports(const Lattice& lat, const std::vector<PrescribedDof>& prescr
   if (const std::string modes = free_modes(lat, is_prescribed, nd); !modes.empty()) {
     std::string hint;
     if (modes.find("equal-rotation") != std::string::npos)
-      hint = " For the lsma (Allman) model an unsupported phi leaves the equal-rotation mode "
-             "free: hold phi on at least one node (e.g. fix = [\"u\", \"v\", \"phi\"] on the clamp).";
+      hint =
+          " For the lsma (Allman) model an unsupported phi leaves the equal-rotation mode "
+          "free: hold phi on at least one node (e.g. fix = [\"u\", \"v\", \"phi\"] on the clamp).";
     throw SolveError("singular stiffness: the supports leave free the " + modes + "." + hint);
   }
 }
@@ -156,19 +156,22 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc) {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(Kff);
   sol.factor_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (ldlt.info() != Eigen::Success)
-    throw SolveError("singular stiffness: the factorization failed (is every part of the "
-                     "lattice connected to a support?)");
+    throw SolveError(
+        "singular stiffness: the factorization failed (is every part of the "
+        "lattice connected to a support?)");
   // A zero-energy mode that the support check cannot see (e.g. a part of the mesh that is
   // connected to nothing) shows as a pivot at round-off level.
   const Eigen::VectorXd piv = ldlt.vectorD();
   const double pmax = piv.cwiseAbs().maxCoeff();
   if (piv.minCoeff() < -1e-13 * pmax)
-    throw SolveError("the stiffness is not positive definite: a pivot is negative (" +
-                     std::to_string(piv.minCoeff() / pmax) +
-                     " of the largest); some springs have negative stiffness (the born model's shear "
-                     "springs read off the cst mapping can)");
+    throw SolveError(
+        "the stiffness is not positive definite: a pivot is negative (" +
+        std::to_string(piv.minCoeff() / pmax) +
+        " of the largest); some springs have negative stiffness (the born model's shear "
+        "springs read off the cst mapping can)");
   if (piv.minCoeff() <= 1e-13 * pmax)
-    throw SolveError("singular stiffness: a pivot vanished (" + std::to_string(piv.minCoeff() / pmax) +
+    throw SolveError("singular stiffness: a pivot vanished (" +
+                     std::to_string(piv.minCoeff() / pmax) +
                      " of the largest); is every part of the lattice connected to a support?");
   const Eigen::VectorXd x = ldlt.solve(rhs);
   const double rn = rhs.norm(), res = (Kff * x - rhs).norm();

@@ -3,9 +3,8 @@
 // spring blocks, not from the elements: the static answer is the lattice's own.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Sparse>
+#include <vector>
 
 #include "lsma/bc/boundary_conditions.hpp"
 #include "lsma/lattice/lattice.hpp"

@@ -6,8 +6,8 @@
 
 namespace lsma {
 
-double cross_correlation_delay(const std::vector<double>& a, const std::vector<double>& b, int min_lag,
-                               int max_lag) {
+double cross_correlation_delay(const std::vector<double>& a, const std::vector<double>& b,
+                               int min_lag, int max_lag) {
   const int na = static_cast<int>(a.size()), nb = static_cast<int>(b.size());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (na == 0 || nb == 0) return nan;
@@ -45,8 +45,8 @@ std::complex<double> dtft_at(const std::vector<double>& s, double dt, double ome
   return sum;
 }
 
-double phase_delay(const std::vector<double>& a, const std::vector<double>& b, double dt, double omega,
-                   double reference_delay) {
+double phase_delay(const std::vector<double>& a, const std::vector<double>& b, double dt,
+                   double omega, double reference_delay) {
   const double frac = std::arg(dtft_at(a, dt, omega) * std::conj(dtft_at(b, dt, omega))) / omega;
   const double period = 2.0 * M_PI / omega;
   return frac + period * std::round((reference_delay - frac) / period);

@@ -12,18 +12,18 @@ namespace lsma {
 
 struct CantileverCase {
   ElementModel model = ElementModel::lsma;
-  int mx = 400, my = 4;              // the lattice as the paper names it
-  std::string reading = "points";    // "points": mx x my lattice points; "cells": mx x my cells
+  int mx = 400, my = 4;            // the lattice as the paper names it
+  std::string reading = "points";  // "points": mx x my lattice points; "cells": mx x my cells
   DiagonalPattern diagonal = DiagonalPattern::alternating;
 };
 
 struct CantileverRow {
   CantileverCase c;
   int nodes = 0, springs = 0;
-  double tip_deflection = 0;        // mean v over the free end [m]
-  double tip_rotation_section = 0;  // -du/dy fitted over the free end [rad]
-  double tip_rotation_phi = 0;      // mean phi over the free end [rad] (0 for cst)
-  double error_percent = 0;         // |delta - delta_theory| / delta_theory * 100
+  double tip_deflection = 0;          // mean v over the free end [m]
+  double tip_rotation_section = 0;    // -du/dy fitted over the free end [rad]
+  double tip_rotation_phi = 0;        // mean phi over the free end [rad] (0 for cst)
+  double error_percent = 0;           // |delta - delta_theory| / delta_theory * 100
   double rotation_error_percent = 0;  // of the section rotation
 };
 

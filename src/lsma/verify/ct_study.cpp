@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "lsma/core/error.hpp"
@@ -32,7 +31,8 @@ constexpr double notch_tip_y = 0.136;
 // +90 degrees about the centre of the specimen, and back.
 std::array<double, 2> turn(double x, double y, bool forward) {
   const double dx = x - centre, dy = y - centre;
-  return forward ? std::array<double, 2>{centre - dy, centre + dx} : std::array<double, 2>{centre + dy, centre - dx};
+  return forward ? std::array<double, 2>{centre - dy, centre + dx}
+                 : std::array<double, 2>{centre + dy, centre - dx};
 }
 
 std::string ct_mesh_path(const std::string& source_dir, const std::string& lattice) {
@@ -51,7 +51,8 @@ double rayleigh_speed_plane_stress(const Material& m) {
     const double x2 = xi * xi;
     return (2 - x2) * (2 - x2) - 4 * std::sqrt(1 - x2 * k2) * std::sqrt(1 - x2);
   };
-  double lo = 0.5, hi = 1.0;  // g(lo) < 0 < g(hi) = 1 for 0 <= nu <= 0.5 (g ~ -xi^2 near the trivial root 0)
+  double lo = 0.5,
+         hi = 1.0;  // g(lo) < 0 < g(hi) = 1 for 0 <= nu <= 0.5 (g ~ -xi^2 near the trivial root 0)
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
     (g(mid) < 0 ? lo : hi) = mid;
@@ -61,10 +62,14 @@ double rayleigh_speed_plane_stress(const Material& m) {
 
 std::string to_string(CtDirection d) {
   switch (d) {
-    case CtDirection::none: return "no crack";
-    case CtDirection::straight: return "straight";
-    case CtDirection::toward_loaded_side: return "turned toward the loaded side";
-    case CtDirection::away_from_loaded_side: return "turned away from the loaded side";
+    case CtDirection::none:
+      return "no crack";
+    case CtDirection::straight:
+      return "straight";
+    case CtDirection::toward_loaded_side:
+      return "turned toward the loaded side";
+    case CtDirection::away_from_loaded_side:
+      return "turned away from the loaded side";
   }
   return "?";
 }
@@ -116,7 +121,8 @@ CtResult run_ct(const CtCase& c, const std::string& source_dir) {
       fe.region_material.push_back(steel);
       eps_t.push_back(0.0);  // the plates never break
     } else {
-      throw InputError(mesh.source + ": unexpected region \"" + name + "\" (ct meshes have concrete and steel)");
+      throw InputError(mesh.source + ": unexpected region \"" + name +
+                       "\" (ct meshes have concrete and steel)");
     }
   }
   Lattice lat = map_fe_to_springs(mesh, fe).lattice;
@@ -132,8 +138,10 @@ CtResult run_ct(const CtCase& c, const std::string& source_dir) {
   const auto& loaded = mesh.node_groups.at("sleeve_loaded");
   const int drive = c.rotated ? 1 : 0, across = 1 - drive;
   std::vector<PrescribedMotion> motions;
-  for (int dof = 0; dof < 3; ++dof) motions.push_back({PrescribedMotion::Kind::displacement, fixed, dof, 0.0, {}});
-  motions.push_back({PrescribedMotion::Kind::velocity, loaded, drive, c.v, TimeFunction::ramp(0.0, c.rise_time)});
+  for (int dof = 0; dof < 3; ++dof)
+    motions.push_back({PrescribedMotion::Kind::displacement, fixed, dof, 0.0, {}});
+  motions.push_back(
+      {PrescribedMotion::Kind::velocity, loaded, drive, c.v, TimeFunction::ramp(0.0, c.rise_time)});
   motions.push_back({PrescribedMotion::Kind::displacement, loaded, across, 0.0, {}});
   motions.push_back({PrescribedMotion::Kind::displacement, loaded, 2, 0.0, {}});
 
@@ -170,7 +178,8 @@ CtResult run_ct(const CtCase& c, const std::string& source_dir) {
     }
     const auto& log = fracture.log();
     for (; checked < log.size(); ++checked) {
-      const auto p = c.rotated ? turn(log[checked].x, log[checked].y, false) : std::array<double, 2>{log[checked].x, log[checked].y};
+      const auto p = c.rotated ? turn(log[checked].x, log[checked].y, false)
+                               : std::array<double, 2>{log[checked].x, log[checked].y};
       if (p[1] < c.stop_distance) reached_bottom = true;
     }
   }
@@ -179,13 +188,15 @@ CtResult run_ct(const CtCase& c, const std::string& source_dir) {
   r.sleeve_travel = travel(dyn.time());
   r.energy = dyn.energy();
   max_external = std::max(max_external, std::abs(r.energy.external_work));
-  r.worst_balance = std::max(worst, max_external > 0 ? std::abs(r.energy.balance()) / max_external : 0.0);
+  r.worst_balance =
+      std::max(worst, max_external > 0 ? std::abs(r.energy.balance()) / max_external : 0.0);
   const auto& log = fracture.log();
   if (!log.empty()) r.first_break_time = log.front().time;
   for (const auto& ev : log) r.broken += ev.mode != BreakMode::released;
 
   CrackFrame frame;
-  const auto tip = c.rotated ? turn(centre, notch_tip_y, true) : std::array<double, 2>{centre, notch_tip_y};
+  const auto tip =
+      c.rotated ? turn(centre, notch_tip_y, true) : std::array<double, 2>{centre, notch_tip_y};
   frame.tip_x = tip[0];
   frame.tip_y = tip[1];
   frame.dir_x = c.rotated ? 1.0 : 0.0;  // (0, -1) turned by +90 degrees is (1, 0)
@@ -208,7 +219,8 @@ CtResult run_ct(const CtCase& c, const std::string& source_dir) {
     for (auto& p : path) p = back(p);
   for (const auto& ev : log) {
     const int i = lat.springs.i[ev.spring], j = lat.springs.j[ev.spring];
-    const auto a = back({lat.nodes.x0[i], lat.nodes.y0[i]}), b = back({lat.nodes.x0[j], lat.nodes.y0[j]});
+    const auto a = back({lat.nodes.x0[i], lat.nodes.y0[i]}),
+               b = back({lat.nodes.x0[j], lat.nodes.y0[j]});
     r.broken_segments.push_back({a[0], a[1], b[0], b[1]});
   }
   r.break_log_csv = break_log_csv(log);
@@ -233,7 +245,8 @@ std::string ct_run_name(const CtCase& c) {
 nlohmann::json outline(const std::string& path) {
   const TriMesh mesh = read_gmsh(path);
   nlohmann::json segs = nlohmann::json::array();
-  for (const auto& e : boundary_edges(mesh)) segs.push_back({mesh.x[e[0]], mesh.y[e[0]], mesh.x[e[1]], mesh.y[e[1]]});
+  for (const auto& e : boundary_edges(mesh))
+    segs.push_back({mesh.x[e[0]], mesh.y[e[0]], mesh.x[e[1]], mesh.y[e[1]]});
   return segs;
 }
 
@@ -279,27 +292,38 @@ StudyReport ct_study() {
   }
   for (const auto& e : errors)
     if (!e.empty()) throw InputError("verify ct: " + e);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   StudyReport rep;
   rep.name = "ct";
   nlohmann::json j;
   j["case"] = "dynamic compact tension (paper 6.4)";
-  j["setup"] = {{"geometry", "examples/compact_tension/ct.geo"},
-                {"concrete", {{"E", concrete.E}, {"nu", concrete.nu}, {"density", concrete.density}, {"eps_t", concrete_eps_t}}},
-                {"steel", {{"E", steel.E}, {"nu", steel.nu}, {"density", steel.density}, {"breaks", false}}},
-                {"plane", "stress"}, {"thickness", thickness},
-                {"spring_forces", "node frames turned by phi (objective after breakage)"},
-                {"breaking", "normal strain of the current chord > eps_t; the broken spring's triangles are released"},
-                {"interfaces", "bonded (never break)"},
-                {"rise_time", cases.front().rise_time}, {"dt_factor", cases.front().dt_factor},
-                {"max_opening", cases.front().max_opening}, {"stop_distance", cases.front().stop_distance},
-                {"rayleigh_speed", results.front().rayleigh_speed},
-                {"seconds", seconds}};
+  j["setup"] = {
+      {"geometry", "examples/compact_tension/ct.geo"},
+      {"concrete",
+       {{"E", concrete.E},
+        {"nu", concrete.nu},
+        {"density", concrete.density},
+        {"eps_t", concrete_eps_t}}},
+      {"steel", {{"E", steel.E}, {"nu", steel.nu}, {"density", steel.density}, {"breaks", false}}},
+      {"plane", "stress"},
+      {"thickness", thickness},
+      {"spring_forces", "node frames turned by phi (objective after breakage)"},
+      {"breaking",
+       "normal strain of the current chord > eps_t; the broken spring's triangles are released"},
+      {"interfaces", "bonded (never break)"},
+      {"rise_time", cases.front().rise_time},
+      {"dt_factor", cases.front().dt_factor},
+      {"max_opening", cases.front().max_opening},
+      {"stop_distance", cases.front().stop_distance},
+      {"rayleigh_speed", results.front().rayleigh_speed},
+      {"seconds", seconds}};
   j["meshes"] = nlohmann::json::object();
   for (const char* lattice : {"coarse", "fine"})
-    j["meshes"][lattice] = {{"file", "examples/compact_tension/ct_" + std::string(lattice) + ".msh"},
-                            {"boundary", outline(ct_mesh_path(LSMA_SOURCE_DIR, lattice))}};
+    j["meshes"][lattice] = {
+        {"file", "examples/compact_tension/ct_" + std::string(lattice) + ".msh"},
+        {"boundary", outline(ct_mesh_path(LSMA_SOURCE_DIR, lattice))}};
   j["runs"] = nlohmann::json::array();
   double worst_balance = 0;
   bool tip_below_rayleigh = true;
@@ -346,43 +370,61 @@ StudyReport ct_study() {
   rep.json = j.dump(1);
 
   std::string md = "## Dynamic compact tension (paper §6.4, Fig. 10)\n\n";
-  md += "Concrete E = 36 GPa, nu = 0.18, rho = 2400 kg/m^3, eps_t = 0.116e-3; steel plates E = 200 GPa, nu = 0.3, "
-        "bonded, unbreakable; plane stress. Geometry `examples/compact_tension/ct.geo` (notch from the top edge, "
-        "sleeves on the plates' inner faces; assumptions in docs/fracture.md). Sleeve speed ramped over " +
-        fmt("%.0f", cases.front().rise_time * 1e6) + " us, dt = " + fmt("%.2f", cases.front().dt_factor) +
-        " x the stable limit, node-frame spring forces, normal-strain breaking. A run stops when the crack is " +
-        fmt("%.0f", cases.front().stop_distance * 1e3) + " mm from the bottom edge or the sleeve has moved " +
-        fmt("%.1f", cases.front().max_opening * 1e3) + " mm. Classification: branched = at least 2 branches longer "
-        "than 15 mm; straight = main crack within 10 degrees of the centre line; otherwise turned (positive = toward "
-        "the loaded side). Rayleigh speed of the concrete (plane stress) " +
-        fmt("%.0f", results.front().rayleigh_speed) + " m/s; tip speed over 10 us windows.\n\n";
-  md += "| lattice | rotated | model | measure | v [m/s] | springs | broken | deviation [deg] | branches | max tip speed [m/s] | "
-        "crack | paper's finding (LSMA) | shown | balance / W_ext |\n";
+  md +=
+      "Concrete E = 36 GPa, nu = 0.18, rho = 2400 kg/m^3, eps_t = 0.116e-3; steel plates E = 200 "
+      "GPa, nu = 0.3, "
+      "bonded, unbreakable; plane stress. Geometry `examples/compact_tension/ct.geo` (notch from "
+      "the top edge, "
+      "sleeves on the plates' inner faces; assumptions in docs/fracture.md). Sleeve speed ramped "
+      "over " +
+      fmt("%.0f", cases.front().rise_time * 1e6) +
+      " us, dt = " + fmt("%.2f", cases.front().dt_factor) +
+      " x the stable limit, node-frame spring forces, normal-strain breaking. A run stops when the "
+      "crack is " +
+      fmt("%.0f", cases.front().stop_distance * 1e3) +
+      " mm from the bottom edge or the sleeve has moved " +
+      fmt("%.1f", cases.front().max_opening * 1e3) +
+      " mm. Classification: branched = at least 2 branches longer "
+      "than 15 mm; straight = main crack within 10 degrees of the centre line; otherwise turned "
+      "(positive = toward "
+      "the loaded side). Rayleigh speed of the concrete (plane stress) " +
+      fmt("%.0f", results.front().rayleigh_speed) + " m/s; tip speed over 10 us windows.\n\n";
+  md +=
+      "| lattice | rotated | model | measure | v [m/s] | springs | broken | deviation [deg] | "
+      "branches | max tip speed [m/s] | "
+      "crack | paper's finding (LSMA) | shown | balance / W_ext |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int lsma_runs = 0, lsma_shown = 0, below = 0;
   for (const auto& r : results) {
     std::string finding;
     const bool shown = shows_paper_finding(r.c.v, r.crack, &finding);
-    md += "| " + r.c.lattice + " | " + (r.c.rotated ? "yes" : "no") + " | " + to_string(r.c.model) + " | " +
-          (r.c.measure == StrainMeasure::normal ? "normal" : "principal") + " | " + fmt("%.3f", r.c.v) + " | " + std::to_string(r.springs) + " | " + std::to_string(r.broken) + " | " +
-          fmt("%.1f", r.crack.deviation_deg) + " | " + std::to_string(r.crack.branches) + " | " +
-          fmt("%.0f", r.crack.max_tip_speed) + " | " + describe_crack(r.crack) + " | " + finding + " | " +
-          (shown ? "yes" : "no") + " | " + fmt("%.1e", r.worst_balance) + " |\n";
+    md += "| " + r.c.lattice + " | " + (r.c.rotated ? "yes" : "no") + " | " + to_string(r.c.model) +
+          " | " + (r.c.measure == StrainMeasure::normal ? "normal" : "principal") + " | " +
+          fmt("%.3f", r.c.v) + " | " + std::to_string(r.springs) + " | " +
+          std::to_string(r.broken) + " | " + fmt("%.1f", r.crack.deviation_deg) + " | " +
+          std::to_string(r.crack.branches) + " | " + fmt("%.0f", r.crack.max_tip_speed) + " | " +
+          describe_crack(r.crack) + " | " + finding + " | " + (shown ? "yes" : "no") + " | " +
+          fmt("%.1e", r.worst_balance) + " |\n";
     below += r.crack.max_tip_speed < r.rayleigh_speed;
     if (r.c.model == ElementModel::lsma && r.c.measure == StrainMeasure::normal) {
       ++lsma_runs;
       lsma_shown += shown;
     }
   }
-  md += "\nLSMA runs that show the paper's finding for their speed: " + std::to_string(lsma_shown) + " of " +
-        std::to_string(lsma_runs) + ". Worst energy balance over the runs: " + fmt("%.2e", worst_balance) +
-        " of the external work. Running crack tip below the Rayleigh speed in " + std::to_string(below) + " of " +
-        std::to_string(results.size()) + " runs. " + std::to_string(results.size()) + " runs in " +
-        fmt("%.0f", seconds) + " s (the three principal-strain runs are not counted among the LSMA findings). Figures: ct_cracks.png (coarse), ct_cracks_fine.png, ct_cracks_rotated.png.\n";
+  md += "\nLSMA runs that show the paper's finding for their speed: " + std::to_string(lsma_shown) +
+        " of " + std::to_string(lsma_runs) +
+        ". Worst energy balance over the runs: " + fmt("%.2e", worst_balance) +
+        " of the external work. Running crack tip below the Rayleigh speed in " +
+        std::to_string(below) + " of " + std::to_string(results.size()) + " runs. " +
+        std::to_string(results.size()) + " runs in " + fmt("%.0f", seconds) +
+        " s (the three principal-strain runs are not counted among the LSMA findings). Figures: "
+        "ct_cracks.png (coarse), ct_cracks_fine.png, ct_cracks_rotated.png.\n";
   rep.markdown = md;
   return rep;
 }
 
-std::string ct_after_write(const std::string& dir) { return run_plot_script("plot_ct.py", dir, "ct_cracks.png"); }
+std::string ct_after_write(const std::string& dir) {
+  return run_plot_script("plot_ct.py", dir, "ct_cracks.png");
+}
 
 }  // namespace lsma

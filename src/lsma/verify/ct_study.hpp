@@ -20,13 +20,13 @@ namespace lsma {
 struct CtCase {
   std::string lattice = "coarse";  // examples/compact_tension/ct_<lattice>.msh
   ElementModel model = ElementModel::lsma;
-  double v = 0.304;                // sleeve speed [m/s]
-  bool rotated = false;            // the whole problem turned by +90 degrees about the centre
+  double v = 0.304;      // sleeve speed [m/s]
+  bool rotated = false;  // the whole problem turned by +90 degrees about the centre
   StrainMeasure measure = StrainMeasure::normal;
-  double rise_time = 100e-6;       // the sleeve's speed ramps up linearly over this time [s]
-  double dt_factor = 0.3;          // dt = dt_factor * the Gershgorin stable limit
-  double max_opening = 0.6e-3;     // stop when the sleeve has moved this far [m] ...
-  double stop_distance = 0.01;     // ... or when the crack is this close to the bottom edge [m]
+  double rise_time = 100e-6;    // the sleeve's speed ramps up linearly over this time [s]
+  double dt_factor = 0.3;       // dt = dt_factor * the Gershgorin stable limit
+  double max_opening = 0.6e-3;  // stop when the sleeve has moved this far [m] ...
+  double stop_distance = 0.01;  // ... or when the crack is this close to the bottom edge [m]
 };
 
 /// Rayleigh wave speed of a plane-stress sheet [m/s].
@@ -49,19 +49,20 @@ struct CtResult {
   int nodes = 0, springs = 0, broken = 0;
   long steps = 0;
   double dt = 0, end_time = 0, sleeve_travel = 0, first_break_time = -1;
-  double rayleigh_speed = 0;      // of the concrete [m/s]
-  double peak_sleeve_force = 0;   // [N], x (loading) component on the driven plate
+  double rayleigh_speed = 0;     // of the concrete [m/s]
+  double peak_sleeve_force = 0;  // [N], x (loading) component on the driven plate
   EnergyLedger energy;
-  double worst_balance = 0;       // max |balance| over the run / max external work
-  CrackAnalysis crack;            // in the unrotated frame
-  bool shows_finding = false;     // the paper's finding at this speed (shows_paper_finding)
+  double worst_balance = 0;    // max |balance| over the run / max external work
+  CrackAnalysis crack;         // in the unrotated frame
+  bool shows_finding = false;  // the paper's finding at this speed (shows_paper_finding)
   std::vector<std::array<double, 4>> broken_segments;  // reference coordinates, unrotated frame
   std::string break_log_csv;
   double seconds = 0;
 };
 
-/// The study's runs: {unrotated, rotated} x {coarse, fine} x {lsma, cst, opt} x {0.304, 1.375, 3.318} m/s,
-/// with normal-strain breaking, and coarse lsma with principal-strain breaking at the three speeds.
+/// The study's runs: {unrotated, rotated} x {coarse, fine} x {lsma, cst, opt} x
+/// {0.304, 1.375, 3.318} m/s, with normal-strain breaking, and coarse lsma with principal-strain
+/// breaking at the three speeds.
 std::vector<CtCase> ct_cases();
 
 /// Runs one case. `source_dir` holds examples/compact_tension/.

@@ -1,10 +1,9 @@
 #include "lsma/verify/elastica.hpp"
 
+#include <Eigen/Dense>
 #include <array>
 #include <cmath>
 #include <stdexcept>
-
-#include <Eigen/Dense>
 
 namespace lsma {
 
@@ -69,8 +68,8 @@ Eigen::Vector3d newton(Eigen::Vector3d p, double q0, int steps) {
 
 }  // namespace
 
-std::vector<ElasticaPoint> follower_elastica(const std::vector<double>& q0_levels, int rk_steps, double dq,
-                                             int shape_points) {
+std::vector<ElasticaPoint> follower_elastica(const std::vector<double>& q0_levels, int rk_steps,
+                                             double dq, int shape_points) {
   std::vector<ElasticaPoint> out;
   Eigen::Vector3d p(0.0, 1.0, 0.0);  // unloaded: straight beam, tip at (1, 0)
   double q = 0.0;

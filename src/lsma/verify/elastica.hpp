@@ -14,14 +14,15 @@ namespace lsma {
 
 struct ElasticaPoint {
   double q0;
-  double tip_x, tip_y;    // tip position / l (undeformed tip at (1, 0))
-  double tip_rotation;    // theta(1) [rad]
+  double tip_x, tip_y;       // tip position / l (undeformed tip at (1, 0))
+  double tip_rotation;       // theta(1) [rad]
   std::vector<double> x, y;  // the deformed axis / l at equally spaced s (for plots)
 };
 
 /// Solutions at each requested q0 (ascending), continuation steps of at most dq.
 /// `rk_steps` RK4 steps along the length; `shape_points` points of the returned axis.
-std::vector<ElasticaPoint> follower_elastica(const std::vector<double>& q0_levels, int rk_steps = 2000,
-                                             double dq = 0.25, int shape_points = 101);
+std::vector<ElasticaPoint> follower_elastica(const std::vector<double>& q0_levels,
+                                             int rk_steps = 2000, double dq = 0.25,
+                                             int shape_points = 101);
 
 }  // namespace lsma

@@ -13,15 +13,15 @@ namespace lsma {
 struct FollowerCase {
   int nx = 800, ny = 8;  // cells along and across the beam
   DiagonalPattern diagonal = DiagonalPattern::alternating;
-  std::vector<double> q0_levels;  // default: 1, 2, ..., 40
+  std::vector<double> q0_levels;            // default: 1, 2, ..., 40
   ElementModel model = ElementModel::lsma;  // lsma or opt (the study runs both)
 };
 
 struct FollowerRow {
   double q0 = 0;
   double ux_over_l = 0, uy_over_l = 0;  // lattice: mean over the free end
-  double tip_rotation = 0;              // the end section's rotation from its corner positions [rad]
-  double tip_phi = 0;                   // mean nodal phi at the free end [rad]
+  double tip_rotation = 0;  // the end section's rotation from its corner positions [rad]
+  double tip_phi = 0;       // mean nodal phi at the free end [rad]
   double ref_ux_over_l = 0, ref_uy_over_l = 0, ref_tip_rotation = 0;
   double error_percent_of_l = 0;  // max(|ux - ref|, |uy - ref|) / l * 100
   int newton_iterations = 0;

@@ -14,9 +14,11 @@ std::string shell_quote(const std::string& s) {
 
 }  // namespace
 
-std::string run_plot_script(const std::string& script, const std::string& dir, const std::string& png) {
+std::string run_plot_script(const std::string& script, const std::string& dir,
+                            const std::string& png) {
   const std::string path = std::string(LSMA_SOURCE_DIR) + "/scripts/" + script;
-  const std::string cmd = "/usr/bin/python3 " + shell_quote(path) + " " + shell_quote(dir) + " >/dev/null 2>&1";
+  const std::string cmd =
+      "/usr/bin/python3 " + shell_quote(path) + " " + shell_quote(dir) + " >/dev/null 2>&1";
   if (std::system(cmd.c_str()) == 0) return "";
   return png + " was not made: `/usr/bin/python3 scripts/" + script + " " + dir +
          "` failed (it needs python3 with numpy and matplotlib: scripts/install-deps.sh).";

@@ -8,6 +8,7 @@ namespace lsma {
 
 /// Runs `/usr/bin/python3 <source>/scripts/<script> <dir>`. Returns "" on success, or one
 /// line saying that `png` was not made and why.
-std::string run_plot_script(const std::string& script, const std::string& dir, const std::string& png);
+std::string run_plot_script(const std::string& script, const std::string& dir,
+                            const std::string& png);
 
 }  // namespace lsma

@@ -1,9 +1,8 @@
 #include "lsma/verify/rotation_study.hpp"
 
 #include <cmath>
-#include <random>
-
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "lsma/dynamics/node_frame_forces.hpp"
 #include "lsma/dynamics/spring_forces.hpp"
@@ -16,7 +15,6 @@
 namespace lsma {
 
 namespace {
-
 
 template <class Kernel>
 double spurious(Kernel& kernel, const Lattice& lat, double theta, bool rotate_phi) {
@@ -61,49 +59,68 @@ StudyReport rotation_study() {
   j["case"] = "rigid rotation of a 20 x 10 lattice (paper Fig. 1, spec 8)";
   j["measure"] = "max nodal force / (|S| L0 of the stiffest spring)";
   std::string md = "## Rigid rotation: spurious forces (paper Fig. 1, spec §8)\n\n";
-  md += "A 1 m x 0.5 m lattice (20 x 10 cells, alternating diagonals, plane strain, E = 50 GPa, nu = 0.25) "
-        "turned rigidly by theta (u = (R - I) X; phi = theta where the model has phi). Entry: the largest nodal "
-        "force over |S| L0 of the stiffest spring (the force of a unit strain). Broken: 10 % of the springs, "
-        "at random (seed 7).\n\n";
-  md += "| theta [deg] | Born | LSMA, global differences | LSMA node frame (phi) | LSMA node frame (chords) | "
-        "Born, broken | LSMA global, broken | node frame (chords), broken | OPT linear | OPT linear, broken | "
-        "OPT node frame (chords), broken |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md +=
+      "A 1 m x 0.5 m lattice (20 x 10 cells, alternating diagonals, plane strain, E = 50 GPa, nu = "
+      "0.25) "
+      "turned rigidly by theta (u = (R - I) X; phi = theta where the model has phi). Entry: the "
+      "largest nodal "
+      "force over |S| L0 of the stiffest spring (the force of a unit strain). Broken: 10 % of the "
+      "springs, "
+      "at random (seed 7).\n\n";
+  md +=
+      "| theta [deg] | Born | LSMA, global differences | LSMA node frame (phi) | LSMA node frame "
+      "(chords) | "
+      "Born, broken | LSMA global, broken | node frame (chords), broken | OPT linear | OPT linear, "
+      "broken | "
+      "OPT node frame (chords), broken |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (bool broken : {false, true}) {
     Lattice L = lsma, B = born, O = opt;
     if (broken) {
       std::mt19937 rng(7);
       std::uniform_real_distribution<double> uni(0, 1);
       for (int s = 0; s < L.n_springs(); ++s)
-        if (uni(rng) < 0.1) L.springs.state[s] = B.springs.state[s] = O.springs.state[s] = SpringState::broken;
+        if (uni(rng) < 0.1)
+          L.springs.state[s] = B.springs.state[s] = O.springs.state[s] = SpringState::broken;
     }
     for (double deg : degrees) {
       const double t = deg * M_PI / 180;
       SpringForceKernel linear;
       NodeFrameForceKernel by_phi(NodeFrame::phi), by_chords(NodeFrame::chords);
-      j[broken ? "broken" : "intact"].push_back({{"theta_deg", deg},
-                                                 {"born", spurious(linear, B, t, false)},
-                                                 {"lsma_global", spurious(linear, L, t, true)},
-                                                 {"node_frame_phi", spurious(by_phi, L, t, true)},
-                                                 {"node_frame_chords", spurious(by_chords, L, t, true)},
-                                                 {"opt_linear", spurious(linear, O, t, true)},
-                                                 {"opt_node_frame_chords", spurious(by_chords, O, t, true)}});
+      j[broken ? "broken" : "intact"].push_back(
+          {{"theta_deg", deg},
+           {"born", spurious(linear, B, t, false)},
+           {"lsma_global", spurious(linear, L, t, true)},
+           {"node_frame_phi", spurious(by_phi, L, t, true)},
+           {"node_frame_chords", spurious(by_chords, L, t, true)},
+           {"opt_linear", spurious(linear, O, t, true)},
+           {"opt_node_frame_chords", spurious(by_chords, O, t, true)}});
     }
   }
   for (std::size_t k = 0; k < degrees.size(); ++k) {
     const auto& a = j["intact"][k];
     const auto& b = j["broken"][k];
     md += "| " + fmt("%g", degrees[k]) + " | " + fmt("%.2e", a["born"].get<double>()) + " | " +
-          fmt("%.2e", a["lsma_global"].get<double>()) + " | " + fmt("%.1e", a["node_frame_phi"].get<double>()) + " | " +
-          fmt("%.1e", a["node_frame_chords"].get<double>()) + " | " + fmt("%.2e", b["born"].get<double>()) + " | " +
-          fmt("%.2e", b["lsma_global"].get<double>()) + " | " + fmt("%.1e", b["node_frame_chords"].get<double>()) + " | " +
-          fmt("%.2e", a["opt_linear"].get<double>()) + " | " + fmt("%.2e", b["opt_linear"].get<double>()) + " | " +
+          fmt("%.2e", a["lsma_global"].get<double>()) + " | " +
+          fmt("%.1e", a["node_frame_phi"].get<double>()) + " | " +
+          fmt("%.1e", a["node_frame_chords"].get<double>()) + " | " +
+          fmt("%.2e", b["born"].get<double>()) + " | " +
+          fmt("%.2e", b["lsma_global"].get<double>()) + " | " +
+          fmt("%.1e", b["node_frame_chords"].get<double>()) + " | " +
+          fmt("%.2e", a["opt_linear"].get<double>()) + " | " +
+          fmt("%.2e", b["opt_linear"].get<double>()) + " | " +
           fmt("%.1e", b["opt_node_frame_chords"].get<double>()) + " |\n";
   }
-  md += "\nThe Born model's spurious shear grows like theta from the smallest angle (Fig. 1: a shear spring cannot "
-        "tell a rotation from a shear); the linear LSMA springs are rotation invariant to first order in an intact "
-        "lattice (their error grows like theta^2) but not once springs are broken; the node-frame forces stay at "
-        "round-off at every angle, intact or broken. OPT's linear springs are the linearized node-frame form "
-        "(docs/opt.md): rotation invariant to first order intact and broken alike (error like theta^2).";
+  md +=
+      "\nThe Born model's spurious shear grows like theta from the smallest angle (Fig. 1: a shear "
+      "spring cannot "
+      "tell a rotation from a shear); the linear LSMA springs are rotation invariant to first "
+      "order in an intact "
+      "lattice (their error grows like theta^2) but not once springs are broken; the node-frame "
+      "forces stay at "
+      "round-off at every angle, intact or broken. OPT's linear springs are the linearized "
+      "node-frame form "
+      "(docs/opt.md): rotation invariant to first order intact and broken alike (error like "
+      "theta^2).";
   md += " Figure: rotation.png.\n";
   return {"rotation", j.dump(1) + "\n", md, {}};
 }

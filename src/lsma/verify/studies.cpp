@@ -15,12 +15,14 @@ namespace lsma {
 const std::vector<Study>& studies() {
   static const std::vector<Study> list = {
       {"cantilever", "small-deflection cantilever, paper §6.1, Table 1", cantilever_study, nullptr},
-      {"waves", "P- and S-wave speeds and dispersion, paper §6.3, Table 2", waves_study, waves_after_write},
+      {"waves", "P- and S-wave speeds and dispersion, paper §6.3, Table 2", waves_study,
+       waves_after_write},
       {"rotation", "spurious forces under rigid rotation, paper Fig. 1, spec §8", rotation_study,
        rotation_after_write},
-      {"follower", "large-deflection cantilever under a follower load, paper §6.2, Fig. 8", follower_study,
-       follower_after_write},
-      {"ct", "dynamic compact tension at three loading rates, paper §6.4, Fig. 10", ct_study, ct_after_write},
+      {"follower", "large-deflection cantilever under a follower load, paper §6.2, Fig. 8",
+       follower_study, follower_after_write},
+      {"ct", "dynamic compact tension at three loading rates, paper §6.4, Fig. 10", ct_study,
+       ct_after_write},
   };
   return list;
 }
@@ -44,12 +46,14 @@ void run_studies(const std::vector<std::string>& names, const std::string& out_d
 
   OutputDir out(out_dir);
   std::vector<std::pair<const Study*, StudyReport>> done;  // for the after_write hooks
-  std::string report = "# lsma verification report\n\nlsma " LSMA_VERSION ". Produced by `lsma verify`.\n\n";
+  std::string report =
+      "# lsma verification report\n\nlsma " LSMA_VERSION ". Produced by `lsma verify`.\n\n";
   for (const Study* s : chosen) {
     progress("verify: " + s->name + " (" + s->summary + ") ...");
     const auto t0 = std::chrono::steady_clock::now();
     const StudyReport r = s->run();
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     char t[64];
     std::snprintf(t, sizeof t, "%.1f", secs);
     progress("verify: " + s->name + " done in " + t + " s");

@@ -22,8 +22,9 @@ struct Study {
 const std::vector<Study>& studies();
 
 /// Runs the named studies (all when `names` is empty) and writes DIR/<name>.json,
-/// DIR/<name>.md and DIR/report.md, then runs the studies' after_write hooks. Unknown names throw InputError before anything runs.
-/// `progress` receives one line per study started and finished (the library never prints).
+/// DIR/<name>.md and DIR/report.md, then runs the studies' after_write hooks. Unknown names throw
+/// InputError before anything runs. `progress` receives one line per study started and finished
+/// (the library never prints).
 void run_studies(const std::vector<std::string>& names, const std::string& out_dir,
                  const std::function<void(const std::string&)>& progress);
 

@@ -1,5 +1,8 @@
 #include "lsma/verify/waves_study.hpp"
 
+#include <omp.h>
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,18 +12,14 @@
 #include <exception>
 #include <functional>
 #include <limits>
-
-#include <omp.h>
-
-#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 #include "lsma/dynamics/explicit_dynamics.hpp"
-#include "lsma/verify/plot_script.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/structured_mesh.hpp"
 #include "lsma/verify/arrival_picking.hpp"
 #include "lsma/verify/paper_tables.hpp"
+#include "lsma/verify/plot_script.hpp"
 
 namespace lsma {
 
@@ -147,7 +146,8 @@ constexpr double pulse_amplitude = 1e-6;  // [m]; the springs are linear, the va
 
 }  // namespace
 
-WaveRun run_wave_pulse(ElementModel model, const WaveMaterial& m, WaveType w, const WaveGeometry& g) {
+WaveRun run_wave_pulse(ElementModel model, const WaveMaterial& m, WaveType w,
+                       const WaveGeometry& g) {
   WaveRun r;
   r.model = model;
   r.material = m;
@@ -179,7 +179,8 @@ WaveRun run_wave_pulse(ElementModel model, const WaveMaterial& m, WaveType w, co
 }
 
 std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMaterial& m, WaveType w,
-                                              double spacing, int ny, const std::vector<double>& wavelengths_cells,
+                                              double spacing, int ny,
+                                              const std::vector<double>& wavelengths_cells,
                                               double dt, double inertia_scale) {
   // A strip of 4 cells: the springs of cells 1 and 2 and of the vertical edges at columns 1
   // and 2 are complete (both neighbouring cells exist); columns 1, 2 hold the unit cell's
@@ -224,7 +225,8 @@ std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMate
       const double* S = &s.lat.springs.block[9 * static_cast<std::size_t>(sp)];
       for (int p = 0; p < 3; ++p)
         for (int q = 0; q < 3; ++q) {
-          const int ap = index[3 * ra + p], aq = index[3 * ra + q], bp = index[3 * rb + p], bq = index[3 * rb + q];
+          const int ap = index[3 * ra + p], aq = index[3 * ra + q], bp = index[3 * rb + p],
+                    bq = index[3 * rb + q];
           const double Spq = S[3 * p + q];
           // f_a += S (d_b - d_a), f_b -= S^T (d_b - d_a) (lattice.hpp)
           if (ap >= 0 && aq >= 0) D(ap, aq) += Spq;
@@ -235,7 +237,8 @@ std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMate
       if (linear_forces_in_node_frames(s.lat)) {  // opt: the phi columns of the diagonal blocks
         const NodeFramePhiColumns c = node_frame_phi_columns(s.lat, sp);
         for (int p = 0; p < 3; ++p) {
-          const int ap = index[3 * ra + p], a2 = index[3 * ra + 2], bp = index[3 * rb + p], b2 = index[3 * rb + 2];
+          const int ap = index[3 * ra + p], a2 = index[3 * ra + 2], bp = index[3 * rb + p],
+                    b2 = index[3 * rb + 2];
           if (ap >= 0 && a2 >= 0) D(ap, a2) += c.at_i[p];
           if (bp >= 0 && b2 >= 0) D(bp, b2) += c.at_j[p];
         }
@@ -243,7 +246,8 @@ std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMate
     }
     Eigen::VectorXd minv_sqrt(N);
     for (int r = 0; r < N; ++r) minv_sqrt[r] = 1.0 / std::sqrt(mass[r]);
-    const Eigen::MatrixXcd A = minv_sqrt.asDiagonal() * (0.5 * (D + D.adjoint())) * minv_sqrt.asDiagonal();
+    const Eigen::MatrixXcd A =
+        minv_sqrt.asDiagonal() * (0.5 * (D + D.adjoint())) * minv_sqrt.asDiagonal();
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es(A);
     // The plane wave e^{ikx} in the wave DOF, in the M^{1/2}-scaled coordinates y = M^{1/2} x.
     Eigen::VectorXcd pw = Eigen::VectorXcd::Zero(N);
@@ -270,8 +274,8 @@ std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMate
   return out;
 }
 
-DispersionPoint tone_burst_point(ElementModel model, const WaveMaterial& m, WaveType w, double wavelength_cells,
-                                 int n_cycles, double spacing, int ny) {
+DispersionPoint tone_burst_point(ElementModel model, const WaveMaterial& m, WaveType w,
+                                 double wavelength_cells, int n_cycles, double spacing, int ny) {
   const double c = theory_speed(m, w), h = spacing;
   const double omega = 2 * M_PI * c / (wavelength_cells * h);
   const double burst = n_cycles * wavelength_cells;  // burst length [cells]
@@ -298,7 +302,6 @@ DispersionPoint tone_burst_point(ElementModel model, const WaveMaterial& m, Wave
   return d;
 }
 
-
 StudyReport waves_study() {
   const auto& paper = paper_tables()["table2_waves"]["rows"];
   const WaveGeometry g;
@@ -306,14 +309,16 @@ StudyReport waves_study() {
   constexpr int n_models = 3;
   const ElementModel models[n_models] = {ElementModel::lsma, ElementModel::cst, ElementModel::opt};
   std::vector<WaveMaterial> mats;
-  for (const auto& p : paper) mats.push_back({p["E"].get<double>(), p["nu"].get<double>(), p["rho"].get<double>()});
+  for (const auto& p : paper)
+    mats.push_back({p["E"].get<double>(), p["nu"].get<double>(), p["rho"].get<double>()});
 
   const std::vector<double> burst_l = {8, 12, 16, 24, 32, 48};
   // runs[material][model][type], type 0 = S, 1 = P; bursts[same][wavelength]. The runs are
   // independent: two at a time (the step kernel inside runs serially then, since nested
   // parallel regions are inactive); each result is the same whatever the thread count.
   std::vector<std::array<std::array<WaveRun, 2>, n_models>> runs(mats.size());
-  std::vector<std::array<std::array<std::vector<DispersionPoint>, 2>, n_models>> bursts(mats.size());
+  std::vector<std::array<std::array<std::vector<DispersionPoint>, 2>, n_models>> bursts(
+      mats.size());
   for (auto& b : bursts)
     for (auto& bm : b)
       for (auto& bw : bm) bw.resize(burst_l.size());
@@ -322,34 +327,40 @@ StudyReport waves_study() {
   const std::vector<int> conv_l = {10, 20, 40, 80, 160};
   const int n_conv = static_cast<int>(conv_l.size());
   std::vector<std::array<std::array<WaveRun, 2>, n_models>> conv(conv_l.size());
-  const int per_combo = 1 + n_burst, n_main = n_mat * 2 * n_models * per_combo, n_jobs = n_main + 2 * n_models * n_conv;
+  const int per_combo = 1 + n_burst, n_main = n_mat * 2 * n_models * per_combo,
+            n_jobs = n_main + 2 * n_models * n_conv;
   std::vector<std::exception_ptr> failed(n_jobs);
 #pragma omp parallel for schedule(dynamic)
   for (int job = 0; job < n_jobs; ++job) try {
-    if (job >= n_main) {
-      const int c = (job - n_main) / (2 * n_models), mo = (job - n_main) / 2 % n_models, ty = (job - n_main) % 2;
-      WaveGeometry q = g;
-      q.pulse_cells = conv_l[c];
-      conv[c][mo][ty] = run_wave_pulse(models[mo], mats[0], ty == 1 ? WaveType::p : WaveType::s, q);
-      continue;
+      if (job >= n_main) {
+        const int c = (job - n_main) / (2 * n_models), mo = (job - n_main) / 2 % n_models,
+                  ty = (job - n_main) % 2;
+        WaveGeometry q = g;
+        q.pulse_cells = conv_l[c];
+        conv[c][mo][ty] =
+            run_wave_pulse(models[mo], mats[0], ty == 1 ? WaveType::p : WaveType::s, q);
+        continue;
+      }
+      const int combo = job / per_combo, which = job % per_combo;
+      const int i = combo / (2 * n_models), mo = (combo / 2) % n_models, ty = combo % 2;
+      const WaveType w = ty == 1 ? WaveType::p : WaveType::s;
+      if (which == 0)
+        runs[i][mo][ty] = run_wave_pulse(models[mo], mats[i], w, g);
+      else
+        bursts[i][mo][ty][which - 1] =
+            tone_burst_point(models[mo], mats[i], w, burst_l[which - 1], 4, g.spacing, g.ny);
+    } catch (...) {
+      failed[job] = std::current_exception();
     }
-    const int combo = job / per_combo, which = job % per_combo;
-    const int i = combo / (2 * n_models), mo = (combo / 2) % n_models, ty = combo % 2;
-    const WaveType w = ty == 1 ? WaveType::p : WaveType::s;
-    if (which == 0)
-      runs[i][mo][ty] = run_wave_pulse(models[mo], mats[i], w, g);
-    else
-      bursts[i][mo][ty][which - 1] = tone_burst_point(models[mo], mats[i], w, burst_l[which - 1], 4, g.spacing, g.ny);
-  } catch (...) {
-    failed[job] = std::current_exception();
-  }
   for (const auto& e : failed)
     if (e) std::rethrow_exception(e);
 
   // Dispersion: Bloch curves (semi-discrete and with each run's dt), tone-burst points.
   std::vector<double> curve_l;
-  for (int k = 0; k <= 60; ++k) curve_l.push_back(4.0 * std::pow(100.0, k / 60.0));  // 4 .. 400 spacings
-  nlohmann::json curves = nlohmann::json::array(), points = nlohmann::json::array(), at_pulse = nlohmann::json::array();
+  for (int k = 0; k <= 60; ++k)
+    curve_l.push_back(4.0 * std::pow(100.0, k / 60.0));  // 4 .. 400 spacings
+  nlohmann::json curves = nlohmann::json::array(), points = nlohmann::json::array(),
+                 at_pulse = nlohmann::json::array();
   for (std::size_t i = 0; i < mats.size(); ++i)
     for (int mo = 0; mo < n_models; ++mo)
       for (WaveType w : {WaveType::s, WaveType::p}) {
@@ -357,7 +368,7 @@ StudyReport waves_study() {
         const auto semi = bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, curve_l);
         const auto full = bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, curve_l, r.dt);
         nlohmann::json c{{"model", to_string(models[mo])}, {"material", i}, {"nu", mats[i].nu},
-                         {"wave", to_string(w)}, {"dt", r.dt}, {"courant", r.courant}};
+                         {"wave", to_string(w)},           {"dt", r.dt},    {"courant", r.courant}};
         for (std::size_t k = 0; k < semi.size(); ++k) {
           c["wavelength_cells"].push_back(semi[k].wavelength_cells);
           c["ratio"].push_back(semi[k].ratio);
@@ -365,20 +376,30 @@ StudyReport waves_study() {
         }
         curves.push_back(c);
         const double lp = g.pulse_cells;
-        at_pulse.push_back({{"model", to_string(models[mo])}, {"material", i}, {"wave", to_string(w)},
-                            {"wavelength_cells", lp},
-                            {"bloch_ratio", bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, {lp})[0].ratio},
-                            {"bloch_ratio_discrete",
-                             bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, {lp}, r.dt)[0].ratio},
-                            {"measured_ratio", r.measured / r.theory}});
+        at_pulse.push_back(
+            {{"model", to_string(models[mo])},
+             {"material", i},
+             {"wave", to_string(w)},
+             {"wavelength_cells", lp},
+             {"bloch_ratio",
+              bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, {lp})[0].ratio},
+             {"bloch_ratio_discrete",
+              bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, {lp}, r.dt)[0].ratio},
+             {"measured_ratio", r.measured / r.theory}});
         for (int b = 0; b < n_burst; ++b) {
           const double l = burst_l[b];
           const DispersionPoint& d = bursts[i][mo][w == WaveType::p][b];
-          points.push_back({{"model", to_string(models[mo])}, {"material", i}, {"wave", to_string(w)},
-                            {"target_wavelength_cells", l}, {"wavelength_cells", d.wavelength_cells},
-                            {"phase_velocity", d.phase_velocity}, {"ratio", d.ratio},
-                            {"bloch_ratio_discrete",
-                             bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny, {d.wavelength_cells}, d.dt)[0].ratio}});
+          points.push_back(
+              {{"model", to_string(models[mo])},
+               {"material", i},
+               {"wave", to_string(w)},
+               {"target_wavelength_cells", l},
+               {"wavelength_cells", d.wavelength_cells},
+               {"phase_velocity", d.phase_velocity},
+               {"ratio", d.ratio},
+               {"bloch_ratio_discrete", bloch_dispersion(models[mo], mats[i], w, g.spacing, g.ny,
+                                                         {d.wavelength_cells}, d.dt)[0]
+                                            .ratio}});
         }
       }
 
@@ -390,7 +411,8 @@ StudyReport waves_study() {
       {"cells_across", g.ny},
       {"diagonal", "alternating"},
       {"thickness", 1.0},
-      {"pulse", "left column driven by d(t) = A sin^4(pi t / tau), 0 <= t <= tau; u for P, v for S"},
+      {"pulse",
+       "left column driven by d(t) = A sin^4(pi t / tau), 0 <= t <= tau; u for P, v for S"},
       {"pulse_amplitude", pulse_amplitude},
       {"pulse_cells", g.pulse_cells},
       {"x1_cells", runs[0][0][0].x1_cells},
@@ -398,10 +420,12 @@ StudyReport waves_study() {
       {"nx", runs[0][0][0].nx},
       {"rows", "top and bottom rows are symmetry planes: v = phi = 0 (P), u = 0 (S)"},
       {"receivers", "mean u (P) or v (S) of the lattice points of columns x1 and x2, every step"},
-      {"window", "0 to (x2 + 1.5 pulse lengths) / c_theory; the echo from the free right end (nx = x2 + 1.25 "
-                 "pulse lengths) reaches x2 one pulse length later"},
-      {"picking", "delay = argmax of the discrete cross-correlation of the two receiver signals, refined by a "
-                  "parabola through the three samples around the maximum; speed = (x2 - x1) / delay"},
+      {"window",
+       "0 to (x2 + 1.5 pulse lengths) / c_theory; the echo from the free right end (nx = x2 + 1.25 "
+       "pulse lengths) reaches x2 one pulse length later"},
+      {"picking",
+       "delay = argmax of the discrete cross-correlation of the two receiver signals, refined by a "
+       "parabola through the three samples around the maximum; speed = (x2 - x1) / delay"},
       {"dt", "0.9 x the Gershgorin stable limit"}};
   double max_err[n_models] = {};
   for (std::size_t i = 0; i < mats.size(); ++i)
@@ -413,7 +437,8 @@ StudyReport waves_study() {
       const bool l = models[mo] == ElementModel::lsma;
       // The paper has numbers for its two models only.
       auto paper_value = [&](const char* lsma_key, const char* cst_key) {
-        return models[mo] == ElementModel::opt ? nlohmann::json(nullptr) : pr[l ? lsma_key : cst_key];
+        return models[mo] == ElementModel::opt ? nlohmann::json(nullptr)
+                                               : pr[l ? lsma_key : cst_key];
       };
       j["rows"].push_back({{"model", to_string(models[mo])},
                            {"E", mats[i].E},
@@ -426,9 +451,11 @@ StudyReport waves_study() {
                            {"cp_measured", p.measured},
                            {"cp_error_percent", p.error_percent},
                            {"cs_paper", paper_value("cs_lsma", "cs_no_angle")},
-                           {"cs_paper_error_percent", paper_value("cs_lsma_error_percent", "cs_no_angle_error_percent")},
+                           {"cs_paper_error_percent",
+                            paper_value("cs_lsma_error_percent", "cs_no_angle_error_percent")},
                            {"cp_paper", paper_value("cp_lsma", "cp_no_angle")},
-                           {"cp_paper_error_percent", paper_value("cp_lsma_error_percent", "cp_no_angle_error_percent")},
+                           {"cp_paper_error_percent",
+                            paper_value("cp_lsma_error_percent", "cp_no_angle_error_percent")},
                            {"spacing", g.spacing},
                            {"pulse_cells", g.pulse_cells},
                            {"cs_pulse_wavelength", g.pulse_cells * g.spacing},
@@ -450,37 +477,53 @@ StudyReport waves_study() {
     for (int mo = 0; mo < n_models; ++mo)
       for (int ty = 0; ty < 2; ++ty) {
         const WaveRun& r = conv[c][mo][ty];
-        j["convergence"].push_back({{"model", to_string(models[mo])}, {"wave", to_string(r.type)},
-                                    {"E", mats[0].E}, {"nu", mats[0].nu}, {"rho", mats[0].rho},
-                                    {"pulse_cells", conv_l[c]}, {"nx", r.nx}, {"x1_cells", r.x1_cells},
-                                    {"x2_cells", r.x2_cells}, {"theory", r.theory}, {"measured", r.measured},
+        j["convergence"].push_back({{"model", to_string(models[mo])},
+                                    {"wave", to_string(r.type)},
+                                    {"E", mats[0].E},
+                                    {"nu", mats[0].nu},
+                                    {"rho", mats[0].rho},
+                                    {"pulse_cells", conv_l[c]},
+                                    {"nx", r.nx},
+                                    {"x1_cells", r.x1_cells},
+                                    {"x2_cells", r.x2_cells},
+                                    {"theory", r.theory},
+                                    {"measured", r.measured},
                                     {"error_percent", r.error_percent}});
       }
-  j["dispersion"] = {{"method", "Bloch analysis of the periodic strip (period 2 cells, lattice springs and lumped "
-                                "masses; ratio: semi-discrete, ratio_discrete: with the run's Beeman dt); points: "
-                                "4-cycle Hann tone bursts, phase of the carrier frequency at the two receivers"},
-                     {"pulse_cells", g.pulse_cells},
-                     {"curves", curves},
-                     {"points", points},
-                     {"at_pulse", at_pulse}};
+  j["dispersion"] = {
+      {"method",
+       "Bloch analysis of the periodic strip (period 2 cells, lattice springs and lumped "
+       "masses; ratio: semi-discrete, ratio_discrete: with the run's Beeman dt); points: "
+       "4-cycle Hann tone bursts, phase of the carrier frequency at the two receivers"},
+      {"pulse_cells", g.pulse_cells},
+      {"curves", curves},
+      {"points", points},
+      {"at_pulse", at_pulse}};
 
   // waves.md
   std::string md = "## Wave speeds, plane strain (paper §6.3, Table 2)\n\n";
-  md += "Time-domain simulation of a pulse in a strip of " + std::to_string(runs[0][0][0].nx) + " x " +
-        std::to_string(g.ny) + " square cells (h = " + fmt("%g", g.spacing * 1e3) +
-        " mm, alternating diagonals, thickness 1 m); top and bottom rows are symmetry planes (v = phi = 0 for P, "
+  md += "Time-domain simulation of a pulse in a strip of " + std::to_string(runs[0][0][0].nx) +
+        " x " + std::to_string(g.ny) + " square cells (h = " + fmt("%g", g.spacing * 1e3) +
+        " mm, alternating diagonals, thickness 1 m); top and bottom rows are symmetry planes (v = "
+        "phi = 0 for P, "
         "u = 0 for S), so the lattice's plane wave is the exact solution. The left column follows "
-        "d(t) = A sin^4(pi t/tau), u for P and v for S, with tau = " + std::to_string(g.pulse_cells) +
-        " h / c (pulse length " + std::to_string(g.pulse_cells) + " spacings). Receivers: the mean u (P) or v (S) "
-        "of the columns x1 = " + std::to_string(runs[0][0][0].x1_cells) + " h and x2 = " +
-        std::to_string(runs[0][0][0].x2_cells) + " h. Arrival: the delay maximising the cross-correlation of the two "
-        "signals (parabolic refinement); speed = (x2 - x1) / delay. dt = 0.9 x the stable limit. Details: "
+        "d(t) = A sin^4(pi t/tau), u for P and v for S, with tau = " +
+        std::to_string(g.pulse_cells) + " h / c (pulse length " + std::to_string(g.pulse_cells) +
+        " spacings). Receivers: the mean u (P) or v (S) "
+        "of the columns x1 = " +
+        std::to_string(runs[0][0][0].x1_cells) +
+        " h and x2 = " + std::to_string(runs[0][0][0].x2_cells) +
+        " h. Arrival: the delay maximising the cross-correlation of the two "
+        "signals (parabolic refinement); speed = (x2 - x1) / delay. dt = 0.9 x the stable limit. "
+        "Details: "
         "docs/waves.md.\n\n";
   for (int ty : {0, 1}) {
     const char* name = ty == 0 ? "C_S" : "C_P";
     const char* key = ty == 0 ? "cs" : "cp";
     md += std::string(name) + " [m/s] (error %):\n\n";
-    md += "| E [GPa] | nu | rho [kg/m^3] | theory | paper LSMA | lsma | paper without angle spring | cst | opt |\n";
+    md +=
+        "| E [GPa] | nu | rho [kg/m^3] | theory | paper LSMA | lsma | paper without angle spring | "
+        "cst | opt |\n";
     md += "|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t i = 0; i < mats.size(); ++i) {
       const auto& pr = paper[i];
@@ -488,22 +531,30 @@ StudyReport waves_study() {
       const WaveRun& b = runs[i][1][ty];
       const WaveRun& o = runs[i][2][ty];
       const std::string k(key);
-      md += "| " + fmt("%g", mats[i].E / 1e9) + " | " + fmt("%g", mats[i].nu) + " | " + fmt("%g", mats[i].rho) +
-            " | " + fmt("%.2f", a.theory) + " | " + fmt("%.2f", pr[k + "_lsma"].get<double>()) + " (" +
-            fmt("%.2f", pr[k + "_lsma_error_percent"].get<double>()) + ") | " + fmt("%.2f", a.measured) + " (" +
-            fmt("%+.3f", a.error_percent) + ") | " + fmt("%.2f", pr[k + "_no_angle"].get<double>()) + " (" +
-            fmt("%.2f", pr[k + "_no_angle_error_percent"].get<double>()) + ") | " + fmt("%.2f", b.measured) +
-            " (" + fmt("%+.3f", b.error_percent) + ") | " + fmt("%.2f", o.measured) + " (" +
-            fmt("%+.3f", o.error_percent) + ") |\n";
+      md += "| " + fmt("%g", mats[i].E / 1e9) + " | " + fmt("%g", mats[i].nu) + " | " +
+            fmt("%g", mats[i].rho) + " | " + fmt("%.2f", a.theory) + " | " +
+            fmt("%.2f", pr[k + "_lsma"].get<double>()) + " (" +
+            fmt("%.2f", pr[k + "_lsma_error_percent"].get<double>()) + ") | " +
+            fmt("%.2f", a.measured) + " (" + fmt("%+.3f", a.error_percent) + ") | " +
+            fmt("%.2f", pr[k + "_no_angle"].get<double>()) + " (" +
+            fmt("%.2f", pr[k + "_no_angle_error_percent"].get<double>()) + ") | " +
+            fmt("%.2f", b.measured) + " (" + fmt("%+.3f", b.error_percent) + ") | " +
+            fmt("%.2f", o.measured) + " (" + fmt("%+.3f", o.error_percent) + ") |\n";
     }
     md += "\n";
   }
-  md += "Largest |error|: lsma " + fmt("%.3f", max_err[0]) + " %, cst " + fmt("%.3f", max_err[1]) + " %, opt " +
-        fmt("%.3f", max_err[2]) + " % (paper: 2.87 % LSMA, 4.16 % without angle spring). The paper's errors are unsigned; ours are "
+  md += "Largest |error|: lsma " + fmt("%.3f", max_err[0]) + " %, cst " + fmt("%.3f", max_err[1]) +
+        " %, opt " + fmt("%.3f", max_err[2]) +
+        " % (paper: 2.87 % LSMA, 4.16 % without angle spring). The paper's errors are unsigned; "
+        "ours are "
         "signed (measured - theory).\n\n";
-  md += "The measured speeds against the lattice's own dispersion at the pulse length (Bloch analysis, phase "
-        "velocity / theory, with the run's dt):\n\n";
-  md += "| model | E [GPa] | wave | Courant c dt/h | Bloch, semi-discrete | Bloch, with dt | measured |\n";
+  md +=
+      "The measured speeds against the lattice's own dispersion at the pulse length (Bloch "
+      "analysis, phase "
+      "velocity / theory, with the run's dt):\n\n";
+  md +=
+      "| model | E [GPa] | wave | Courant c dt/h | Bloch, semi-discrete | Bloch, with dt | "
+      "measured |\n";
   md += "|---|---|---|---|---|---|---|\n";
   for (const auto& a : at_pulse) {
     const std::size_t i = a["material"].get<std::size_t>();
@@ -512,21 +563,28 @@ StudyReport waves_study() {
     const WaveRun& r = runs[i][mo][a["wave"] == "P"];
     md += "| " + a["model"].get<std::string>() + " | " + fmt("%g", mats[i].E / 1e9) + " | " +
           a["wave"].get<std::string>() + " | " + fmt("%.3f", r.courant) + " | " +
-          fmt("%.5f", a["bloch_ratio"].get<double>()) + " | " + fmt("%.5f", a["bloch_ratio_discrete"].get<double>()) +
-          " | " + fmt("%.5f", a["measured_ratio"].get<double>()) + " |\n";
+          fmt("%.5f", a["bloch_ratio"].get<double>()) + " | " +
+          fmt("%.5f", a["bloch_ratio_discrete"].get<double>()) + " | " +
+          fmt("%.5f", a["measured_ratio"].get<double>()) + " |\n";
   }
-  md += "\nPulse length and error (E = " + fmt("%g", mats[0].E / 1e9) + " GPa, nu = " + fmt("%g", mats[0].nu) +
-        "; the strip, receivers and window scale with the pulse length), error % of the measured speed:\n\n";
-  md += "| pulse length / h | lsma C_S | lsma C_P | cst C_S | cst C_P | opt C_S | opt C_P |\n"
-        "|---|---|---|---|---|---|---|\n";
+  md += "\nPulse length and error (E = " + fmt("%g", mats[0].E / 1e9) +
+        " GPa, nu = " + fmt("%g", mats[0].nu) +
+        "; the strip, receivers and window scale with the pulse length), error % of the measured "
+        "speed:\n\n";
+  md +=
+      "| pulse length / h | lsma C_S | lsma C_P | cst C_S | cst C_P | opt C_S | opt C_P |\n"
+      "|---|---|---|---|---|---|---|\n";
   for (int c = 0; c < n_conv; ++c) {
     md += "| " + std::to_string(conv_l[c]) + " |";
     for (int mo = 0; mo < n_models; ++mo)
-      for (int ty = 0; ty < 2; ++ty) md.append(" ").append(fmt("%+.3f", conv[c][mo][ty].error_percent)).append(" |");
+      for (int ty = 0; ty < 2; ++ty)
+        md.append(" ").append(fmt("%+.3f", conv[c][mo][ty].error_percent)).append(" |");
     md += "\n";
   }
-  md += "\nDispersion (phase velocity / theory against wavelength / spacing, every model, P and S): "
-        "waves_dispersion.png, drawn by scripts/plot_waves.py from the \"dispersion\" section of waves.json.\n";
+  md +=
+      "\nDispersion (phase velocity / theory against wavelength / spacing, every model, P and S): "
+      "waves_dispersion.png, drawn by scripts/plot_waves.py from the \"dispersion\" section of "
+      "waves.json.\n";
   return {"waves", j.dump(2) + "\n", md, {}};
 }
 

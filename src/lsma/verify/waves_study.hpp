@@ -19,7 +19,8 @@ struct WaveMaterial {
   double E = 0, nu = 0, rho = 0;  // [Pa], [-], [kg/m^3]
 };
 
-/// Plane-strain continuum speeds: C_P = sqrt(E(1-nu)/(rho(1+nu)(1-2nu))), C_S = sqrt(E/(2 rho (1+nu))).
+/// Plane-strain continuum speeds: C_P = sqrt(E(1-nu)/(rho(1+nu)(1-2nu))), C_S = sqrt(E/(2 rho
+/// (1+nu))).
 double theory_speed(const WaveMaterial& m, WaveType w);
 
 /// The strip and the pulse, in lattice spacings h (all positions are whole cells).
@@ -31,12 +32,12 @@ double theory_speed(const WaveMaterial& m, WaveType w);
 /// columns x1 and x2 = x1 + separation, recorded every step until the pulse has passed x2
 /// (and before the echo from the right end arrives there).
 struct WaveGeometry {
-  double spacing = 1e-3;     // h [m]
-  int ny = 2;                // cells across the strip
-  int pulse_cells = 80;      // pulse length c tau in spacings (its "wavelength")
-  double x1_pulses = 1.0;    // first receiver, in pulse lengths from the driven end
+  double spacing = 1e-3;           // h [m]
+  int ny = 2;                      // cells across the strip
+  int pulse_cells = 80;            // pulse length c tau in spacings (its "wavelength")
+  double x1_pulses = 1.0;          // first receiver, in pulse lengths from the driven end
   double separation_pulses = 4.0;  // x2 - x1, in pulse lengths
-  double dt_safety = 0.9;    // dt = dt_safety * the Gershgorin stable limit
+  double dt_safety = 0.9;          // dt = dt_safety * the Gershgorin stable limit
 };
 
 struct WaveRun {
@@ -46,14 +47,16 @@ struct WaveRun {
   WaveGeometry geometry;
   int nx = 0, nodes = 0, springs = 0, steps = 0;
   int x1_cells = 0, x2_cells = 0;
-  double dt = 0, courant = 0;      // courant = c_theory dt / h
-  double theory = 0, measured = 0, error_percent = 0;  // [m/s], [m/s], 100 (measured - theory) / theory
-  double delay = 0;                // picked delay between the receivers [s]
+  double dt = 0, courant = 0;  // courant = c_theory dt / h
+  double theory = 0, measured = 0,
+         error_percent = 0;  // [m/s], [m/s], 100 (measured - theory) / theory
+  double delay = 0;          // picked delay between the receivers [s]
 };
 
 /// One pulse run: the speed is (x2 - x1) / delay, the delay from the cross-correlation of
 /// the two receiver signals (maximum refined by a parabola).
-WaveRun run_wave_pulse(ElementModel model, const WaveMaterial& m, WaveType w, const WaveGeometry& g = {});
+WaveRun run_wave_pulse(ElementModel model, const WaveMaterial& m, WaveType w,
+                       const WaveGeometry& g = {});
 
 struct DispersionPoint {
   double wavelength_cells = 0;  // lambda / h
@@ -70,7 +73,8 @@ struct DispersionPoint {
 /// inertia_scale multiplies the lattice's rotational inertia (1: the model's own; other
 /// values only to show how much the phi inertia matters, docs/waves.md).
 std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMaterial& m, WaveType w,
-                                              double spacing, int ny, const std::vector<double>& wavelengths_cells,
+                                              double spacing, int ny,
+                                              const std::vector<double>& wavelengths_cells,
                                               double dt = 0.0, double inertia_scale = 1.0);
 
 /// A time-domain point of the dispersion: a Hann-windowed tone burst of n_cycles at the
@@ -79,8 +83,9 @@ std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMate
 /// periods: the one nearest the continuum delay, right while the phase velocity is within
 /// 1 / (4 n_cycles) of the continuum speed). Returns the measured wavelength, phase velocity
 /// and ratio, and the run's dt.
-DispersionPoint tone_burst_point(ElementModel model, const WaveMaterial& m, WaveType w, double wavelength_cells,
-                                 int n_cycles = 4, double spacing = 1e-3, int ny = 2);
+DispersionPoint tone_burst_point(ElementModel model, const WaveMaterial& m, WaveType w,
+                                 double wavelength_cells, int n_cycles = 4, double spacing = 1e-3,
+                                 int ny = 2);
 
 /// The four materials of Table 2, both models, P and S; dispersion curves and points;
 /// waves.json, waves.md, and (after writing) waves_dispersion.png via scripts/plot_waves.py.

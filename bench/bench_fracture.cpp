@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "bench_util.hpp"
-#include "lsma/dynamics/node_frame_forces.hpp"
+#include "lsma/forces/node_frame_forces.hpp"
 #include "lsma/fracture/break_pass.hpp"
 #include "lsma/mesh/structured_mesh.hpp"
 

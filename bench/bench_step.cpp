@@ -26,7 +26,7 @@
 
 #include "bench_util.hpp"
 #include "lsma/dynamics/explicit_dynamics.hpp"
-#include "lsma/dynamics/spring_forces.hpp"
+#include "lsma/forces/linear_kernel.hpp"
 
 namespace {
 

@@ -25,10 +25,8 @@ FORBIDDEN = {
     "fracture": {"fem"},
     "bc": {"fem"},
 }
-# io/ may include only these folders (the deck reader knows no solver).
-ONLY = {
-    "io": {"io", "core"},
-}
+# Folders that may include only the listed folders.
+ONLY = {}
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"lsma/([^"]+)"')
 

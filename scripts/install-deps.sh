@@ -3,7 +3,7 @@
 # python3-numpy and python3-matplotlib draw the dispersion figure of `lsma verify waves`
 # (scripts/plot_waves.py); without them the study still runs and says the figure is missing.
 set -euo pipefail
-packages=(cmake g++ make libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+packages=(cmake g++ make clang-format python3 libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
           libgtest-dev libbenchmark-dev python3-numpy python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do

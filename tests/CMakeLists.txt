@@ -17,9 +17,10 @@ add_executable(lsma_tests
   io/test_deck_errors.cpp
   cli/test_cli.cpp
   bc/test_time_function.cpp
+  bc/test_edge_loads.cpp
   dynamics/test_explicit_dynamics.cpp
-  dynamics/test_node_frame_forces.cpp
-  dynamics/test_spring_force_kernel.cpp
+  forces/test_node_frame_forces.cpp
+  forces/test_linear_kernel.cpp
   fracture/test_breaking.cpp
   fracture/test_crack_analytics.cpp
   verify/test_cantilever.cpp

@@ -10,6 +10,7 @@
 #include "lsma/core/error.hpp"
 #include "lsma/dynamics/dynamic_relaxation.hpp"
 #include "lsma/dynamics/explicit_dynamics.hpp"
+#include "lsma/mapping/element_blocks.hpp"
 #include "lsma/statics/static_solver.hpp"
 
 namespace lsma {
@@ -26,7 +27,7 @@ struct FreeModes {
 };
 
 FreeModes free_modes(const Lattice& lat, const std::vector<int>& clamped) {
-  const int nd = dofs_per_node(lat.model);
+  const int nd = lat.dofs_per_node;
   const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_lattice_stiffness(lat));
   std::vector<char> fixed(lat.n_nodes(), 0);
   for (int a : clamped) fixed[a] = 1;

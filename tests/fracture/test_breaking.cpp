@@ -10,8 +10,10 @@
 
 #include "../dynamics/dynamics_test_util.hpp"
 #include "lsma/core/error.hpp"
+#include "lsma/forces/reference_forces.hpp"
 #include "lsma/fracture/break_log.hpp"
 #include "lsma/fracture/fracture.hpp"
+#include "lsma/mapping/element_blocks.hpp"
 
 namespace lsma {
 namespace {
@@ -262,7 +264,8 @@ PullResult pull_apart(ElementModel model, SpringForceModel forces, int threads, 
   fo.strength.critical_strain_by_region = {1e-3};
   fo.strength.weibull_modulus = weibull;
   fo.measure = measure;
-  Fracture fracture(lat, p.mesh, fe, fo);
+  add_element_blocks(p.mesh, fe, lat);
+  Fracture fracture(lat, p.mesh, fo);
   auto left = p.mesh.node_groups.at("left"), right = p.mesh.node_groups.at("right");
   std::vector<PrescribedMotion> motions = test::clamp(left);
   motions.push_back({PrescribedMotion::Kind::velocity, right, 0, 5.0, {}});  // 5 m/s
@@ -342,7 +345,8 @@ TEST(FractureDynamics, ReleasedTrianglesLeaveTheAssemblyOfTheIntactOnes) {
     const FeModel fe = test::steel_fe(model);
     FractureOptions fo;
     fo.strength.critical_strain_by_region = {1e-3};
-    Fracture fracture(lat, p.mesh, fe, fo);
+    add_element_blocks(p.mesh, fe, lat);
+    Fracture fracture(lat, p.mesh, fo);
     const int n = lat.n_nodes();
     // Stretch one spring alone past its threshold.
     std::vector<double> u(n, 0.0), v(n, 0.0), phi(n, 0.0);
@@ -390,7 +394,8 @@ TEST(FractureDynamics, BornModelIsRefused) {
   const FeModel fe = test::steel_fe(ElementModel::born);
   FractureOptions fo;
   fo.strength.critical_strain_by_region = {1e-3};
-  EXPECT_THROW(Fracture(p.lattice, p.mesh, fe, fo), InputError);
+  EXPECT_THROW(add_element_blocks(p.mesh, fe, p.lattice), InputError);
+  EXPECT_THROW(Fracture(p.lattice, p.mesh, fo), InputError);
 }
 
 // A triangle's co-rotated frame would smear across a crack through it: refused.
@@ -399,8 +404,9 @@ TEST(FractureDynamics, ElementCorotationIsRefusedWithFracture) {
   const FeModel fe = test::steel_fe(ElementModel::lsma);
   FractureOptions fo;
   fo.strength.critical_strain_by_region = {1e-3};
-  Fracture fracture(p.lattice, p.mesh, fe, fo);
-  const ElementBlocks eb = element_blocks(p.mesh, fe, p.lattice);
+  add_element_blocks(p.mesh, fe, p.lattice);
+  Fracture fracture(p.lattice, p.mesh, fo);
+  const ElementBlocks& eb = p.lattice.elements;
   DynamicsOptions o;
   o.forces = SpringForceModel::element_corotated;
   o.elements = &eb;
@@ -425,7 +431,8 @@ TEST(FractureDynamics, ReleasingTrianglesKeepsTheInternalForcesBalanced) {
     FractureOptions fo;
     fo.strength.critical_strain_by_region = {1e-3};
     fo.release_triangles = release;
-    Fracture fracture(lat, p.mesh, fe, fo);
+    add_element_blocks(p.mesh, fe, lat);
+    Fracture fracture(lat, p.mesh, fo);
     const int n = lat.n_nodes();
     std::vector<double> u(n, 0.0), v(n, 0.0), phi(n, 0.0);
     const int s0 = lat.n_springs() / 2, j0 = lat.springs.j[s0];

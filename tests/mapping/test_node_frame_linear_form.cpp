@@ -5,7 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "lsma/dynamics/spring_forces.hpp"
+#include "lsma/forces/linear_kernel.hpp"
+#include "lsma/forces/reference_forces.hpp"
 #include "lsma/mapping/audit.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "mapping_test_util.hpp"
@@ -20,7 +21,7 @@ TEST(NodeFrameLinearForm, PaperDifferenceFormDoesNotReproduceKdForOpt) {
   const FeModel fe = test::fe_model(ElementModel::opt);
   Lattice lat = map_fe_to_springs(m, fe).lattice;
   EXPECT_LT(lattice_force_residual(m, fe, lat, 2), 1e-12);
-  lat.model = ElementModel::lsma;  // same springs, global-difference form
+  lat.node_frame_forces = false;  // same springs, global-difference form
   EXPECT_GT(lattice_force_residual(m, fe, lat, 2), 1e-2);
 }
 

@@ -44,10 +44,10 @@ TEST(StaticSolver, UniaxialTensionIsExactForEveryModelAndEveryDiagonal) {
       add_support(bc, {0, top_left}, 0, 0.0);
       add_support(bc, {0}, 1, 0.0);
       add_support(bc, {0}, 2, 0.0);
-      ASSERT_EQ(
-          add_edge_traction(bc, m, m.node_groups.at("right"), sigma, 0.0, fe.thickness, model), 4);
-      ASSERT_EQ(
-          add_edge_traction(bc, m, m.node_groups.at("left"), -sigma, 0.0, fe.thickness, model), 4);
+      ASSERT_EQ(add_edge_traction(bc, m, lat, m.node_groups.at("right"), sigma, 0.0, fe.thickness),
+                4);
+      ASSERT_EQ(add_edge_traction(bc, m, lat, m.node_groups.at("left"), -sigma, 0.0, fe.thickness),
+                4);
       const StaticSolution sol = solve_static(lat, bc);
       const double scale = sigma / E;
       for (int a = 0; a < m.n_nodes(); ++a) {
@@ -72,10 +72,10 @@ TEST(StaticSolver, PureShearWithPrescribedDisplacementIsExact) {
     add_support(bc, {0}, 1, 0.0);
     add_support(bc, {0}, 2, 0.0);
     add_support(bc, {10}, 1, gamma * 1.0 / 2);  // node (10, 0) is (L, 0)
-    add_edge_traction(bc, m, m.node_groups.at("right"), 0.0, tau, fe.thickness, model);
-    add_edge_traction(bc, m, m.node_groups.at("left"), 0.0, -tau, fe.thickness, model);
-    add_edge_traction(bc, m, m.node_groups.at("top"), tau, 0.0, fe.thickness, model);
-    add_edge_traction(bc, m, m.node_groups.at("bottom"), -tau, 0.0, fe.thickness, model);
+    add_edge_traction(bc, m, lat, m.node_groups.at("right"), 0.0, tau, fe.thickness);
+    add_edge_traction(bc, m, lat, m.node_groups.at("left"), 0.0, -tau, fe.thickness);
+    add_edge_traction(bc, m, lat, m.node_groups.at("top"), tau, 0.0, fe.thickness);
+    add_edge_traction(bc, m, lat, m.node_groups.at("bottom"), -tau, 0.0, fe.thickness);
     const StaticSolution sol = solve_static(lat, bc);
     for (int a = 0; a < m.n_nodes(); ++a) {
       EXPECT_NEAR(sol.u[a], gamma * m.y[a] / 2, 1e-9 * gamma);

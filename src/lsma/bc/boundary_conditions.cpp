@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "lsma/fem/andes_triangle.hpp"
+#include "lsma/bc/edge_load.hpp"
 #include "lsma/mesh/boundary_edges.hpp"
 
 namespace lsma {
@@ -35,27 +35,17 @@ void add_nodal_load(BoundaryConditions& bc, const std::vector<int>& nodes, doubl
   }
 }
 
-int add_edge_traction(BoundaryConditions& bc, const TriMesh& mesh, const std::vector<int>& nodes,
-                      double tx, double ty, double thickness, ElementModel model) {
+int add_edge_traction(BoundaryConditions& bc, const TriMesh& mesh, const Lattice& lat,
+                      const std::vector<int>& nodes, double tx, double ty, double thickness) {
   std::vector<char> in_set(mesh.n_nodes(), 0);
   for (int a : nodes) in_set[a] = 1;
   int count = 0;
   for (const auto& [a, b] : boundary_edges(mesh)) {
     if (!in_set[a] || !in_set[b]) continue;
     const double dx = mesh.x[b] - mesh.x[a], dy = mesh.y[b] - mesh.y[a];
-    const double len = std::hypot(dx, dy);
-    const double half = 0.5 * thickness * len;
-    bc.fx[a] += half * tx;
-    bc.fy[a] += half * ty;
-    bc.fx[b] += half * tx;
-    bc.fy[b] += half * ty;
-    if (has_rotation(model)) {
-      // Allman's corner moments of the quadratic edge displacement; OPT lumps alpha_b of them.
-      const double alpha = model == ElementModel::opt ? opt_alpha_b : 1.0;
-      const double mb = alpha * thickness * len * (tx * dy - ty * dx) / 12.0;
-      bc.moment[b] += mb;
-      bc.moment[a] -= mb;
-    }
+    const double tl = thickness * std::hypot(dx, dy);  // the edge's force per unit traction
+    add_consistent_edge_load(a, b, tl * tx, tl * ty, tl * (tx * dy - ty * dx),
+                             lat.edge_moment_factor, bc.fx.data(), bc.fy.data(), bc.moment.data());
     ++count;
   }
   return count;

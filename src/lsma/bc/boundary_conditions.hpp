@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "lsma/fem/element_model.hpp"
+#include "lsma/lattice/lattice.hpp"
 #include "lsma/mesh/tri_mesh.hpp"
 
 namespace lsma {
@@ -36,12 +36,13 @@ void add_nodal_load(BoundaryConditions& bc, const std::vector<int>& nodes, doubl
                     double moment);
 
 /// A uniform traction (tx, ty) [Pa] on the boundary edges whose two ends are in the set,
-/// distributed consistently with the element's displacement field along the edge: for an
-/// edge a->b of length L, each end gets t L (tx, ty)/2, and for a model with phi (Allman's
-/// quadratic normal displacement) the ends also get the moments
-///   M_b = -M_a = t L (tx dy - ty dx) / 12,  (dx, dy) = X_b - X_a.
-/// Returns the number of edges loaded (0: the set holds no boundary edge).
-int add_edge_traction(BoundaryConditions& bc, const TriMesh& mesh, const std::vector<int>& nodes,
-                      double tx, double ty, double thickness, ElementModel model);
+/// distributed consistently with the element's displacement field along the edge (one rule
+/// with the follower loads: bc/edge_load.hpp): for an edge a->b of length L, each end gets
+/// t L (tx, ty)/2, and a lattice with phi adds the corner moments
+///   M_b = -M_a = factor t L (tx dy - ty dx) / 12,  (dx, dy) = X_b - X_a,
+/// factor = lat.edge_moment_factor. Returns the number of edges loaded (0: the set holds no
+/// boundary edge).
+int add_edge_traction(BoundaryConditions& bc, const TriMesh& mesh, const Lattice& lat,
+                      const std::vector<int>& nodes, double tx, double ty, double thickness);
 
 }  // namespace lsma

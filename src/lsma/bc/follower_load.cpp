@@ -6,13 +6,13 @@
 
 namespace lsma {
 
-FollowerLoad follower_load_on(const TriMesh& mesh, const std::vector<int>& nodes, double q,
-                              bool moments) {
+FollowerLoad follower_load_on(const TriMesh& mesh, const Lattice& lat,
+                              const std::vector<int>& nodes, double q) {
   std::vector<char> in_set(mesh.n_nodes(), 0);
   for (int a : nodes) in_set[a] = 1;
   FollowerLoad load;
   load.q = q;
-  load.moments = moments;
+  load.moment_factor = lat.edge_moment_factor;
   for (const auto& e : boundary_edges(mesh))
     if (in_set[e[0]] && in_set[e[1]]) {
       load.edges.push_back(e);

@@ -1,9 +1,10 @@
 // Follower loads: a distributed load that stays normal to a deforming boundary. Each
 // boundary edge a->b (counter-clockwise, so that (e_y, -e_x)/|e| is its outward normal, e the
 // current edge vector x_b - x_a) carries q L0 along its current outward normal, q [N/m] per
-// unit reference length (q > 0 pulls outward). Half goes to each end; for a model with phi
-// the ends also get Allman's consistent moments M_b = -M_a = q L0 |e| / 12 (spec §3.2; the
-// moment of a normal line load on the quadratic normal displacement).
+// unit reference length (q > 0 pulls outward). Its nodal load is the consistent edge load of
+// bc/edge_load.hpp on the current edge (the same rule as a fixed traction, so that at zero
+// displacement the two agree for every model): half to each end, and for a lattice with phi
+// the corner moments M_b = -M_a = factor q L0 |e| / 12.
 #pragma once
 
 #include <array>
@@ -11,6 +12,7 @@
 #include <complex>
 #include <vector>
 
+#include "lsma/bc/edge_load.hpp"
 #include "lsma/lattice/lattice.hpp"
 #include "lsma/mesh/tri_mesh.hpp"
 
@@ -20,12 +22,13 @@ struct FollowerLoad {
   std::vector<std::array<int, 2>> edges;  // boundary edges a->b, counter-clockwise
   std::vector<double> length0;            // reference lengths [m]
   double q = 0.0;                         // [N/m] per unit reference length (thickness included)
-  bool moments = true;                    // add the consistent end moments (models with phi)
+  double moment_factor = 1.0;  // Lattice::edge_moment_factor of the lattice loaded (edge_load.hpp)
 };
 
 /// The boundary edges whose both ends are in `nodes`; empty if none.
-FollowerLoad follower_load_on(const TriMesh& mesh, const std::vector<int>& nodes, double q,
-                              bool moments);
+/// The load takes the lattice's consistent corner moments (Lattice::edge_moment_factor).
+FollowerLoad follower_load_on(const TriMesh& mesh, const Lattice& lat,
+                              const std::vector<int>& nodes, double q);
 
 /// Adds the load (times scale) at displacement (u, v) to fx, fy, moment (node arrays).
 /// Generic in the scalar so that Newton's tangent can be taken by the complex step.
@@ -39,16 +42,10 @@ void add_follower_forces(const FollowerLoad& load, const NodeArrays& nodes, cons
     const T ex = nodes.x0[b] + u[b] - nodes.x0[a] - u[a];
     const T ey = nodes.y0[b] + v[b] - nodes.y0[a] - v[a];
     const T len = sqrt(ex * ex + ey * ey);
-    const T f = 0.5 * q * load.length0[k] / len;  // half of q L0, times the unit outward normal
-    fx[a] += f * ey;
-    fy[a] -= f * ex;
-    fx[b] += f * ey;
-    fy[b] -= f * ex;
-    if (load.moments) {
-      const T m = q * load.length0[k] * len / 12.0;
-      moment[b] += m;
-      moment[a] -= m;
-    }
+    const T f = q * load.length0[k] / len;  // q L0 times the unit outward normal (ey, -ex)/|e|
+    // F x e = q L0 (ey^2 + ex^2) / |e| = q L0 |e|, formed without the cancellation
+    add_consistent_edge_load(a, b, T(f * ey), T(-f * ex), T(q * load.length0[k] * len),
+                             load.moment_factor, fx, fy, moment);
   }
 }
 

@@ -5,15 +5,15 @@
 #include <vector>
 
 #include "lsma/core/deterministic_sum.hpp"
-#include "lsma/dynamics/spring_forces.hpp"
 #include "lsma/dynamics/stable_time_step.hpp"
+#include "lsma/forces/linear_kernel.hpp"
 
 namespace lsma {
 
 RelaxationResult relax_to_equilibrium(Lattice& lat, const BoundaryConditions& bc, double tol,
                                       long max_iterations) {
   const int n = lat.n_nodes();
-  const int nd = dofs_per_node(lat.model);
+  const int nd = lat.dofs_per_node;
   const double s = 0.9;
   const std::vector<double> rows = gershgorin_row_sums(lat);
   std::vector<char> fixed(3 * static_cast<std::size_t>(n), 0);

@@ -36,7 +36,7 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
         "dynamics: element co-rotated forces need the triangles' blocks "
         "(DynamicsOptions::elements)");
   const int n = lat.n_nodes();
-  nd_ = dofs_per_node(lat.model);
+  nd_ = lat.dofs_per_node;
   bound_ = stable_time_step(lat);
   if (options.dt < 0) throw InputError("dynamics: dt must be > 0");
   if (options.dt > bound_.dt_limit) {
@@ -123,7 +123,7 @@ void ExplicitDynamics::forces_at_current_position() {
   if (force_model_ == SpringForceModel::element_corotated)
     element_corotated_forces(*elements_, lat_.nodes, x_[0], x_[1], x_[2], fint_[0].data(),
                              fint_[1].data(), fint_[2].data());
-  else if (force_model_ == SpringForceModel::node_frame && has_rotation(lat_.model))
+  else if (force_model_ == SpringForceModel::node_frame && lat_.has_rotation())
     frame_kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(),
                           fint_[2].data());
   else

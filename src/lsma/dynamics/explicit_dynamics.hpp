@@ -22,10 +22,10 @@
 #include <vector>
 
 #include "lsma/bc/histories.hpp"
-#include "lsma/dynamics/element_corotated_forces.hpp"
-#include "lsma/dynamics/node_frame_forces.hpp"
-#include "lsma/dynamics/spring_forces.hpp"
 #include "lsma/dynamics/stable_time_step.hpp"
+#include "lsma/forces/element_corotated_forces.hpp"
+#include "lsma/forces/linear_kernel.hpp"
+#include "lsma/forces/node_frame_forces.hpp"
 #include "lsma/lattice/lattice.hpp"
 
 namespace lsma {

@@ -4,44 +4,20 @@
 #include <string>
 
 #include "lsma/core/error.hpp"
+#include "lsma/forces/stiffness_entries.hpp"
 
 namespace lsma {
-
-namespace {
-
-// The node-frame form's terms in the phi columns of the diagonal blocks (opt; lattice.hpp).
-void add_node_frame_phi_columns(const Lattice& lat, std::vector<double>& diag) {
-  if (!linear_forces_in_node_frames(lat)) return;
-  for (int s = 0; s < lat.n_springs(); ++s) {
-    if (lat.springs.state[s] != SpringState::intact) continue;
-    const NodeFramePhiColumns c = node_frame_phi_columns(lat, s);
-    for (int p = 0; p < 3; ++p) {
-      diag[9 * static_cast<std::size_t>(lat.springs.i[s]) + 3 * p + 2] += c.at_i[p];
-      diag[9 * static_cast<std::size_t>(lat.springs.j[s]) + 3 * p + 2] += c.at_j[p];
-    }
-  }
-}
-
-}  // namespace
 
 std::vector<double> gershgorin_row_sums(const Lattice& lat) {
   const int n = lat.n_nodes();
   std::vector<double> diag(9 * static_cast<std::size_t>(n), 0.0);  // K_aa, row-major
   std::vector<double> rows(3 * static_cast<std::size_t>(n), 0.0);
-  const auto& sp = lat.springs;
-  for (int s = 0; s < sp.size(); ++s) {
-    if (sp.state[s] != SpringState::intact) continue;
-    const double* S = &sp.block[9 * static_cast<std::size_t>(s)];
-    const int i = sp.i[s], j = sp.j[s];
-    for (int p = 0; p < 3; ++p)
-      for (int q = 0; q < 3; ++q) {
-        diag[9 * i + 3 * p + q] += S[3 * p + q];    // K_ii += S
-        diag[9 * j + 3 * q + p] += S[3 * p + q];    // K_jj += S^T
-        rows[3 * i + p] += std::abs(S[3 * p + q]);  // |K_ij| = |S|
-        rows[3 * j + q] += std::abs(S[3 * p + q]);  // |K_ji| = |S^T|
-      }
-  }
-  add_node_frame_phi_columns(lat, diag);
+  for_each_stiffness_entry(lat, 3, [&](int a, int p, int b, int q, double k) {
+    if (a == b)
+      diag[9 * static_cast<std::size_t>(a) + 3 * p + q] += k;
+    else
+      rows[3 * static_cast<std::size_t>(a) + p] += std::abs(k);
+  });
   for (int a = 0; a < n; ++a)
     for (int p = 0; p < 3; ++p)
       for (int q = 0; q < 3; ++q) rows[3 * a + p] += std::abs(diag[9 * a + 3 * p + q]);
@@ -50,7 +26,7 @@ std::vector<double> gershgorin_row_sums(const Lattice& lat) {
 
 TimeStepBound stable_time_step(const Lattice& lat) {
   const int n = lat.n_nodes();
-  const int nd = dofs_per_node(lat.model);
+  const int nd = lat.dofs_per_node;
   const auto& nodes = lat.nodes;
   // Masses per DOF; a DOF that some spring loads must have one.
   std::vector<double> mass(3 * static_cast<std::size_t>(n), 0.0);
@@ -69,21 +45,14 @@ TimeStepBound stable_time_step(const Lattice& lat) {
   // sum_c |K_rc| / sqrt(m_r m_c) are unit-consistent across u, v and phi, and tight.
   std::vector<double> diag(9 * static_cast<std::size_t>(n), 0.0);
   std::vector<double> row(3 * static_cast<std::size_t>(n), 0.0);
-  const auto& sp = lat.springs;
-  for (int s = 0; s < sp.size(); ++s) {
-    if (sp.state[s] != SpringState::intact) continue;
-    const double* S = &sp.block[9 * static_cast<std::size_t>(s)];
-    const int i = sp.i[s], j = sp.j[s];
-    for (int p = 0; p < nd; ++p)
-      for (int q = 0; q < nd; ++q) {
-        diag[9 * i + 3 * p + q] += S[3 * p + q];
-        diag[9 * j + 3 * q + p] += S[3 * p + q];
-        const double c = std::abs(S[3 * p + q]) / std::sqrt(mass[3 * i + p] * mass[3 * j + q]);
-        row[3 * i + p] += c;  // K_ij = -S
-        row[3 * j + q] += c;  // K_ji = -S^T
-      }
-  }
-  add_node_frame_phi_columns(lat, diag);
+  for_each_stiffness_entry(lat, nd, [&](int a, int p, int c, int q, double k) {
+    if (a == c)
+      diag[9 * static_cast<std::size_t>(a) + 3 * p + q] += k;
+    else
+      row[3 * static_cast<std::size_t>(a) + p] +=
+          std::abs(k) / std::sqrt(mass[3 * static_cast<std::size_t>(a) + p] *
+                                  mass[3 * static_cast<std::size_t>(c) + q]);
+  });
   TimeStepBound b;
   for (int a = 0; a < n; ++a)
     for (int p = 0; p < nd; ++p) {

@@ -30,6 +30,11 @@ int dofs_per_node(ElementModel m) {
   return m == ElementModel::lsma || m == ElementModel::opt ? 3 : 2;
 }
 
+double consistent_edge_moment_factor(ElementModel m) {
+  if (m == ElementModel::opt) return opt_alpha_b;
+  return has_rotation(m) ? 1.0 : 0.0;
+}
+
 Matrix9d element_stiffness_3dof(ElementModel m, const Corners& c, const Eigen::Matrix3d& D,
                                 double thickness) {
   if (m == ElementModel::lsma) return allman_stiffness(c, D, thickness);

@@ -30,6 +30,12 @@ inline bool has_rotation(ElementModel m) { return dofs_per_node(m) == 3; }
 /// docs/opt.md): the lattice's linear forces take that form for such a model.
 inline bool uniform_phi_carries_energy(ElementModel m) { return m == ElementModel::opt; }
 
+/// The corner moments of the consistent load of a uniform edge traction, as a multiple of
+/// Allman's: for an edge a->b with total force F and edge vector e, M_b = -M_a =
+/// factor (F_x e_y - F_y e_x) / 12. 1 for Allman's quadratic normal edge displacement (lsma),
+/// alpha_b = 3/2 for OPT's lumped drilling moments (fem/andes_triangle.hpp), 0 without phi.
+double consistent_edge_moment_factor(ElementModel m);
+
 /// Element stiffness in the lattice's uniform layout of 3 DOFs per node (u, v, phi);
 /// for cst (and born, which is read off it) the phi rows and columns are zero. lsma: Allman's
 /// triangle; opt: Felippa's OPT (fem/andes_triangle.hpp).

@@ -4,6 +4,18 @@
 
 namespace lsma {
 
+Corners triangle_corners(const TriMesh& mesh, int e) {
+  Corners c;
+  for (int k = 0; k < 3; ++k) c[k] = {mesh.x[mesh.tri[e][k]], mesh.y[mesh.tri[e][k]]};
+  return c;
+}
+
+Matrix9d triangle_stiffness_3dof(const TriMesh& mesh, const FeModel& fe, int e) {
+  const Material& mat = fe.region_material.at(mesh.tri_region[e]);
+  return element_stiffness_3dof(fe.model, triangle_corners(mesh, e),
+                                elasticity_matrix(mat.E, mat.nu, fe.plane), fe.thickness);
+}
+
 Eigen::SparseMatrix<double> assemble_fe_stiffness(const TriMesh& mesh, const FeModel& fe) {
   const int nd = dofs_per_node(fe.model);
   std::vector<Eigen::Triplet<double>> trip;

@@ -21,6 +21,15 @@ struct FeModel {
   std::vector<Material> region_material;
 };
 
+/// Corners of triangle e, counter-clockwise.
+Corners triangle_corners(const TriMesh& mesh, int e);
+
+/// Stiffness of triangle e in the lattice's uniform layout of 3 DOFs per corner (u, v, phi;
+/// zero phi rows and columns for cst): the one place where the mapping evaluates the
+/// constitutive law (mapping/spring_mapping.cpp and mapping/element_blocks.cpp; the textbook
+/// assembly below forms its own, as the independent reference).
+Matrix9d triangle_stiffness_3dof(const TriMesh& mesh, const FeModel& fe, int e);
+
 /// K of size dofs_per_node(model) * n_nodes, node-major DOF order.
 Eigen::SparseMatrix<double> assemble_fe_stiffness(const TriMesh& mesh, const FeModel& fe);
 

@@ -28,9 +28,7 @@ BreakEvent make_break_event(const Lattice& lat, int s, double time, long step, d
 
 BreakPass::BreakPass(const Lattice& lat, const TriMesh& mesh, std::vector<double> critical_strain,
                      StrainMeasure measure)
-    : measure_(measure),
-      critical_(std::move(critical_strain)),
-      rotation_dof_(has_rotation(lat.model)) {
+    : measure_(measure), critical_(std::move(critical_strain)), rotation_dof_(lat.has_rotation()) {
   const int m = lat.n_springs();
   if (static_cast<int>(critical_.size()) != m)
     throw InputError("fracture: critical strains given for " + std::to_string(critical_.size()) +

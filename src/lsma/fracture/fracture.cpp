@@ -1,20 +1,24 @@
 #include "lsma/fracture/fracture.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "lsma/core/error.hpp"
 
 namespace lsma {
 
-Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, const FeModel& fe,
-                   const FractureOptions& options)
+Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, const FractureOptions& options)
     : pass_(lat, mesh, spring_critical_strains(lat, options.strength), options.measure),
       contact_on_(options.contact),
       release_(options.release_triangles),
-      elements_(element_blocks(mesh, fe, lat)) {
-  if (lat.model == ElementModel::born)
+      elements_(lat.elements) {
+  if (!lat.springs_from_triangles)
     throw InputError(
         "fracture: the Born model's springs are not made of triangle blocks; use lsma, opt or cst");
+  if (elements_.n_tris() != mesh.n_tris())
+    throw std::logic_error(
+        "Fracture: the lattice carries no triangle blocks of this mesh "
+        "(mapping/element_blocks.hpp)");
   const int m = lat.n_springs();
   intact_k_n_.resize(static_cast<std::size_t>(m));
   for (int s = 0; s < m; ++s) intact_k_n_[s] = spring_frame_stiffness(lat, s).k_n;

@@ -19,12 +19,12 @@
 
 #include <vector>
 
-#include "lsma/dynamics/element_corotated_forces.hpp"
-#include "lsma/fem/fe_assembly.hpp"
 #include "lsma/fracture/break_event.hpp"
 #include "lsma/fracture/break_pass.hpp"
 #include "lsma/fracture/contact.hpp"
 #include "lsma/fracture/strength.hpp"
+#include "lsma/lattice/lattice.hpp"
+#include "lsma/mesh/tri_mesh.hpp"
 
 namespace lsma {
 
@@ -39,11 +39,11 @@ struct FractureOptions {
 
 class Fracture {
  public:
-  /// The lattice must be the one mapped from (mesh, fe), intact. The Born model is refused
-  /// (InputError): its blocks are not the sum of triangle blocks, so there is nothing
+  /// The lattice must be the one mapped from mesh, intact, with its triangle blocks
+  /// (lat.elements: mapping/element_blocks.hpp, add_element_blocks). The Born model is
+  /// refused (InputError): its blocks are not the sum of triangle blocks, so there is nothing
   /// consistent to release.
-  Fracture(const Lattice& lat, const TriMesh& mesh, const FeModel& fe,
-           const FractureOptions& options);
+  Fracture(const Lattice& lat, const TriMesh& mesh, const FractureOptions& options);
 
   /// Breaks what passes its threshold (see BreakPass), releases the triangles on both sides
   /// of each broken spring, and hands the broken springs to the contact. Returns the number

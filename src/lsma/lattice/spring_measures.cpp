@@ -23,7 +23,7 @@ SpringMeasures spring_measures(const Lattice& lat, const double* u, const double
     if (sp.state[s] != SpringState::intact) continue;
     const double* S = &sp.block[9 * static_cast<std::size_t>(s)];
     // The force on node i as the lattice's linear forces take it (node-frame form for opt).
-    const bool framed = linear_forces_in_node_frames(lat);
+    const bool framed = lat.node_frame_forces;
     const double ei = framed ? du + phi[i] * ny * len : du,
                  fi = framed ? dv - phi[i] * nx * len : dv;
     const double fx = S[0] * ei + S[1] * fi + S[2] * dphi;

@@ -1,1 +1,1 @@
-target_sources(lsma_lib PRIVATE spring_mapping.cpp audit.cpp born_model.cpp)
+target_sources(lsma_lib PRIVATE spring_mapping.cpp element_blocks.cpp audit.cpp born_model.cpp)

@@ -4,6 +4,10 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <vector>
+
+#include "lsma/forces/reference_forces.hpp"
+#include "lsma/forces/stiffness_entries.hpp"
 
 namespace lsma {
 
@@ -37,6 +41,19 @@ double lattice_force_residual(const TriMesh& mesh, const FeModel& fe, const Latt
   return (f + Kd).norm() / Kd.norm();
 }
 
+double lattice_stiffness_residual(const TriMesh& mesh, const FeModel& fe, const Lattice& lat) {
+  const int nd = lat.dofs_per_node;
+  const int N = nd * lat.n_nodes();
+  std::vector<Eigen::Triplet<double>> trip;
+  for_each_stiffness_entry(lat, nd, [&](int a, int p, int b, int q, double k) {
+    trip.emplace_back(nd * a + p, nd * b + q, k);
+  });
+  Eigen::SparseMatrix<double> K_lattice(N, N);
+  K_lattice.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::SparseMatrix<double> K = assemble_fe_stiffness(mesh, fe);
+  return (K_lattice - K).norm() / K.norm();
+}
+
 MappingAudit audit_mapping(const TriMesh& mesh, const FeModel& fe, const Lattice& lat,
                            double max_block_row_sum, unsigned seed) {
   MappingAudit a;
@@ -46,6 +63,7 @@ MappingAudit audit_mapping(const TriMesh& mesh, const FeModel& fe, const Lattice
   a.max_block_row_sum = max_block_row_sum;
   a.max_diagonal_identity = map_fe_to_springs(mesh, fe).max_diagonal_identity;
   a.force_residual = lattice_force_residual(mesh, fe, lat, seed);
+  a.stiffness_residual = lattice_stiffness_residual(mesh, fe, lat);
   constexpr double inf = std::numeric_limits<double>::infinity();
   a.k_n_min = a.k_s_min = a.k_r_min = inf;
   a.k_n_max = a.k_s_max = a.k_r_max = -inf;
@@ -69,14 +87,15 @@ std::string to_text(const MappingAudit& a, ElementModel model) {
                 "springs             %d\n"
                 "triangles           %d\n"
                 "force residual      %.3e   |f_lattice + K d| / |K d|, random d\n"
+                "stiffness residual  %.3e   |K_lattice - K|_F / |K|_F, K_lattice from the springs\n"
                 "block row sum       %.3e   max_a |sum_b K_ab| / |K_aa| (Eq. 19; not 0 for opt)\n"
                 "diagonal identity   %.3e   max_a |K_aa - sum_b S_ab (I - r_ab e_phi^T)| / |K_aa|\n"
                 "k_n [N/m]           min %.6e  max %.6e\n"
                 "k_s [N/m]           min %.6e  max %.6e\n"
                 "k_r [N m/rad]       min %.6e  max %.6e\n",
                 to_string(model).c_str(), a.nodes, a.springs, a.triangles, a.force_residual,
-                a.max_block_row_sum, a.max_diagonal_identity, a.k_n_min, a.k_n_max, a.k_s_min,
-                a.k_s_max, a.k_r_min, a.k_r_max);
+                a.stiffness_residual, a.max_block_row_sum, a.max_diagonal_identity, a.k_n_min,
+                a.k_n_max, a.k_s_min, a.k_s_max, a.k_r_min, a.k_r_max);
   return buf;
 }
 

@@ -15,6 +15,7 @@ namespace lsma {
 struct MappingAudit {
   int nodes = 0, springs = 0, triangles = 0;
   double force_residual = 0;         // |f_lattice + K delta| / |K delta|
+  double stiffness_residual = 0;     // |K_lattice - K|_F / |K|_F, K_lattice from the springs
   double max_block_row_sum = 0;      // from the mapping (Eq. 19; not round-off for opt)
   double max_diagonal_identity = 0;  // from the mapping (any model; see MappingResult)
   double k_n_min = 0, k_n_max = 0, k_s_min = 0, k_s_max = 0, k_r_min = 0, k_r_max = 0;
@@ -24,6 +25,11 @@ struct MappingAudit {
 /// per active DOF, seeded).
 double lattice_force_residual(const TriMesh& mesh, const FeModel& fe, const Lattice& lat,
                               unsigned seed);
+
+/// |K_lattice - K|_F / |K|_F: the lattice stiffness read off the springs
+/// (forces/stiffness_entries.hpp, the static solve's and the time step's K) against the
+/// textbook FE assembly, in the model's active DOFs.
+double lattice_stiffness_residual(const TriMesh& mesh, const FeModel& fe, const Lattice& lat);
 
 /// max_diagonal_identity comes from mapping the mesh again (the audit checks the mapping).
 MappingAudit audit_mapping(const TriMesh& mesh, const FeModel& fe, const Lattice& lat,

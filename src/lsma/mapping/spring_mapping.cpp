@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "lsma/forces/reference_forces.hpp"
 #include "lsma/mapping/born_model.hpp"
 
 namespace lsma {
@@ -30,7 +31,12 @@ MappingResult map_fe_to_springs(const TriMesh& mesh, const FeModel& fe) {
 
   MappingResult out;
   Lattice& lat = out.lattice;
-  lat.model = fe.model;
+  // What the solvers need of the element, as plain data (lattice.hpp); nothing after this
+  // function sees fe.model.
+  lat.dofs_per_node = dofs_per_node(fe.model);
+  lat.node_frame_forces = uniform_phi_carries_energy(fe.model);
+  lat.edge_moment_factor = consistent_edge_moment_factor(fe.model);
+  lat.springs_from_triangles = fe.model != ElementModel::born;
   lat.nodes.resize(n);
   lat.springs.resize(m);
   for (int a = 0; a < n; ++a) {
@@ -53,10 +59,8 @@ MappingResult map_fe_to_springs(const TriMesh& mesh, const FeModel& fe) {
     const auto& t = mesh.tri[e];
     const int r = mesh.tri_region[e];
     const Material& mat = fe.region_material.at(r);
-    Corners c;
-    for (int k = 0; k < 3; ++k) c[k] = {mesh.x[t[k]], mesh.y[t[k]]};
-    const Matrix9d ke = element_stiffness_3dof(
-        fe.model, c, elasticity_matrix(mat.E, mat.nu, fe.plane), fe.thickness);
+    const Corners c = triangle_corners(mesh, e);
+    const Matrix9d ke = triangle_stiffness_3dof(mesh, fe, e);
     const double area = triangle_area(c);
     const double lumped = mat.density * fe.thickness * area / 3.0;
     // Rotational inertia (docs/dynamics.md): each corner gets one third of the triangle's

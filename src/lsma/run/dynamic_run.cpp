@@ -14,6 +14,7 @@
 #include "lsma/fracture/fracture.hpp"
 #include "lsma/io/atomic_file.hpp"
 #include "lsma/io/vtu_writer.hpp"
+#include "lsma/mapping/element_blocks.hpp"
 
 namespace lsma {
 
@@ -89,7 +90,8 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     fo.strength.weibull_seed = static_cast<std::uint64_t>(fs.weibull_seed);
     for (const Material& m : p.fe.region_material)
       fo.strength.critical_strain_by_region.push_back(m.critical_strain);
-    fracture.emplace(p.lattice, p.mesh, p.fe, fo);
+    add_element_blocks(p.mesh, p.fe, p.lattice);
+    fracture.emplace(p.lattice, p.mesh, fo);
     options.fracture = &*fracture;
     options.forces = SpringForceModel::node_frame;
     options.frame = NodeFrame::phi;

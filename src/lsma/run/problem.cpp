@@ -154,7 +154,7 @@ Problem build_problem(const Deck& deck) {
     const std::string key = "load[" + std::to_string(k + 1) + "].set";
     const auto& nodes = resolve_set(l.set, deck, p.mesh, p.sets, key);
     if (l.kind == LoadSpec::Kind::follower) {
-      p.follower_loads.push_back(follower_load_on(p.mesh, nodes, l.q, has_rotation(deck.model)));
+      p.follower_loads.push_back(follower_load_on(p.mesh, p.lattice, nodes, l.q));
       if (p.follower_loads.back().edges.empty())
         throw InputError(l.set.pos, "key '" + key + "': set \"" + l.set.name +
                                         "\" holds no boundary edge (a follower load needs two "
@@ -170,7 +170,7 @@ Problem build_problem(const Deck& deck) {
         add_nodal_load(one, nodes, l.fx, l.fy, l.moment);
         break;
       case LoadSpec::Kind::traction:
-        if (add_edge_traction(one, p.mesh, nodes, l.tx, l.ty, deck.thickness, deck.model) == 0)
+        if (add_edge_traction(one, p.mesh, p.lattice, nodes, l.tx, l.ty, deck.thickness) == 0)
           throw InputError(l.set.pos, "key '" + key + "': set \"" + l.set.name +
                                           "\" holds no boundary edge (a traction needs two "
                                           "neighbouring boundary points)");

@@ -7,9 +7,10 @@
 #include <limits>
 
 #include "lsma/core/error.hpp"
-#include "lsma/dynamics/element_corotated_forces.hpp"
+#include "lsma/forces/element_corotated_forces.hpp"
 #include "lsma/io/atomic_file.hpp"
 #include "lsma/io/vtu_writer.hpp"
+#include "lsma/mapping/element_blocks.hpp"
 #include "lsma/run/probes.hpp"
 #include "lsma/statics/load_stepping.hpp"
 

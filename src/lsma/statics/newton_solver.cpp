@@ -6,8 +6,9 @@
 #include <cmath>
 
 #include "lsma/core/error.hpp"
-#include "lsma/dynamics/node_frame_forces.hpp"
-#include "lsma/dynamics/spring_forces.hpp"
+#include "lsma/forces/linear_kernel.hpp"
+#include "lsma/forces/node_frame_forces.hpp"
+#include "lsma/forces/reference_forces.hpp"
 
 namespace lsma {
 
@@ -73,7 +74,7 @@ struct Residual {
     if (elements)
       element_corotated_forces(*elements, nd, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(),
                                rv.data(), rphi.data());
-    else if (has_rotation(lat.model))
+    else if (lat.has_rotation())
       frame.compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), ru.data(), rv.data(),
                     rphi.data());
     else
@@ -100,7 +101,7 @@ struct Residual {
     if (elements)
       element_corotated_forces(*elements, lat.nodes, cu.data(), cv.data(), cphi.data(), fu.data(),
                                fv.data(), fphi.data());
-    else if (has_rotation(lat.model))
+    else if (lat.has_rotation())
       node_frame_forces_generic(lat, cu.data(), cv.data(), cphi.data(), fu.data(), fv.data(),
                                 fphi.data(), frame_kind);
     else
@@ -118,7 +119,7 @@ struct Residual {
 NewtonResult solve_nonlinear_static(Lattice& lat, const std::vector<PrescribedDof>& prescribed,
                                     const ExternalForces& external, const NewtonOptions& options) {
   const int n = lat.n_nodes();
-  const int nd = dofs_per_node(lat.model);
+  const int nd = lat.dofs_per_node;
   double* x[3] = {lat.nodes.u.data(), lat.nodes.v.data(), lat.nodes.phi.data()};
   std::vector<int> index(3 * static_cast<std::size_t>(n), 0);  // free index, -1 prescribed
   for (const auto& p : prescribed)

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "lsma/bc/boundary_conditions.hpp"
-#include "lsma/dynamics/element_corotated_forces.hpp"
-#include "lsma/dynamics/node_frame_forces.hpp"
+#include "lsma/forces/element_corotated_forces.hpp"
+#include "lsma/forces/node_frame_forces.hpp"
 #include "lsma/lattice/lattice.hpp"
 
 namespace lsma {

@@ -7,46 +7,18 @@
 #include <string>
 
 #include "lsma/core/error.hpp"
+#include "lsma/forces/stiffness_entries.hpp"
 
 namespace lsma {
 
 namespace {
-
-// Emits the four blocks of spring s, keeping only the first nd DOFs per node, and for the
-// node-frame form (opt) its terms in the phi columns of the diagonal blocks: the same
-// linearization as the lattice's forces (lattice.hpp), so that the static answer is theirs.
-template <class Emit>
-void for_each_spring_entry(const Lattice& lat, int nd, Emit emit) {
-  const auto& sp = lat.springs;
-  const bool framed = linear_forces_in_node_frames(lat);
-  for (int s = 0; s < sp.size(); ++s) {
-    if (sp.state[s] != SpringState::intact) continue;
-    const double* S = &sp.block[9 * static_cast<std::size_t>(s)];
-    const int i = sp.i[s], j = sp.j[s];
-    if (framed) {
-      const NodeFramePhiColumns c = node_frame_phi_columns(lat, s);
-      for (int p = 0; p < nd; ++p) {
-        emit(nd * i + p, nd * i + 2, c.at_i[p]);
-        emit(nd * j + p, nd * j + 2, c.at_j[p]);
-      }
-    }
-    for (int p = 0; p < nd; ++p)
-      for (int q = 0; q < nd; ++q) {
-        const double spq = S[3 * p + q];  // K_ii += S, K_jj += S^T, K_ij = -S, K_ji = -S^T
-        emit(nd * i + p, nd * i + q, spq);
-        emit(nd * j + q, nd * j + p, spq);
-        emit(nd * i + p, nd * j + q, -spq);
-        emit(nd * j + q, nd * i + p, -spq);
-      }
-  }
-}
 
 // The zero-energy modes of an intact, connected lattice: translations, the rigid rotation
 // about the centroid (with phi = theta) and, for Allman, the uniform-phi mode (OPT gives it
 // energy). Returns the names of the modes that no support restrains, as a sentence.
 std::string free_modes(const Lattice& lat, const std::vector<char>& is_prescribed, int nd) {
   const int n = lat.n_nodes();
-  const int n_modes = nd == 3 && !uniform_phi_carries_energy(lat.model) ? 4 : 3;
+  const int n_modes = nd == 3 && !lat.node_frame_forces ? 4 : 3;
   double cx = 0, cy = 0;
   for (int a = 0; a < n; ++a) {
     cx += lat.nodes.x0[a] / n;
@@ -89,17 +61,19 @@ std::string free_modes(const Lattice& lat, const std::vector<char>& is_prescribe
 }  // namespace
 
 Eigen::SparseMatrix<double> assemble_lattice_stiffness(const Lattice& lat) {
-  const int nd = dofs_per_node(lat.model);
+  const int nd = lat.dofs_per_node;
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(36 * static_cast<std::size_t>(lat.n_springs()));
-  for_each_spring_entry(lat, nd, [&](int r, int c, double v) { trip.emplace_back(r, c, v); });
+  for_each_stiffness_entry(lat, nd, [&](int a, int p, int b, int q, double k) {
+    trip.emplace_back(nd * a + p, nd * b + q, k);
+  });
   Eigen::SparseMatrix<double> K(nd * lat.n_nodes(), nd * lat.n_nodes());
   K.setFromTriplets(trip.begin(), trip.end());
   return K;
 }
 
 void check_supports(const Lattice& lat, const std::vector<PrescribedDof>& prescribed) {
-  const int nd = dofs_per_node(lat.model);
+  const int nd = lat.dofs_per_node;
   std::vector<char> is_prescribed(nd * static_cast<std::size_t>(lat.n_nodes()), 0);
   for (const auto& p : prescribed)
     if (p.dof < nd) is_prescribed[nd * p.node + p.dof] = 1;  // phi is no DOF of cst
@@ -115,7 +89,7 @@ void check_supports(const Lattice& lat, const std::vector<PrescribedDof>& prescr
 
 StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc) {
   const int n = lat.n_nodes();
-  const int nd = dofs_per_node(lat.model);
+  const int nd = lat.dofs_per_node;
   const int N = nd * n;
   check_supports(lat, bc.prescribed);
   std::vector<char> is_prescribed(N, 0);
@@ -138,7 +112,8 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc) {
   }
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(36 * static_cast<std::size_t>(lat.n_springs()));
-  for_each_spring_entry(lat, nd, [&](int r, int c, double v) {
+  for_each_stiffness_entry(lat, nd, [&](int a, int p, int b, int q, double v) {
+    const int r = nd * a + p, c = nd * b + q;
     const int fr = free_index[r];
     if (fr < 0) return;
     const int fc = free_index[c];

@@ -19,7 +19,7 @@ struct StaticSolution {
   double factor_seconds = 0.0;
 };
 
-/// Lattice stiffness in the model's active DOFs (dofs_per_node(lat.model) per node).
+/// Lattice stiffness in the model's active DOFs (lat.dofs_per_node per node).
 Eigen::SparseMatrix<double> assemble_lattice_stiffness(const Lattice& lat);
 
 /// Throws SolveError naming the zero-energy modes of the intact lattice (translations, the

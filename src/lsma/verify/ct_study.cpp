@@ -9,6 +9,7 @@
 #include "lsma/core/error.hpp"
 #include "lsma/fracture/break_log.hpp"
 #include "lsma/fracture/fracture.hpp"
+#include "lsma/mapping/element_blocks.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/boundary_edges.hpp"
 #include "lsma/mesh/gmsh_reader.hpp"
@@ -130,7 +131,8 @@ CtResult run_ct(const CtCase& c, const std::string& source_dir) {
   fo.strength.critical_strain_by_region = eps_t;
   fo.strength.bonded_interfaces = true;
   fo.measure = c.measure;
-  Fracture fracture(lat, mesh, fe, fo);
+  add_element_blocks(mesh, fe, lat);
+  Fracture fracture(lat, mesh, fo);
 
   // Sleeves: the left plate's inner face held (u, v, phi), the right one's driven along the
   // loading direction at speed v (ramped over rise_time), held across it and in phi.

@@ -9,7 +9,8 @@
 
 #include "lsma/bc/follower_load.hpp"
 #include "lsma/core/error.hpp"
-#include "lsma/dynamics/element_corotated_forces.hpp"
+#include "lsma/forces/element_corotated_forces.hpp"
+#include "lsma/mapping/element_blocks.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/structured_mesh.hpp"
 #include "lsma/statics/load_stepping.hpp"
@@ -49,7 +50,7 @@ FollowerResult run_follower(const FollowerCase& c) {
   const ElementBlocks elements = element_blocks(mesh, fe, lat);
   BoundaryConditions clamp(mesh.n_nodes());
   for (int d = 0; d < 3; ++d) add_support(clamp, mesh.node_groups.at("left"), d, 0.0);
-  FollowerLoad load = follower_load_on(mesh, mesh.node_groups.at("top"), EI / (l * l * l), true);
+  FollowerLoad load = follower_load_on(mesh, lat, mesh.node_groups.at("top"), EI / (l * l * l));
   const auto& tip = mesh.node_groups.at("right");
   std::vector<int> axis;  // the mid-line row (ny even) or the bottom row
   for (int i = 0; i <= c.nx; ++i) axis.push_back((c.ny % 2 == 0 ? c.ny / 2 : 0) * (c.nx + 1) + i);

@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "lsma/dynamics/node_frame_forces.hpp"
-#include "lsma/dynamics/spring_forces.hpp"
+#include "lsma/forces/linear_kernel.hpp"
+#include "lsma/forces/node_frame_forces.hpp"
 #include "lsma/mapping/born_model.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/structured_mesh.hpp"

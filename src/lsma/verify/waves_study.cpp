@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lsma/dynamics/explicit_dynamics.hpp"
+#include "lsma/forces/reference_forces.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/structured_mesh.hpp"
 #include "lsma/verify/arrival_picking.hpp"
@@ -234,7 +235,7 @@ std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMate
           if (bq >= 0 && bp >= 0) D(bq, bp) += Spq;  // (S^T)_qp
           if (bq >= 0 && ap >= 0) D(bq, ap) -= Spq * std::conj(ph);
         }
-      if (linear_forces_in_node_frames(s.lat)) {  // opt: the phi columns of the diagonal blocks
+      if (s.lat.node_frame_forces) {  // opt: the phi columns of the diagonal blocks
         const NodeFramePhiColumns c = node_frame_phi_columns(s.lat, sp);
         for (int p = 0; p < 3; ++p) {
           const int ap = index[3 * ra + p], a2 = index[3 * ra + 2], bp = index[3 * rb + p],

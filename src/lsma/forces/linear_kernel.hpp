@@ -13,6 +13,7 @@
 
 #include <vector>
 
+#include "lsma/forces/reference_forces.hpp"
 #include "lsma/lattice/lattice.hpp"
 
 namespace lsma {

@@ -19,6 +19,7 @@
 
 #include <vector>
 
+#include "lsma/forces/reference_forces.hpp"
 #include "lsma/lattice/lattice.hpp"
 
 namespace lsma {
@@ -115,7 +116,7 @@ void node_frame_forces_generic(const Lattice& lat, const T* u, const T* v, const
   for (int a = 0; a < n; ++a) fu[a] = fv[a] = fphi[a] = T(0.0);
   const auto& nd = lat.nodes;
   std::vector<T> angle(phi, phi + n);
-  const bool offsets = frame == NodeFrame::chords && linear_forces_in_node_frames(lat);
+  const bool offsets = frame == NodeFrame::chords && lat.node_frame_forces;
   if (frame == NodeFrame::chords)
     for (int a = 0; a < n; ++a) angle[a] = chord_frame_angle(lat, a, u, v, phi[a]);
   for (int s = 0; s < lat.n_springs(); ++s) {

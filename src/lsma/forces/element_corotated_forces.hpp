@@ -20,27 +20,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "lsma/dynamics/node_frame_forces.hpp"
-#include "lsma/fem/fe_assembly.hpp"
+#include "lsma/forces/node_frame_forces.hpp"
 #include "lsma/lattice/lattice.hpp"
-#include "lsma/mesh/tri_mesh.hpp"
 
 namespace lsma {
-
-struct ElementBlocks {
-  std::vector<std::array<int, 3>> tri;  // corners, counter-clockwise
-  std::vector<double>
-      block;  // 6 blocks of 9 per triangle: S^e_ab for (a, b) = (0,1),(0,2),(1,0),(1,2),(2,0),(2,1)
-  std::vector<std::array<int, 3>>
-      spring;  // lattice spring of edge (0,1), (1,2), (2,0) per triangle
-  std::vector<std::uint8_t>
-      broken;                // per triangle and edge (3 per triangle): 1 = the spring is broken
-  bool phi_offsets = false;  // opt: add (phi_a - omega_e) (Y_ab, -X_ab) to D_ab
-};
-
-/// The triangles' blocks and their edges' springs in `lat` (the lattice mapped from the same
-/// mesh; springs sorted by (i, j) as map_fe_to_springs makes them).
-ElementBlocks element_blocks(const TriMesh& mesh, const FeModel& fe, const Lattice& lat);
 
 /// The largest co-rotated relative displacement |D| / L0 over the triangles' intact edges:
 /// the strain the construction sees (zero under any rigid motion).

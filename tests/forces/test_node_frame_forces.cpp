@@ -6,9 +6,10 @@
 #include <random>
 
 #include "../mapping/mapping_test_util.hpp"
-#include "lsma/dynamics/node_frame_forces.hpp"
-#include "lsma/dynamics/spring_forces.hpp"
+#include "lsma/forces/linear_kernel.hpp"
+#include "lsma/forces/node_frame_forces.hpp"
 #include "lsma/mapping/born_model.hpp"
+#include "lsma/mapping/element_blocks.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/gmsh_reader.hpp"
 
@@ -390,7 +391,7 @@ TEST(SpringForces, ForcesAreMinusTheGradientOfTheEnergyWhereThereIsOne) {
 }  // namespace
 }  // namespace lsma
 
-#include "lsma/dynamics/element_corotated_forces.hpp"
+#include "lsma/forces/element_corotated_forces.hpp"
 
 namespace lsma {
 namespace {

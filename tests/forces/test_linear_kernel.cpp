@@ -12,7 +12,8 @@
 #include <vector>
 
 #include "../mapping/mapping_test_util.hpp"
-#include "lsma/dynamics/spring_forces.hpp"
+#include "lsma/forces/linear_kernel.hpp"
+#include "lsma/forces/reference_forces.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 
 namespace lsma {

@@ -1,4 +1,4 @@
-#include "lsma/dynamics/node_frame_forces.hpp"
+#include "lsma/forces/node_frame_forces.hpp"
 
 #include <cmath>
 
@@ -41,7 +41,7 @@ void NodeFrameForceKernel::compute(const Lattice& lat, const double* __restrict 
   const int* __restrict slot = lat.adjacency.slot.data();
   const NodeFrame frame = frame_;
   // opt with chord frames: the offset phi - angle per node (node_frame_forces.hpp).
-  const bool offsets = frame == NodeFrame::chords && linear_forces_in_node_frames(lat);
+  const bool offsets = frame == NodeFrame::chords && lat.node_frame_forces;
 
 #pragma omp parallel for schedule(static)
   for (int a = 0; a < n; ++a) {

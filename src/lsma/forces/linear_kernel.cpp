@@ -1,4 +1,4 @@
-#include "lsma/dynamics/spring_forces.hpp"
+#include "lsma/forces/linear_kernel.hpp"
 
 #include <omp.h>
 
@@ -314,7 +314,7 @@ void SpringForceKernel::compute(const Lattice& lat, const double* u, const doubl
                                 const double* phi, double* fu, double* fv, double* fphi) {
   const SpringForceArrays arrays(lat);
   const int n = lat.n_nodes();
-  if (linear_forces_in_node_frames(lat)) {
+  if (lat.node_frame_forces) {
 #pragma omp parallel for schedule(static)
     for (int a = 0; a < n; ++a) node_spring_forces_framed(arrays, u, v, phi, fu, fv, fphi, a);
     return;

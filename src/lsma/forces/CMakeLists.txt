@@ -1,0 +1,7 @@
+# One file pair per force law of the spring network (docs/architecture.md).
+target_sources(lsma_lib PRIVATE
+  reference_forces.cpp
+  linear_kernel.cpp
+  node_frame_forces.cpp
+  element_corotated_forces.cpp
+)

@@ -142,15 +142,11 @@ int main(int argc, char** argv) {
       if (!quiet) std::cerr << "wrote " << verify_out << "/report.md" << std::endl;
       return 0;
     }
-  } catch (const lsma::InputError& e) {
-    std::cerr << e.what() << std::endl;
-    return 2;
-  } catch (const lsma::SolveError& e) {
-    std::cerr << "error: " << e.what() << std::endl;
-    return 3;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << std::endl;
-    return 4;
+  } catch (...) {
+    // 2 input, 3 unsolvable, 4 internal (InternalError or anything else): core/error.hpp.
+    const lsma::ErrorReport r = lsma::report_error(std::current_exception());
+    std::cerr << r.message << std::endl;
+    return r.exit_code;
   }
   return 0;
 }

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 # One test program; test files mirror src/. Every example deck is also run (see cli/).
 add_executable(lsma_tests
+  core/test_error.cpp
   fem/test_materials.cpp
   fem/test_cst.cpp
   fem/test_allman.cpp

@@ -86,7 +86,7 @@ TEST(Strength, BondedInterfacesAndRegionsWithoutStrengthNeverBreak) {
       EXPECT_EQ(eps2[s], 1e-4);
     }
   o.critical_strain_by_region = {1e-4};
-  EXPECT_THROW(spring_critical_strains(lat, o), InputError);
+  EXPECT_THROW(spring_critical_strains(lat, o), InternalError);  // the caller's bug, not input
 }
 
 // Uniaxial stretch u = e x: a spring along (X, Y) has the exact chord length
@@ -390,7 +390,7 @@ TEST(FractureDynamics, BornModelIsRefused) {
   const FeModel fe = test::steel_fe(ElementModel::born);
   FractureOptions fo;
   fo.strength.critical_strain_by_region = {1e-3};
-  EXPECT_THROW(Fracture(p.lattice, p.mesh, fe, fo), InputError);
+  EXPECT_THROW(Fracture(p.lattice, p.mesh, fe, fo), InternalError);  // the deck refuses it first
 }
 
 // A triangle's co-rotated frame would smear across a crack through it: refused.
@@ -408,7 +408,7 @@ TEST(FractureDynamics, ElementCorotationIsRefusedWithFracture) {
   try {
     ExplicitDynamics dyn(p.lattice, {}, {}, o);
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const InternalError& e) {
     EXPECT_NE(std::string(e.what()).find("not element co-rotation"), std::string::npos) << e.what();
   }
 }

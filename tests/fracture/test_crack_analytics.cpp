@@ -389,19 +389,19 @@ TEST(CrackAnalytics, JsonHasTheDocumentedKeys) {
   EXPECT_EQ(j["tip_history"][0].size(), 2u);
 }
 
-TEST(CrackAnalytics, RejectsBadInput) {
+TEST(CrackAnalytics, RefusesArgumentsThatNoCallerPasses) {
   const Specimen sp = specimen();
   const auto cut = crossed_springs(sp, {tip_x, tip_y}, {tip_x + 5 * h, tip_y});
   CrackFrame f = frame();
   f.speed_window = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(analyse_crack(sp.mesh, sp.lat, events_of(sp, cut), f), InputError);
+  EXPECT_THROW(analyse_crack(sp.mesh, sp.lat, events_of(sp, cut), f), InternalError);
   f = frame();
   f.loaded_x = 1;
   f.loaded_y = 0;
-  EXPECT_THROW(analyse_crack(sp.mesh, sp.lat, events_of(sp, cut), f), InputError);
+  EXPECT_THROW(analyse_crack(sp.mesh, sp.lat, events_of(sp, cut), f), InternalError);
   std::vector<BreakEvent> bad(1);
   bad[0].spring = sp.lat.n_springs();
-  EXPECT_THROW(analyse_crack(sp.mesh, sp.lat, bad, frame()), InputError);
+  EXPECT_THROW(analyse_crack(sp.mesh, sp.lat, bad, frame()), InternalError);
 }
 
 }  // namespace

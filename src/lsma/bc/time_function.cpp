@@ -1,7 +1,8 @@
 #include "lsma/bc/time_function.hpp"
 
 #include <algorithm>
-#include <cassert>
+
+#include "lsma/core/error.hpp"
 
 namespace lsma {
 
@@ -30,7 +31,7 @@ double TimeFunction::operator()(double t) const {
       if (t >= t1) return 1.0;
       return (t - t0) / (t1 - t0);
     case Kind::table: {
-      assert(!times.empty() && times.size() == values.size());
+      LSMA_ASSERT(!times.empty() && times.size() == values.size());
       if (t <= times.front()) return values.front();
       if (t >= times.back()) return values.back();
       const auto k =

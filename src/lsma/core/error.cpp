@@ -1,6 +1,7 @@
 #include "lsma/core/error.hpp"
 
 #include <sstream>
+#include <string_view>
 
 namespace lsma {
 
@@ -16,5 +17,49 @@ std::string SourcePos::str() const {
 
 InputError::InputError(const SourcePos& pos, const std::string& what)
     : std::runtime_error(pos.str() + ": " + what) {}
+
+ErrorReport report_error(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const InputError& e) {
+    return {2, e.what()};
+  } catch (const SolveError& e) {
+    return {3, std::string("error: ") + e.what()};
+  } catch (const InternalError& e) {
+    return {
+        4, std::string("lsma: internal error: ") + e.what() + " (a bug in lsma, not in the input)"};
+  } catch (const std::exception& e) {
+    // Anything else that escapes the library (std::bad_alloc, a failed study, ...) is not
+    // the input's fault either.
+    return {4, std::string("lsma: internal error: ") + e.what()};
+  } catch (...) {
+    return {4, "lsma: internal error: an exception that is no std::exception"};
+  }
+}
+
+bool assertions_enabled() {
+#ifdef NDEBUG
+  return false;
+#else
+  return true;
+#endif
+}
+
+namespace detail {
+
+void fail_check(const char* file, int line, const char* condition, const std::string& message) {
+  // Paths relative to the repository, as a reader finds them: __FILE__ is absolute, or
+  // relative to the build folder when ccache's base_dir rewrites it ("../src/...").
+  std::string_view path = file;
+  if (constexpr std::string_view root = LSMA_SOURCE_DIR "/"; path.starts_with(root))
+    path.remove_prefix(root.size());
+  while (path.starts_with("../") || path.starts_with("./")) path.remove_prefix(path.find('/') + 1);
+  std::string what =
+      std::string(path) + ":" + std::to_string(line) + ": check `" + condition + "` failed";
+  if (!message.empty()) what += ": " + message;
+  throw InternalError(what);
+}
+
+}  // namespace detail
 
 }  // namespace lsma

@@ -27,18 +27,16 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
       frame_kernel_(options.frame),
       elements_(options.elements),
       fracture_(options.fracture) {
-  if (fracture_ && force_model_ == SpringForceModel::element_corotated)
-    throw InputError(
-        "dynamics: fracture works with the linear or node-frame spring forces, not element "
-        "co-rotation");
-  if (force_model_ == SpringForceModel::element_corotated && !elements_)
-    throw InputError(
-        "dynamics: element co-rotated forces need the triangles' blocks "
-        "(DynamicsOptions::elements)");
+  LSMA_REQUIRE(!(fracture_ && force_model_ == SpringForceModel::element_corotated),
+               "dynamics: fracture works with the linear or node-frame spring forces, not element "
+               "co-rotation");
+  LSMA_REQUIRE(force_model_ != SpringForceModel::element_corotated || elements_,
+               "dynamics: element co-rotated forces need the triangles' blocks "
+               "(DynamicsOptions::elements)");
   const int n = lat.n_nodes();
   nd_ = dofs_per_node(lat.model);
   bound_ = stable_time_step(lat);
-  if (options.dt < 0) throw InputError("dynamics: dt must be > 0");
+  LSMA_REQUIRE(!(options.dt < 0), "dynamics: dt must be > 0 (0: the default)");
   if (options.dt > bound_.dt_limit) {
     char buf[256];
     std::snprintf(buf, sizeof buf,

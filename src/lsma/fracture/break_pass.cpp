@@ -32,9 +32,9 @@ BreakPass::BreakPass(const Lattice& lat, const TriMesh& mesh, std::vector<double
       critical_(std::move(critical_strain)),
       rotation_dof_(has_rotation(lat.model)) {
   const int m = lat.n_springs();
-  if (static_cast<int>(critical_.size()) != m)
-    throw InputError("fracture: critical strains given for " + std::to_string(critical_.size()) +
-                     " springs, the lattice has " + std::to_string(m));
+  LSMA_REQUIRE(static_cast<int>(critical_.size()) == m,
+               "fracture: critical strains given for " + std::to_string(critical_.size()) +
+                   " springs, the lattice has " + std::to_string(m));
   for (int s = 0; s < m; ++s)
     if (std::isfinite(critical_[s])) {
       breakable_.push_back(s);

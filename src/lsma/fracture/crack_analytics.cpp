@@ -30,19 +30,17 @@ struct Frame {
 
 Frame checked_frame(const CrackFrame& f) {
   const double nd = std::hypot(f.dir_x, f.dir_y);
-  if (!(nd > 0) || !std::isfinite(nd))
-    throw InputError("crack analytics: the centre-line direction is zero");
+  LSMA_REQUIRE(nd > 0 && std::isfinite(nd), "crack analytics: the centre-line direction is zero");
   Frame r{f.tip_x, f.tip_y, f.dir_x / nd, f.dir_y / nd, 0, 0};
   const double along = f.loaded_x * r.dx + f.loaded_y * r.dy;
   const double px = f.loaded_x - along * r.dx, py = f.loaded_y - along * r.dy;
   const double np = std::hypot(px, py);
-  if (!(np > 1e-9 * std::hypot(f.loaded_x, f.loaded_y)) || !std::isfinite(np))
-    throw InputError(
-        "crack analytics: the loaded-side direction is zero or parallel to the centre line");
+  LSMA_REQUIRE(np > 1e-9 * std::hypot(f.loaded_x, f.loaded_y) && std::isfinite(np),
+               "crack analytics: the loaded-side direction is zero or parallel to the centre line");
   r.lx = px / np;
   r.ly = py / np;
-  if (!(f.speed_window > 0) || !std::isfinite(f.speed_window))
-    throw InputError("crack analytics: speed_window must be given, > 0 [s]");
+  LSMA_REQUIRE(f.speed_window > 0 && std::isfinite(f.speed_window),
+               "crack analytics: speed_window must be given, > 0 [s]");
   return r;
 }
 
@@ -80,9 +78,9 @@ Graph crack_graph(const TriMesh& mesh, const Lattice& lat, const std::vector<Bre
   const int m = lat.n_springs();
   std::vector<double> first(m, inf);
   for (const auto& e : events) {
-    if (e.spring < 0 || e.spring >= m)
-      throw InputError("crack analytics: break event of spring " + std::to_string(e.spring) +
-                       ", the lattice has " + std::to_string(m) + " springs");
+    LSMA_REQUIRE(e.spring >= 0 && e.spring < m,
+                 "crack analytics: break event of spring " + std::to_string(e.spring) +
+                     ", the lattice has " + std::to_string(m) + " springs");
     first[e.spring] = std::min(first[e.spring], e.time);
   }
   Graph g;
@@ -105,10 +103,9 @@ Graph crack_graph(const TriMesh& mesh, const Lattice& lat, const std::vector<Bre
     int broken[3], nb = 0;
     for (int k = 0; k < 3; ++k) {
       const int s = edges.find(t[k], t[(k + 1) % 3]);
-      if (s < 0)
-        throw InputError("crack analytics: edge {" + std::to_string(t[k]) + ", " +
-                         std::to_string(t[(k + 1) % 3]) + "} of triangle " + std::to_string(e) +
-                         " is no spring of the lattice");
+      LSMA_REQUIRE(s >= 0, "crack analytics: edge {" + std::to_string(t[k]) + ", " +
+                               std::to_string(t[(k + 1) % 3]) + "} of triangle " +
+                               std::to_string(e) + " is no spring of the lattice");
       if (vertex[s] >= 0) broken[nb++] = vertex[s];
     }
     for (int p = 0; p < nb; ++p)

@@ -12,9 +12,9 @@ Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, const FeModel& fe,
       contact_on_(options.contact),
       release_(options.release_triangles),
       elements_(element_blocks(mesh, fe, lat)) {
-  if (lat.model == ElementModel::born)
-    throw InputError(
-        "fracture: the Born model's springs are not made of triangle blocks; use lsma, opt or cst");
+  LSMA_REQUIRE(
+      lat.model != ElementModel::born,
+      "fracture: the Born model's springs are not made of triangle blocks; use lsma, opt or cst");
   const int m = lat.n_springs();
   intact_k_n_.resize(static_cast<std::size_t>(m));
   for (int s = 0; s < m; ++s) intact_k_n_[s] = spring_frame_stiffness(lat, s).k_n;

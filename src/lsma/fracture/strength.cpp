@@ -17,16 +17,16 @@ double strength_uniform(std::uint64_t seed, std::uint64_t s) {
 }
 
 std::vector<double> spring_critical_strains(const Lattice& lat, const StrengthOptions& options) {
-  if (!(options.weibull_modulus >= 0))
-    throw InputError("fracture: weibull_modulus must be >= 0 (0 = uniform strength)");
+  LSMA_REQUIRE(options.weibull_modulus >= 0,
+               "fracture: weibull_modulus must be >= 0 (0 = uniform strength)");
   const int m = lat.n_springs();
   const double wm = options.weibull_modulus;
   const double lambda = wm > 0 ? 1.0 / std::tgamma(1.0 + 1.0 / wm) : 1.0;
   std::vector<double> eps(static_cast<std::size_t>(m), unbreakable);
   for (int s = 0; s < m; ++s) {
     const int r = lat.springs.region[s];
-    if (r < 0 || r >= static_cast<int>(options.critical_strain_by_region.size()))
-      throw InputError("fracture: no critical strain given for region " + std::to_string(r));
+    LSMA_REQUIRE(r >= 0 && r < static_cast<int>(options.critical_strain_by_region.size()),
+                 "fracture: no critical strain given for region " + std::to_string(r));
     const double e = options.critical_strain_by_region[r];
     if (!(e > 0) || std::isinf(e)) continue;
     if (options.bonded_interfaces && lat.springs.on_interface[s]) continue;

@@ -1,7 +1,6 @@
 #include "lsma/mesh/mesh_check.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -148,8 +147,9 @@ void check_edges(const TriMesh& mesh) {
 }  // namespace
 
 void finalize_mesh(TriMesh& mesh) {
-  assert(mesh.x.size() == mesh.y.size());
-  assert(mesh.tri_region.empty() || mesh.tri_region.size() == mesh.tri.size());
+  LSMA_REQUIRE(mesh.x.size() == mesh.y.size(), "finalize_mesh: x and y differ in length");
+  LSMA_REQUIRE(mesh.tri_region.empty() || mesh.tri_region.size() == mesh.tri.size(),
+               "finalize_mesh: one region per triangle");
   if (mesh.tri.empty()) fail(mesh, "the mesh has no triangles");
   for (int v = 0; v < mesh.n_nodes(); ++v) {
     if (!std::isfinite(mesh.x[v]) || !std::isfinite(mesh.y[v])) {
@@ -187,9 +187,10 @@ void finalize_mesh(TriMesh& mesh) {
     mesh.tri_region.assign(mesh.tri.size(), 0);
     mesh.region_names = {""};
   }
-  assert(std::all_of(mesh.tri_region.begin(), mesh.tri_region.end(), [&](int r) {
-    return r >= 0 && r < static_cast<int>(mesh.region_names.size());
-  }));
+  LSMA_REQUIRE(
+      std::all_of(mesh.tri_region.begin(), mesh.tri_region.end(),
+                  [&](int r) { return r >= 0 && r < static_cast<int>(mesh.region_names.size()); }),
+      "finalize_mesh: a triangle's region has no name");
 }
 
 }  // namespace lsma

@@ -1,7 +1,6 @@
 #include "lsma/mesh/structured_mesh.hpp"
 
-#include <cassert>
-
+#include "lsma/core/error.hpp"
 #include "lsma/mesh/mesh_check.hpp"
 
 namespace lsma {
@@ -26,7 +25,7 @@ std::optional<DiagonalPattern> parse_diagonal_pattern(std::string_view name) {
 }
 
 TriMesh rectangle_mesh(const RectangleSpec& spec) {
-  assert(spec.nx >= 1 && spec.ny >= 1 && spec.lx > 0 && spec.ly > 0);
+  LSMA_REQUIRE(spec.nx >= 1 && spec.ny >= 1 && spec.lx > 0 && spec.ly > 0, "rectangle_mesh");
   TriMesh mesh;
   mesh.source = "rectangle";
   const int px = spec.nx + 1, py = spec.ny + 1;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <nlohmann/json.hpp>
 
 #include "lsma/core/error.hpp"
@@ -279,19 +280,19 @@ StudyReport ct_study() {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<CtCase> cases = ct_cases();
   std::vector<CtResult> results(cases.size());
-  std::vector<std::string> errors(cases.size());
+  std::vector<std::exception_ptr> errors(cases.size());  // kept whole: its kind is the exit code
   // One case per thread (each run is too small to gain from two); nested regions run serially,
   // and no result depends on the thread count.
 #pragma omp parallel for schedule(dynamic)
   for (int k = 0; k < static_cast<int>(cases.size()); ++k) {
     try {
       results[k] = run_ct(cases[k], LSMA_SOURCE_DIR);
-    } catch (const std::exception& e) {
-      errors[k] = e.what();
+    } catch (...) {
+      errors[k] = std::current_exception();
     }
   }
   for (const auto& e : errors)
-    if (!e.empty()) throw InputError("verify ct: " + e);
+    if (e) std::rethrow_exception(e);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

@@ -43,7 +43,7 @@ TEST(AllmanTriangle, TranslationsRigidRotationAndEqualRotationAreZeroEnergyModes
   EXPECT_GT(bend.dot(K * bend), 1e-6 * scale);
 }
 
-// Spec §3.2: for u = 0, v = c x^2 on an x-aligned edge, the mid-side value is exact with
+// docs/model.md §3.2: for u = 0, v = c x^2 on an x-aligned edge, the mid-side value is exact with
 // phi_k = dv/dx = 2 c x_k. This fixes the sign convention of phi (counter-clockwise).
 TEST(AllmanTriangle, MidsideReconstructionIsExactForParabolaWithPhiAsSlope) {
   const Corners c = {Eigen::Vector2d(0.3, 0.0), Eigen::Vector2d(2.1, 0.0),
@@ -71,8 +71,8 @@ TEST(AllmanTriangle, ConstantStrainEnergyMatchesContinuum) {
   EXPECT_LT(test::constant_strain_energy_error(allman_stiffness, PlaneState::strain), 1e-11);
 }
 
-// Independent check of K9 = T^T K12 T: integrate the explicit displacement field of spec
-// §3.2, u = sum L_k u_k + 1/2 sum_edges L_a L_b dy (phi_b - phi_a),
+// Independent check of K9 = T^T K12 T: integrate the explicit displacement field of
+// docs/model.md §3.2, u = sum L_k u_k + 1/2 sum_edges L_a L_b dy (phi_b - phi_a),
 //      v = sum L_k v_k - 1/2 sum_edges L_a L_b dx (phi_b - phi_a),
 // with area coordinates from an inverted affine map and a collapsed (Duffy) 4x4
 // Gauss-Legendre rule, neither of which the element code uses.

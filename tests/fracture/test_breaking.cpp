@@ -1,4 +1,4 @@
-// Spring breaking (spec §6): strengths, the strain measures, the break pass, contact of
+// Spring breaking (docs/model.md §6): strengths, the strain measures, the break pass, contact of
 // broken springs, and fracture in explicit dynamics (energy ledger, thread independence).
 #include <gtest/gtest.h>
 #include <omp.h>

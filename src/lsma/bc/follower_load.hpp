@@ -2,7 +2,7 @@
 // boundary edge a->b (counter-clockwise, so that (e_y, -e_x)/|e| is its outward normal, e the
 // current edge vector x_b - x_a) carries q L0 along its current outward normal, q [N/m] per
 // unit reference length (q > 0 pulls outward). Half goes to each end; for a model with phi
-// the ends also get Allman's consistent moments M_b = -M_a = q L0 |e| / 12 (spec §3.2; the
+// the ends also get Allman's consistent moments M_b = -M_a = q L0 |e| / 12 (docs/model.md §3.2; the
 // moment of a normal line load on the quadratic normal displacement).
 #pragma once
 

@@ -1,4 +1,4 @@
-// Element co-rotation of the spring forces (spec §8's other classic route). A spring's block
+// Element co-rotation of the spring forces (docs/model.md §8, the other route). A spring's block
 // is the sum of its two triangles' blocks, S_ab = -(K^e1_ab + K^e2_ab); here each triangle
 // keeps its own blocks and measures its springs' relative displacements in its own frame,
 // turned by the rotation omega_e of the polar decomposition of its deformation gradient:

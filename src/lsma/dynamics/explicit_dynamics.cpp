@@ -171,7 +171,7 @@ void ExplicitDynamics::start() {
   initial_total_ = energy().total();
 }
 
-// Positions, all DOFs of a node in one pass (spec §7):
+// Positions, all DOFs of a node in one pass (docs/model.md §7):
 //   x += v dt + (4 a - a_prev) dt^2 / 6.
 // Driven DOFs are moved too and then overwritten by step() with their histories: no branch.
 template <int ND>

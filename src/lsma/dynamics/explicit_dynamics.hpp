@@ -1,4 +1,4 @@
-// Explicit dynamics of the lattice: Beeman integration (spec §7, paper Eq. 22) of u, v and
+// Explicit dynamics of the lattice: Beeman integration (docs/model.md §7, paper Eq. 22) of u, v and
 // phi with lumped mass and rotational inertia,
 //   x(t+dt) = x(t) + v(t) dt + (4 a(t) - a(t-dt)) dt^2 / 6
 //   v(t+dt) = v(t) + (2 a(t+dt) + 5 a(t) - a(t-dt)) dt / 6,

@@ -1,5 +1,5 @@
 // Objective (rotation-invariant) spring forces for large rotations: the node-frame measure
-// (spec §8). Each end of a spring measures the relative displacement in its own frame,
+// (docs/model.md §8). Each end of a spring measures the relative displacement in its own frame,
 // turned by that node's rotation phi:
 //   at node i:  D_i = [ R(phi_i)^T (x_j - x_i) - (X_j - X_i) ;  phi_j - phi_i ]
 //   f_i = Rhat(phi_i) S D_i,          Rhat = diag(R, 1) turns the force back to the global frame
@@ -23,7 +23,7 @@
 
 namespace lsma {
 
-/// Which rotation turns a node's frame. phi: the node's own rotation (spec §8's candidate).
+/// Which rotation turns a node's frame. phi: its own rotation (docs/model.md §8's candidate).
 /// chords: the best-fit rotation of the chords of the node's intact springs, the angle of
 /// the polar decomposition of F_a = sum_b e_ab X_ab^T / L_ab^2, atan2(F21 - F12, F11 + F22).
 /// Both are objective, and both give K d in the linear limit for lsma and cst (any scalar

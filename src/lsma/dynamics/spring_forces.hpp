@@ -1,4 +1,4 @@
-// The step kernel: internal forces of the spring network (spec §4, Eq. 20),
+// The step kernel: internal forces of the spring network (docs/model.md §4, Eq. 20),
 //   f_i += S (d_j - d_i),   f_j -= S^T (d_j - d_i),   d = (u, v, phi),
 // for every intact spring; for opt the node-frame form of lattice.hpp (linear_spring_forces).
 // Parallel (OpenMP) with no races and no atomics; each thread writes only its own nodes'

@@ -1,4 +1,4 @@
-// The stable time step of explicit integration (spec §7). Beeman moves positions like
+// The stable time step of explicit integration (docs/model.md §7). Beeman moves positions like
 // Verlet, which is stable for undamped motion while dt < 2 / sqrt(lambda_max(M^-1 K)).
 // lambda_max is bounded by Gershgorin's theorem applied to the symmetric M^-1/2 K M^-1/2,
 // which has the eigenvalues of M^-1 K:

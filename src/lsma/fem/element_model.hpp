@@ -26,7 +26,7 @@ int dofs_per_node(ElementModel m);
 inline bool has_rotation(ElementModel m) { return dofs_per_node(m) == 3; }
 /// Whether the element's uniform-phi mode (u = v = 0, phi = c) carries energy (opt). Then the
 /// block rows of K do not sum to zero (paper Eq. 19 fails), and the springs reproduce K d only
-/// if each end measures the relative displacement in a frame turned by its own phi (spec §8,
+/// if each end measures the relative displacement in a frame turned by its phi (docs/model.md §8,
 /// docs/opt.md): the lattice's linear forces take that form for such a model.
 inline bool uniform_phi_carries_energy(ElementModel m) { return m == ElementModel::opt; }
 

@@ -1,6 +1,6 @@
-// Element stiffness matrices (spec §3). DOF order is node-major: (u1, v1, u2, v2, u3, v3)
+// Element stiffness matrices (docs/model.md §3). DOF order is node-major: (u1, v1, u2, v2, u3, v3)
 // for CST and (u1, v1, phi1, u2, v2, phi2, u3, v3, phi3) for Allman; phi is
-// counter-clockwise positive (spec §2). Corners must be counter-clockwise.
+// counter-clockwise positive (docs/model.md §2). Corners must be counter-clockwise.
 // An element knows nothing of springs.
 #pragma once
 
@@ -18,7 +18,7 @@ using Matrix12x9d = Eigen::Matrix<double, 12, 9>;
 /// Signed area (> 0 for counter-clockwise corners).
 double triangle_area(const Corners& c);
 
-/// Constant-strain triangle: K = t A B^T D B (spec §3.1).
+/// Constant-strain triangle: K = t A B^T D B (docs/model.md §3.1).
 Matrix6d cst_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness);
 
 /// Six-node linear-strain triangle with its mid-side nodes at the edge midpoints, node order
@@ -26,7 +26,7 @@ Matrix6d cst_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickn
 /// K12 = t * integral(B^T D B dA), integrated exactly by the 3-point mid-side rule.
 Matrix12d lst_stiffness(const Corners& c, const Eigen::Matrix3d& D, double thickness);
 
-/// Allman's mid-side reconstruction (spec §3.2, paper Eq. 15): for edge a->b,
+/// Allman's mid-side reconstruction (docs/model.md §3.2, paper Eq. 15): for edge a->b,
 ///   u_mid = (u_a + u_b)/2 + dy (phi_b - phi_a)/8,  v_mid = (v_a + v_b)/2 - dx (phi_b - phi_a)/8.
 Matrix12x9d allman_transform(const Corners& c);
 

@@ -1,6 +1,6 @@
 // Global finite-element stiffness of a mesh, assembled the textbook way (element by element
 // into a sparse matrix). This is the reference the lattice is checked against: the spring
-// network must reproduce K*delta (spec §4).
+// network must reproduce K*delta (docs/model.md §4).
 #pragma once
 
 #include <Eigen/Sparse>

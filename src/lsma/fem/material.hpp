@@ -1,4 +1,4 @@
-// Isotropic linear elasticity in 2D: the D matrix of spec §2 for plane stress or strain.
+// Isotropic linear elasticity in 2D: the D matrix of docs/model.md §2 for plane stress or strain.
 #pragma once
 
 #include <Eigen/Dense>
@@ -12,7 +12,7 @@ enum class PlaneState { stress, strain };
 std::string to_string(PlaneState p);
 
 /// Isotropic material. Units: E [Pa], density [kg/m^3]. critical_strain: the tensile
-/// strain eps_t at which its springs break (spec §6); 0 = they never break.
+/// strain eps_t at which its springs break (docs/model.md §6); 0 = they never break.
 struct Material {
   std::string name;
   double E = 0.0;
@@ -26,7 +26,7 @@ struct Material {
 /// needs nu <= 0.5; plane strain needs -1 < nu < 0.5 (D is singular at 0.5).
 bool poisson_ratio_admissible(double nu, PlaneState p);
 
-/// Stress = D * (eps_xx, eps_yy, gamma_xy). Spec §2.
+/// Stress = D * (eps_xx, eps_yy, gamma_xy). docs/model.md §2.
 Eigen::Matrix3d elasticity_matrix(double E, double nu, PlaneState p);
 
 }  // namespace lsma

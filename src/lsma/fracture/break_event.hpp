@@ -1,4 +1,4 @@
-// One spring breaking (spec §6): what the break pass records and the broken-spring log
+// One spring breaking (docs/model.md §6): what the break pass records and the broken-spring log
 // (CSV) and the crack analytics read.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The break pass (spec §6, paper §4): after the positions of a step are known, every intact
+// The break pass (docs/model.md §6): after the positions of a step are known, every intact
 // spring whose tensile strain passes its critical strain breaks, permanently. It is separate
 // from the force loop: the strains of all springs are evaluated first (in parallel, each
 // spring on its own), then the springs above their threshold are broken and logged in
@@ -12,7 +12,7 @@
 //               material around it (for a fibre n, d(theta)/dt = eps_ns + omega). The
 //               material's rotation is the mean phi of the ends for models with the angle
 //               DOF, the mean rotation of the edge's triangles (polar angle of F) for cst.
-//               The spring does not see the strain across itself: taken as 0 (spec §6
+//               The spring does not see the strain across itself: taken as 0 (docs/model.md §6
 //               leaves the measure open; docs/fracture.md).
 // Compression never breaks a spring: with either measure the chord must be stretched
 // (eps_n > 0), and the measure must pass eps_t.

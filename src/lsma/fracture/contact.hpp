@@ -1,9 +1,9 @@
-// Normal contact of broken springs (spec §6: a broken spring loses tension, shear and angle
+// Contact of broken springs (docs/model.md §6: a broken spring loses tension, shear and angle
 // resistance but still resists interpenetration). A broken spring whose current chord l is
 // shorter than L0 pushes its ends apart with k_n (L0 - l) along the chord: a central pair of
 // forces, so momentum and angular momentum are kept, and it derives from the energy
 // 1/2 k_n (L0 - l)^2 (kept in the ledger's elastic term). k_n = n^T S n, the spring's own
-// normal stiffness (spec §4) in the intact lattice, floored at 0. The loop is serial over the
+// normal stiffness (docs/model.md §4) when intact, floored at 0. The loop is serial over the
 // broken springs in the order they broke: deterministic, and cheap next to the force kernel.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Per-spring critical tensile strains (spec §6): the material's eps_t, optionally scaled
+// Per-spring critical tensile strains (docs/model.md §6): the material's eps_t, optionally scaled
 // by a Weibull-distributed factor of mean 1 for heterogeneous materials, with the springs
 // that never break (materials without eps_t, and bonded material interfaces) marked.
 #pragma once

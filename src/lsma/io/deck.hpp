@@ -74,7 +74,7 @@ struct MotionSpec {
   TimeFunction time;
 };
 
-/// [fracture]: spring breaking in a dynamic analysis (spec §6, docs/fracture.md). The
+/// [fracture]: spring breaking in a dynamic analysis (docs/model.md §6, docs/fracture.md). The
 /// critical strains are the materials' critical_strain.
 struct FractureSpec {
   StrainMeasure measure = StrainMeasure::normal;

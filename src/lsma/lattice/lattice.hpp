@@ -19,7 +19,7 @@ struct NodeArrays {
   std::vector<double> x0, y0;       // reference position [m], length n
   std::vector<double> u, v;         // displacement [m], length n
   std::vector<double> phi;          // rotation [rad], length n
-  std::vector<double> mass;         // lumped translational mass [kg], length n (spec §5)
+  std::vector<double> mass;         // lumped translational mass [kg], length n (docs/model.md §5)
   std::vector<double> inertia;      // rotational inertia of phi [kg m^2], length n
   std::vector<std::uint8_t> fixed;  // DofBit mask of prescribed DOFs, length n
 
@@ -31,7 +31,7 @@ enum class SpringState : std::uint8_t { intact = 0, broken = 1 };
 
 struct SpringArrays {
   std::vector<int> i, j;  // end nodes, i < j, length m
-  // The spring's 3x3 block S_ij = -K_ij of the assembled FE stiffness (spec §4, Eq. 20),
+  // The spring's 3x3 block S_ij = -K_ij of the assembled FE stiffness (docs/model.md §4, Eq. 20),
   // global frame, row-major, 9 values per spring (length 9m). Internal forces:
   //   f_i += S (d_j - d_i),   f_j -= S^T (d_j - d_i),   d = (u, v, phi).
   std::vector<double> block;
@@ -71,7 +71,7 @@ struct Lattice {
   void build_adjacency();
 };
 
-/// A spring's stiffness seen in its own frame (n along i->j, s = z x n, spec §4):
+/// A spring's stiffness seen in its own frame (n along i->j, s = z x n, docs/model.md §4):
 /// the diagonal of R S R^T, R = rows (n, s, z). Units: k_n, k_s [N/m], k_r [N m/rad].
 struct SpringFrameStiffness {
   double k_n, k_s, k_r;
@@ -96,10 +96,10 @@ NodeFramePhiColumns node_frame_phi_columns(const Lattice& lat, int s);
 double spring_force_scale(const Lattice& lat);
 
 /// Small-displacement internal forces of the spring network, overwriting the outputs (node
-/// arrays of length n); equal to -K d of the FE model for an intact lattice (spec §4).
+/// arrays of length n); equal to -K d of the FE model for an intact lattice (docs/model.md §4).
 /// Global-difference form (lsma, cst, born; paper Eq. 20):
 ///   f_i += S (d_j - d_i),   f_j -= S^T (d_j - d_i).
-/// Node-frame form (opt): the linear limit of spec §8's measure, each end turned by its own
+/// Node-frame form (opt): the linear limit of docs/model.md §8, each end turned by its own
 /// phi, with r = (Y_j - Y_i, -(X_j - X_i), 0) from the reference positions:
 ///   f_i += S (d_j - d_i + phi_i r),   f_j -= S^T (d_j - d_i + phi_j r).
 /// Why: K annihilates a rigid rotation about node a (u_b = -theta Y_ab, v_b = theta X_ab,

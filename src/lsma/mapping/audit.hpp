@@ -1,6 +1,6 @@
 // `lsma audit`: does the spring network reproduce the FE model? For a random delta,
 // compares the lattice's internal forces with K*delta of the independently assembled FE
-// stiffness (spec §4), and summarises the spring stiffnesses in their own frames.
+// stiffness (docs/model.md §4), and summarises the spring stiffnesses in their own frames.
 #pragma once
 
 #include <string>

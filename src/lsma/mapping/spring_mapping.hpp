@@ -1,6 +1,6 @@
-// Gusev's mapping (spec §4, paper Eqs. 17-20): the assembled FE stiffness of a mesh becomes
+// Gusev's mapping (docs/model.md §4, Eqs. 17-20): the assembled FE stiffness of a mesh becomes
 // one spring per mesh edge carrying the off-diagonal block S_ab = -K_ab. Also lumps the mass
-// (spec §5). A spring does not know where its stiffness came from once this is done.
+// (docs/model.md §5). A spring does not know where its stiffness came from afterwards.
 #pragma once
 
 #include "lsma/fem/fe_assembly.hpp"

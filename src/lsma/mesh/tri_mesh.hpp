@@ -1,5 +1,5 @@
 // A 2D mesh of 3-node triangles: the geometry both the FE model and the lattice share.
-// Every mesh node becomes a lattice point, every mesh edge a spring (spec §1, §4).
+// Every mesh node becomes a lattice point, every mesh edge a spring (docs/model.md §1, §4).
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// The paper's first verification case (§6.1, spec §9): a clamped cantilever with a tip
+// The paper's first verification case (§6.1, docs/model.md §9): a clamped cantilever with a tip
 // force, on the Table 1 lattices, for both models and both readings of "mx x my".
 #pragma once
 

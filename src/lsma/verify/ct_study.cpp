@@ -21,7 +21,7 @@ namespace lsma {
 
 namespace {
 
-// Spec §9, case 6.4. Concrete after Ozbolt et al.; density not given by the paper.
+// docs/model.md §9, case 6.4. Concrete after Ozbolt et al.; density not given by the paper.
 const Material concrete{"concrete", 36e9, 0.18, 2400};
 const Material steel{"steel", 200e9, 0.3, 7850};
 constexpr double concrete_eps_t = 0.116e-3;
@@ -266,7 +266,7 @@ std::vector<CtCase> ct_cases() {
           c.rotated = rotated;
           cases.push_back(c);
         }
-  // The principal-strain measure beside the normal one (spec §6 leaves the choice open).
+  // The principal-strain measure beside the normal one (docs/model.md §6 leaves the choice open).
   for (double v : {0.304, 1.375, 3.318}) {
     CtCase c;
     c.v = v;

@@ -1,4 +1,4 @@
-// The paper's fourth verification case (§6.4, spec §9): a dynamic compact tension test of
+// The paper's fourth verification case (§6.4, docs/model.md §9): a dynamic compact tension test of
 // concrete, the notch's flanks held and pulled by steel sleeves through bonded steel
 // plates, at three loading rates, on two lattices, with and without the angle spring, and
 // with the whole problem turned by 90 degrees. The crack paths are measured

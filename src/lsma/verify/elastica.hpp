@@ -1,4 +1,4 @@
-// Reference for the follower-load cantilever (paper §6.2, spec §9): the inextensible
+// Reference for the follower-load cantilever (paper §6.2, docs/model.md §9): the inextensible
 // elastica under a uniform follower load q (per unit length, always normal to the axis),
 // clamped at s = 0 and free at s = l. In units of l, with q0 = q l^3 / EI:
 //   x' = cos(theta), y' = sin(theta),

@@ -1,4 +1,4 @@
-// The paper's second verification case (§6.2, spec §9): a slender cantilever under a
+// The paper's second verification case (§6.2, docs/model.md §9): a slender cantilever under a
 // uniform follower load q = q0 EI / l^3, q0 = 1 ... 40, against the elastica solved by
 // the project (verify/elastica.hpp). Quasi-static load stepping, Newton per level.
 #pragma once

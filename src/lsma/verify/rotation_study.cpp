@@ -56,9 +56,9 @@ StudyReport rotation_study() {
   const std::vector<double> degrees = {0.01, 0.1, 1, 5, 10, 30, 60, 90, 120, 150, 180};
 
   nlohmann::json j;
-  j["case"] = "rigid rotation of a 20 x 10 lattice (paper Fig. 1, spec 8)";
+  j["case"] = "rigid rotation of a 20 x 10 lattice (paper Fig. 1, docs/model.md §8)";
   j["measure"] = "max nodal force / (|S| L0 of the stiffest spring)";
-  std::string md = "## Rigid rotation: spurious forces (paper Fig. 1, spec §8)\n\n";
+  std::string md = "## Rigid rotation: spurious forces (paper Fig. 1, docs/model.md §8)\n\n";
   md +=
       "A 1 m x 0.5 m lattice (20 x 10 cells, alternating diagonals, plane strain, E = 50 GPa, nu = "
       "0.25) "

@@ -1,4 +1,4 @@
-// The paper's wave-speed case (§6.3, Table 2, spec §9): P- and S-wave speeds of the lattice,
+// The paper's wave case (§6.3, Table 2, docs/model.md §9): P- and S-wave speeds of the lattice,
 // plane strain, measured by time-domain simulation of a pulse in a long strip and compared
 // with the continuum speeds; plus the lattice's dispersion (Bloch analysis of the periodic
 // strip and time-domain tone bursts). Geometry, pulse, receivers and picking: docs/waves.md.

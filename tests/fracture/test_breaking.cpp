@@ -1,4 +1,4 @@
-// Spring breaking (spec §6): strengths, the strain measures, the break pass, contact of
+// Spring breaking (docs/model.md §6): strengths, the strain measures, the break pass, contact of
 // broken springs, and fracture in explicit dynamics (energy ledger, thread independence).
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -88,7 +88,7 @@ TEST(Strength, BondedInterfacesAndRegionsWithoutStrengthNeverBreak) {
       EXPECT_EQ(eps2[s], 1e-4);
     }
   o.critical_strain_by_region = {1e-4};
-  EXPECT_THROW(spring_critical_strains(lat, o), InputError);
+  EXPECT_THROW(spring_critical_strains(lat, o), InternalError);  // the caller's bug, not input
 }
 
 // Uniaxial stretch u = e x: a spring along (X, Y) has the exact chord length
@@ -395,7 +395,7 @@ TEST(FractureDynamics, BornModelIsRefused) {
   FractureOptions fo;
   fo.strength.critical_strain_by_region = {1e-3};
   EXPECT_THROW(add_element_blocks(p.mesh, fe, p.lattice), InputError);
-  EXPECT_THROW(Fracture(p.lattice, p.mesh, fo), InputError);
+  EXPECT_THROW(Fracture(p.lattice, p.mesh, fo), InternalError);  // the deck refuses it first
 }
 
 // A triangle's co-rotated frame would smear across a crack through it: refused.
@@ -414,7 +414,7 @@ TEST(FractureDynamics, ElementCorotationIsRefusedWithFracture) {
   try {
     ExplicitDynamics dyn(p.lattice, {}, {}, o);
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const InternalError& e) {
     EXPECT_NE(std::string(e.what()).find("not element co-rotation"), std::string::npos) << e.what();
   }
 }

@@ -4,7 +4,7 @@
 // unit reference length (q > 0 pulls outward). Its nodal load is the consistent edge load of
 // bc/edge_load.hpp on the current edge (the same rule as a fixed traction, so that at zero
 // displacement the two agree for every model): half to each end, and for a lattice with phi
-// the corner moments M_b = -M_a = factor q L0 |e| / 12.
+// the corner moments M_b = -M_a = factor q L0 |e| / 12 (docs/model.md §3.2).
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// Element co-rotation of the spring forces (spec §8's other classic route). A spring's block
+// Element co-rotation of the spring forces (docs/model.md §8, the other route). A spring's block
 // is the sum of its two triangles' blocks, S_ab = -(K^e1_ab + K^e2_ab); here each triangle
 // keeps its own blocks and measures its springs' relative displacements in its own frame,
 // turned by the rotation omega_e of the polar decomposition of its deformation gradient:
@@ -9,9 +9,9 @@
 // linear limit is K d (each K_e annihilates a rigid rotation about any of its corners).
 // For opt, whose K_e does not annihilate a uniform phi, corner a also adds
 // (phi_a - omega_e) (Y_ab, -X_ab) to D_ab: K_e times the co-rotated displacements with the
-// corner rotations measured from omega_e (phi_a - omega_e), as in lattice.hpp's node-frame form.
-// The price: 54 values per triangle (about twice the spring blocks), and a frame that a
-// crack through the triangle smears.
+// corner rotations measured from omega_e (phi_a - omega_e), as in the node-frame form of
+// forces/reference_forces.hpp. The price: 54 values per triangle (about twice the spring blocks),
+// and a frame that a crack through the triangle smears.
 #pragma once
 
 #include <array>

@@ -266,8 +266,8 @@ bool cpu_has_avx2_fma() {
 }
 #endif
 
-// The node-frame form (opt; lattice.hpp): the relative displacement seen at node a gains
-// phi_a (Y_ij, -X_ij) for the chord i -> j, i.e. phi_a (y0_b - y0_a, -(x0_b - x0_a)) in the
+// The node-frame form (opt; forces/reference_forces.hpp): the relative displacement seen at node a
+// gains phi_a (Y_ij, -X_ij) for the chord i -> j, i.e. phi_a (y0_b - y0_a, -(x0_b - x0_a)) in the
 // orientation of d_b - d_a. Scalar code; lsma and cst keep the tuned kernel above.
 void node_spring_forces_framed(const SpringForceArrays& L, const double* __restrict u,
                                const double* __restrict v, const double* __restrict phi,

@@ -1,9 +1,9 @@
-// The step kernel: internal forces of the spring network (spec §4, Eq. 20),
+// The step kernel: internal forces of the spring network (docs/model.md §4, Eq. 20),
 //   f_i += S (d_j - d_i),   f_j -= S^T (d_j - d_i),   d = (u, v, phi),
-// for every intact spring; for opt the node-frame form of lattice.hpp (linear_spring_forces).
-// Parallel (OpenMP) with no races and no atomics; each thread writes only its own nodes'
-// forces, and every node's sum is taken in one fixed order, so results are bit-identical for
-// any thread count. No allocation per call (after the first), no virtual call.
+// for every intact spring; for opt the node-frame form of forces/reference_forces.hpp
+// (linear_spring_forces). Parallel (OpenMP) with no races and no atomics; each thread writes only
+// its own nodes' forces, and every node's sum is taken in one fixed order, so results are
+// bit-identical for any thread count. No allocation per call (after the first), no virtual call.
 // Two loops give the same bits (docs/performance.md):
 //  - node loop: each node sums its springs in the CSR order of NodeSpringAdjacency, reading
 //    each block from both ends;

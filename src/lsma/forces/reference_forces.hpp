@@ -17,11 +17,11 @@ struct NodeFramePhiColumns {
 NodeFramePhiColumns node_frame_phi_columns(const Lattice& lat, int s);
 
 /// Small-displacement internal forces of the spring network, overwriting the outputs (node
-/// arrays of length n); equal to -K d of the FE model for an intact lattice (spec §4).
+/// arrays of length n); equal to -K d of the FE model for an intact lattice (docs/model.md §4).
 /// Global-difference form (lsma, cst, born; paper Eq. 20):
 ///   f_i += S (d_j - d_i),   f_j -= S^T (d_j - d_i).
-/// Node-frame form (opt): the linear limit of spec §8's measure, each end turned by its own
-/// phi, with r = (Y_j - Y_i, -(X_j - X_i), 0) from the reference positions:
+/// Node-frame form (opt): the linear limit of docs/model.md §8's measure, each end turned by its
+/// own phi, with r = (Y_j - Y_i, -(X_j - X_i), 0) from the reference positions:
 ///   f_i += S (d_j - d_i + phi_i r),   f_j -= S^T (d_j - d_i + phi_j r).
 /// Why: K annihilates a rigid rotation about node a (u_b = -theta Y_ab, v_b = theta X_ab,
 /// phi = theta), so K_aa e_phi = sum_b S_ab (e_phi - r_ab): the diagonal block is not the sum

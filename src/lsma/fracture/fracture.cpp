@@ -1,7 +1,6 @@
 #include "lsma/fracture/fracture.hpp"
 
 #include <cmath>
-#include <stdexcept>
 
 #include "lsma/core/error.hpp"
 
@@ -12,13 +11,14 @@ Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, const FractureOption
       contact_on_(options.contact),
       release_(options.release_triangles),
       elements_(lat.elements) {
-  if (!lat.springs_from_triangles)
-    throw InputError(
-        "fracture: the Born model's springs are not made of triangle blocks; use lsma, opt or cst");
-  if (elements_.n_tris() != mesh.n_tris())
-    throw std::logic_error(
-        "Fracture: the lattice carries no triangle blocks of this mesh "
-        "(mapping/element_blocks.hpp)");
+  // Both are the caller's to ensure: the deck refuses fracture with the Born model, and the
+  // run maps the triangle blocks before it builds the fracture.
+  LSMA_REQUIRE(
+      lat.springs_from_triangles,
+      "fracture: the Born model's springs are not made of triangle blocks; use lsma, opt or cst");
+  LSMA_REQUIRE(elements_.n_tris() == mesh.n_tris(),
+               "fracture: the lattice carries no triangle blocks of this mesh "
+               "(mapping/element_blocks.hpp, add_element_blocks)");
   const int m = lat.n_springs();
   intact_k_n_.resize(static_cast<std::size_t>(m));
   for (int s = 0; s < m; ++s) intact_k_n_[s] = spring_frame_stiffness(lat, s).k_n;

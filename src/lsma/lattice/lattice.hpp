@@ -19,7 +19,7 @@ struct NodeArrays {
   std::vector<double> x0, y0;       // reference position [m], length n
   std::vector<double> u, v;         // displacement [m], length n
   std::vector<double> phi;          // rotation [rad], length n
-  std::vector<double> mass;         // lumped translational mass [kg], length n (spec §5)
+  std::vector<double> mass;         // lumped translational mass [kg], length n (docs/model.md §5)
   std::vector<double> inertia;      // rotational inertia of phi [kg m^2], length n
   std::vector<std::uint8_t> fixed;  // DofBit mask of prescribed DOFs, length n
 
@@ -31,7 +31,7 @@ enum class SpringState : std::uint8_t { intact = 0, broken = 1 };
 
 struct SpringArrays {
   std::vector<int> i, j;  // end nodes, i < j, length m
-  // The spring's 3x3 block S_ij = -K_ij of the assembled FE stiffness (spec §4, Eq. 20),
+  // The spring's 3x3 block S_ij = -K_ij of the assembled FE stiffness (docs/model.md §4, Eq. 20),
   // global frame, row-major, 9 values per spring (length 9m). Internal forces:
   //   f_i += S (d_j - d_i),   f_j -= S^T (d_j - d_i),   d = (u, v, phi).
   std::vector<double> block;
@@ -54,7 +54,7 @@ struct NodeSpringAdjacency {
   // When the springs are sorted by their node i and every i < j (every lattice of
   // map_fe_to_springs: sorted (i, j)), node a's springs as node i are the contiguous ids
   // first_as_i[a] .. first_as_i[a+1]) and the step kernel can sweep the springs once in id
-  // order (dynamics/spring_forces.cpp). Empty otherwise.
+  // order (forces/linear_kernel.cpp). Empty otherwise.
   std::vector<int> first_as_i;  // length n + 1, or 0
   int max_span = 0;             // max over springs of j - i: how far ahead a spring reaches
 };
@@ -92,7 +92,7 @@ struct Lattice {
   void build_adjacency();
 };
 
-/// A spring's stiffness seen in its own frame (n along i->j, s = z x n, spec §4):
+/// A spring's stiffness seen in its own frame (n along i->j, s = z x n, docs/model.md §4):
 /// the diagonal of R S R^T, R = rows (n, s, z). Units: k_n, k_s [N/m], k_r [N m/rad].
 struct SpringFrameStiffness {
   double k_n, k_s, k_r;

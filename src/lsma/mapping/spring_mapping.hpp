@@ -1,6 +1,6 @@
-// Gusev's mapping (spec §4, paper Eqs. 17-20): the assembled FE stiffness of a mesh becomes
+// Gusev's mapping (docs/model.md §4, Eqs. 17-20): the assembled FE stiffness of a mesh becomes
 // one spring per mesh edge carrying the off-diagonal block S_ab = -K_ab. Also lumps the mass
-// (spec §5). A spring does not know where its stiffness came from once this is done.
+// (docs/model.md §5). A spring does not know where its stiffness came from afterwards.
 #pragma once
 
 #include "lsma/fem/fe_assembly.hpp"
@@ -16,7 +16,8 @@ struct MappingResult {
   double max_block_row_sum = 0.0;
   // max over nodes of |K_aa - sum_b S_ab (I - r_ab e_phi^T)| / |K_aa|, r_ab = (Y_ab, -X_ab, 0):
   // the identity that K's null space (translations, the rigid rotation with phi = theta)
-  // gives any element, opt included; it is what the node-frame form rests on (lattice.hpp).
+  // gives any element, opt included; it is what the node-frame form rests on
+  // (forces/reference_forces.hpp).
   double max_diagonal_identity = 0.0;
 };
 

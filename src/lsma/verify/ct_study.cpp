@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <nlohmann/json.hpp>
 
 #include "lsma/core/error.hpp"
@@ -21,7 +22,7 @@ namespace lsma {
 
 namespace {
 
-// Spec §9, case 6.4. Concrete after Ozbolt et al.; density not given by the paper.
+// docs/model.md §9, case 6.4. Concrete after Ozbolt et al.; density not given by the paper.
 const Material concrete{"concrete", 36e9, 0.18, 2400};
 const Material steel{"steel", 200e9, 0.3, 7850};
 constexpr double concrete_eps_t = 0.116e-3;
@@ -267,7 +268,7 @@ std::vector<CtCase> ct_cases() {
           c.rotated = rotated;
           cases.push_back(c);
         }
-  // The principal-strain measure beside the normal one (spec §6 leaves the choice open).
+  // The principal-strain measure beside the normal one (docs/model.md §6 leaves the choice open).
   for (double v : {0.304, 1.375, 3.318}) {
     CtCase c;
     c.v = v;
@@ -281,19 +282,19 @@ StudyReport ct_study() {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<CtCase> cases = ct_cases();
   std::vector<CtResult> results(cases.size());
-  std::vector<std::string> errors(cases.size());
+  std::vector<std::exception_ptr> errors(cases.size());  // kept whole: its kind is the exit code
   // One case per thread (each run is too small to gain from two); nested regions run serially,
   // and no result depends on the thread count.
 #pragma omp parallel for schedule(dynamic)
   for (int k = 0; k < static_cast<int>(cases.size()); ++k) {
     try {
       results[k] = run_ct(cases[k], LSMA_SOURCE_DIR);
-    } catch (const std::exception& e) {
-      errors[k] = e.what();
+    } catch (...) {
+      errors[k] = std::current_exception();
     }
   }
   for (const auto& e : errors)
-    if (!e.empty()) throw InputError("verify ct: " + e);
+    if (e) std::rethrow_exception(e);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

@@ -229,7 +229,7 @@ std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMate
           const int ap = index[3 * ra + p], aq = index[3 * ra + q], bp = index[3 * rb + p],
                     bq = index[3 * rb + q];
           const double Spq = S[3 * p + q];
-          // f_a += S (d_b - d_a), f_b -= S^T (d_b - d_a) (lattice.hpp)
+          // f_a += S (d_b - d_a), f_b -= S^T (d_b - d_a) (forces/reference_forces.hpp)
           if (ap >= 0 && aq >= 0) D(ap, aq) += Spq;
           if (ap >= 0 && bq >= 0) D(ap, bq) -= Spq * ph;
           if (bq >= 0 && bp >= 0) D(bq, bp) += Spq;  // (S^T)_qp

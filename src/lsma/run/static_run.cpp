@@ -117,10 +117,16 @@ nlohmann::json run_summary(const Problem& p, const StaticRun& run) {
                    {"iterations", run.relaxation->iterations},
                    {"relative_residual", run.relaxation->relative_residual}};
   else
-    j["solver"] = {{"kind", "sparse LDLT (Eigen SimplicialLDLT)"},
-                   {"unknowns", run.solution.n_free},
-                   {"relative_residual", run.solution.relative_residual},
-                   {"backward_error", run.solution.backward_error}};
+    j["solver"] = {
+        {"kind", "sparse LDLT (Eigen SimplicialLDLT), refined with double-double residuals"},
+        {"unknowns", run.solution.n_free},
+        {"relative_residual", run.solution.relative_residual},
+        {"refinement_steps", run.solution.refinement_steps},
+        {"unrefined_relative_residual", run.solution.unrefined_relative_residual},
+        {"rounded_relative_residual", run.solution.rounded_relative_residual},
+        {"backward_error", run.solution.backward_error},
+        {"factor_seconds", run.solution.factor_seconds},
+        {"refinement_seconds", run.solution.refinement_seconds}};
   j["timings_seconds"] = {{"mesh", p.times.mesh},
                           {"mapping", p.times.mapping},
                           {"solve", p.times.solve},

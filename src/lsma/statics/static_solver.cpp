@@ -1,8 +1,10 @@
 #include "lsma/statics/static_solver.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -86,6 +88,46 @@ std::string free_modes(const Lattice& lat, const std::vector<char>& is_prescribe
   return out;
 }
 
+using RowSparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
+// a + b = s + e exactly (Knuth's TwoSum, round-to-nearest).
+inline void two_sum(double a, double b, double& s, double& e) {
+  s = a + b;
+  const double bb = s - a;
+  e = (a - (s - bb)) + (b - bb);
+}
+
+// hi + lo += dx, renormalized so that hi is the double nearest to the sum.
+inline void add_double_double(double& hi, double& lo, double dx) {
+  double s, e;
+  two_sum(hi, dx, s, e);
+  e += lo;
+  hi = s + e;
+  lo = e - (hi - s);
+}
+
+// r_i = f_i - sum_j K_ij (hi_j + lo_j) over the free rows i of K and all N columns j (so the
+// prescribed values enter). Each product K_ij hi_j is split exactly by an FMA into p + pe and
+// the row sum is carried as s + e by TwoSum: the cancellation between terms of size
+// |K_ij| |d_j| ~ 1e8 |r_i| costs no digits. The small parts (pe, e, K_ij lo_j) are summed in
+// double, their own error is ~eps^2 |K| |d|. Returns r rounded to double (length n_free).
+Eigen::VectorXd residual(const RowSparse& Kf, const Eigen::VectorXd& f, const Eigen::VectorXd& hi,
+                         const Eigen::VectorXd& lo) {
+  Eigen::VectorXd r(Kf.rows());
+  for (int i = 0; i < Kf.rows(); ++i) {
+    double sum = f[i], small = 0;
+    for (RowSparse::InnerIterator it(Kf, i); it; ++it) {
+      const double a = it.value(), b = hi[it.col()];
+      const double p = -a * b, pe = std::fma(-a, b, -p);  // -a b = p + pe exactly
+      double e;
+      two_sum(sum, p, sum, e);
+      small += e + pe - a * lo[it.col()];
+    }
+    r[i] = sum + small;
+  }
+  return r;
+}
+
 }  // namespace
 
 Eigen::SparseMatrix<double> assemble_lattice_stiffness(const Lattice& lat) {
@@ -113,48 +155,59 @@ void check_supports(const Lattice& lat, const std::vector<PrescribedDof>& prescr
   }
 }
 
-StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc) {
+StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
+                            const StaticSolveOptions& options) {
   const int n = lat.n_nodes();
   const int nd = dofs_per_node(lat.model);
   const int N = nd * n;
   check_supports(lat, bc.prescribed);
   std::vector<char> is_prescribed(N, 0);
-  Eigen::VectorXd d = Eigen::VectorXd::Zero(N);
+  Eigen::VectorXd hi = Eigen::VectorXd::Zero(N), lo = Eigen::VectorXd::Zero(N);  // d = hi + lo
   for (const auto& p : bc.prescribed) {
     if (p.dof >= nd) continue;  // phi is no DOF of cst
     is_prescribed[nd * p.node + p.dof] = 1;
-    d[nd * p.node + p.dof] = p.value;
+    hi[nd * p.node + p.dof] = p.value;
   }
   std::vector<int> free_index(N, -1);
   int n_free = 0;
   for (int g = 0; g < N; ++g)
     if (!is_prescribed[g]) free_index[g] = n_free++;
 
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_free);
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(n_free);
   for (int a = 0; a < n; ++a) {
-    const double f[3] = {bc.fx[a], bc.fy[a], bc.moment[a]};
+    const double fa[3] = {bc.fx[a], bc.fy[a], bc.moment[a]};
     for (int k = 0; k < nd; ++k)
-      if (free_index[nd * a + k] >= 0) rhs[free_index[nd * a + k]] += f[k];
+      if (free_index[nd * a + k] >= 0) f[free_index[nd * a + k]] += fa[k];
   }
+  // The free rows of K over all columns (for the residual), and K_ff made of the same entries.
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(36 * static_cast<std::size_t>(lat.n_springs()));
   for_each_spring_entry(lat, nd, [&](int r, int c, double v) {
-    const int fr = free_index[r];
-    if (fr < 0) return;
-    const int fc = free_index[c];
-    if (fc >= 0)
-      trip.emplace_back(fr, fc, v);
-    else
-      rhs[fr] -= v * d[c];  // move the prescribed value to the right-hand side
+    if (free_index[r] >= 0) trip.emplace_back(free_index[r], c, v);
   });
-  Eigen::SparseMatrix<double> Kff(n_free, n_free);
-  Kff.setFromTriplets(trip.begin(), trip.end());
+  RowSparse Kf(n_free, N);
+  Kf.setFromTriplets(trip.begin(), trip.end());
+  trip = {};
+  RowSparse Kff_rows(n_free, n_free);  // free_index is increasing: rows stay sorted
+  Kff_rows.reserve(Kf.nonZeros());
+  for (int r = 0; r < n_free; ++r) {
+    Kff_rows.startVec(r);
+    for (RowSparse::InnerIterator it(Kf, r); it; ++it)
+      if (free_index[it.col()] >= 0) Kff_rows.insertBack(r, free_index[it.col()]) = it.value();
+  }
+  Kff_rows.finalize();
+  const Eigen::SparseMatrix<double> Kff = Kff_rows;  // column storage for the factorization
+  // r_f = f_f - K_fp d_p: the residual at d_f = 0, formed as accurately as every later one.
+  const Eigen::VectorXd rhs = residual(Kf, f, hi, lo);
+  const double rn = rhs.norm();
+  auto relative = [rn](const Eigen::VectorXd& r) { return rn > 0 ? r.norm() / rn : r.norm(); };
 
   StaticSolution sol;
   sol.n_free = n_free;
   const auto t0 = std::chrono::steady_clock::now();
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(Kff);
-  sol.factor_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto t1 = std::chrono::steady_clock::now();
+  sol.factor_seconds = std::chrono::duration<double>(t1 - t0).count();
   if (ldlt.info() != Eigen::Success)
     throw SolveError(
         "singular stiffness: the factorization failed (is every part of the "
@@ -173,21 +226,64 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc) {
     throw SolveError("singular stiffness: a pivot vanished (" +
                      std::to_string(piv.minCoeff() / pmax) +
                      " of the largest); is every part of the lattice connected to a support?");
-  const Eigen::VectorXd x = ldlt.solve(rhs);
-  const double rn = rhs.norm(), res = (Kff * x - rhs).norm();
-  sol.relative_residual = rn > 0 ? res / rn : res;
-  // The residual of a slender lattice is dominated by cancellation in K x (entries ~E t,
-  // forces ~F): the normwise backward error is the figure that shows a sound solve.
-  sol.backward_error = res / (Kff.norm() * x.norm() + rn);
+  const Eigen::VectorXd x0 = ldlt.solve(rhs);
   for (int g = 0; g < N; ++g)
-    if (free_index[g] >= 0) d[g] = x[free_index[g]];
+    if (free_index[g] >= 0) hi[g] = x0[free_index[g]];
+  Eigen::VectorXd res = residual(Kf, f, hi, lo);
+  double rho = relative(res);
+  sol.unrefined_relative_residual = rho;
+  // Refinement: d += K_ff^-1 r with the factors at hand. Each step shrinks the error by about
+  // cond(K_ff) eps (1e-8 on the slender beams), so two steps reach the double-double floor.
+  const double eps = std::numeric_limits<double>::epsilon();
+  bool settled = false;  // the last correction moved the doubles by less than their round-off
+  while (sol.refinement_steps < options.max_refinement_steps &&
+         !(rho <= options.target_residual && settled)) {
+    const Eigen::VectorXd dx = ldlt.solve(res);
+    Eigen::VectorXd hi1 = hi, lo1 = lo;
+    double dx_max = 0, x_max = 0;
+    for (int g = 0; g < N; ++g) {
+      if (free_index[g] < 0) continue;
+      add_double_double(hi1[g], lo1[g], dx[free_index[g]]);
+      dx_max = std::max(dx_max, std::abs(dx[free_index[g]]));
+      x_max = std::max(x_max, std::abs(hi1[g]));
+    }
+    Eigen::VectorXd res1 = residual(Kf, f, hi1, lo1);
+    const double rho1 = relative(res1);
+    if (!(rho1 < rho)) break;  // no progress (or NaN): keep the better iterate
+    hi.swap(hi1);
+    lo.swap(lo1);
+    res.swap(res1);
+    rho = rho1;
+    ++sol.refinement_steps;
+    settled = dx_max <= eps * x_max;
+  }
+  sol.relative_residual = rho;
+  sol.rounded_relative_residual = relative(residual(Kf, f, hi, Eigen::VectorXd::Zero(N)));
+  double x_norm2 = 0;
+  for (int g = 0; g < N; ++g)
+    if (free_index[g] >= 0) x_norm2 += hi[g] * hi[g];
+  // The normwise backward error: tiny when the residual is small next to |K| |d|.
+  sol.backward_error = res.norm() / (Kff.norm() * std::sqrt(x_norm2) + rn);
+  sol.refinement_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  if (!(rho <= options.fail_residual)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "the static solve did not converge: relative residual %.3e after %d refinement "
+                  "steps (limit %.1e); ",
+                  rho, sol.refinement_steps, options.fail_residual);
+    throw SolveError(std::string(buf) +
+                     "the stiffness is numerically singular (condition number near 1/eps): is "
+                     "some part of the lattice held only by springs many orders of magnitude "
+                     "softer than the rest?");
+  }
   sol.u.assign(n, 0.0);
   sol.v.assign(n, 0.0);
   sol.phi.assign(n, 0.0);
   for (int a = 0; a < n; ++a) {
-    sol.u[a] = d[nd * a];
-    sol.v[a] = d[nd * a + 1];
-    if (nd == 3) sol.phi[a] = d[nd * a + 2];
+    sol.u[a] = hi[nd * a];
+    sol.v[a] = hi[nd * a + 1];
+    if (nd == 3) sol.phi[a] = hi[nd * a + 2];
   }
   return sol;
 }

@@ -1,6 +1,14 @@
 // Linear static equilibrium of the spring network: K_lattice d = f with supports, solved by a
-// sparse direct factorization (Eigen's SimplicialLDLT). K_lattice is assembled from the
-// spring blocks, not from the elements: the static answer is the lattice's own.
+// sparse direct factorization (Eigen's SimplicialLDLT) followed by iterative refinement with
+// the residual r_f - K_f d formed in double-double arithmetic and d carried as a
+// double-double (hi + lo). K_lattice is assembled from the spring blocks, not from the
+// elements: the static answer is the lattice's own.
+//
+// Why both: the entries of K (~E t) times d are ~1e8 times the loads on a slender beam, so a
+// residual formed in double is round-off (plain refinement stalls at ~1e-7), and no vector of
+// doubles has a residual below eps/2 || |K_f| |d| || / |r_f| (~3e-8 on the 2442-point Gmsh
+// cantilever; ~1.5e-11 for 80-bit long double). The refined d = hi + lo reaches the target;
+// u, v, phi hold hi, its correctly rounded value (docs/verification.md, "Static solve").
 #pragma once
 
 #include <Eigen/Sparse>
@@ -11,12 +19,24 @@
 
 namespace lsma {
 
+struct StaticSolveOptions {
+  double target_residual = 1e-12;  // refine until the relative residual is at most this ...
+  int max_refinement_steps = 10;   // ... (and the doubles have settled), at most this often
+  double fail_residual = 1e-6;     // SolveError if the refined residual stays above this
+};
+
 struct StaticSolution {
-  std::vector<double> u, v, phi;   // length n
-  double relative_residual = 0.0;  // |K_ff d_f - r_f| / |r_f| of the reduced system
-  double backward_error = 0.0;     // |K_ff d_f - r_f| / (|K_ff| |d_f| + |r_f|), Frobenius/2-norms
-  int n_free = 0;                  // unknowns solved for
+  std::vector<double> u, v, phi;  // length n: the refined solution rounded to double (hi)
+  // |r_f - K_ff d_f| / |r_f| of the reduced system (r_f = f_f - K_fp d_p), formed in
+  // double-double, for the refined d_f = hi + lo.
+  double relative_residual = 0.0;
+  double unrefined_relative_residual = 0.0;  // the same for the LDLT solution before refinement
+  double rounded_relative_residual = 0.0;    // the same for hi alone (u, v, phi as doubles)
+  int refinement_steps = 0;                  // corrections applied after the LDLT solve
+  double backward_error = 0.0;  // |r_f - K_ff d_f| / (|K_ff| |d_f| + |r_f|), Frobenius/2-norms
+  int n_free = 0;               // unknowns solved for
   double factor_seconds = 0.0;
+  double refinement_seconds = 0.0;
 };
 
 /// Lattice stiffness in the model's active DOFs (dofs_per_node(lat.model) per node).
@@ -30,6 +50,13 @@ void check_supports(const Lattice& lat, const std::vector<PrescribedDof>& prescr
 /// prescriptions and moments are ignored and phi stays 0. Throws SolveError naming the
 /// likely cause when the supports leave a zero-energy mode free (a rigid motion, or for
 /// "lsma" Allman's equal-rotation mode when no phi is held) or the factorization is singular.
-StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc);
+/// Refinement stops when the relative residual is at most options.target_residual and the
+/// last correction was below round-off of the doubles (|dx|_inf <= eps |hi|_inf), when a
+/// step does not lower the residual (that step is undone), or after max_refinement_steps.
+/// A residual left above the target is reported, not hidden; above options.fail_residual
+/// the factorization does not contract at all (cond(K_ff) eps ~ 1: numerically singular)
+/// and the solve throws SolveError.
+StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
+                            const StaticSolveOptions& options = {});
 
 }  // namespace lsma

@@ -55,6 +55,19 @@ TEST(Examples, PlateWithHoleIsSofterThanTheIntactPlate) {
   EXPECT_LT(u, 2 * sigma * L / E);
 }
 
+// The §6.1 cantilever on the unstructured Gmsh mesh (2442 points, spacing l/400, four
+// triangles across): the refined solve reaches the residual target, and the tip deflection
+// is near Euler-Bernoulli's F l^3 / (3 E I) = 0.02 m, as the structured 400 x 4 cells lattice
+// of the same spacing is (1.9 % off, docs/verification.md).
+TEST(Examples, GmshCantileverIsSolvedToTheResidualTarget) {
+  const auto j = run_example("cantilever/cantilever_gmsh.toml", "cantilever_gmsh");
+  EXPECT_EQ(j["nodes"], 2442);
+  EXPECT_LE(j["solver"]["relative_residual"].get<double>(), 1e-12);
+  EXPECT_GE(j["solver"]["refinement_steps"].get<int>(), 1);
+  const double EI = 200e9 * 0.01 * 1e-6 / 12, theory = 10.0 / (3 * EI);
+  EXPECT_NEAR(j["probes"]["tip_deflection"].get<double>(), theory, 0.05 * theory);
+}
+
 // The follower-load cantilever: ten load levels, each a row of levels.csv, the last the
 // summary's probes; the tip lands near the elastica's (tests/run checks the convergence).
 TEST(Examples, FollowerCantileverDeckWritesItsLoadLevels) {

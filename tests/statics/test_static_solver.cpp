@@ -1,10 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
 
 #include "../mapping/mapping_test_util.hpp"
 #include "lsma/core/error.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
+#include "lsma/mesh/gmsh_reader.hpp"
 #include "lsma/statics/static_solver.hpp"
 
 namespace lsma {
@@ -55,7 +60,7 @@ TEST(StaticSolver, UniaxialTensionIsExactForEveryModelAndEveryDiagonal) {
         EXPECT_NEAR(sol.v[a], -nu * sigma * m.y[a] / E, 1e-10 * scale);
         EXPECT_NEAR(sol.phi[a], 0.0, 1e-10 * scale);
       }
-      EXPECT_LT(sol.relative_residual, 1e-10);
+      EXPECT_LE(sol.relative_residual, 1e-12);
     }
 }
 
@@ -82,6 +87,7 @@ TEST(StaticSolver, PureShearWithPrescribedDisplacementIsExact) {
       EXPECT_NEAR(sol.v[a], gamma * m.x[a] / 2, 1e-9 * gamma);
       EXPECT_NEAR(sol.phi[a], 0.0, 1e-9 * gamma);
     }
+    EXPECT_LE(sol.relative_residual, 1e-12);  // the prescribed v enters the residual too
   }
 }
 
@@ -129,6 +135,207 @@ TEST(StaticSolver, LatticeStiffnessEqualsFeStiffness) {
     const Eigen::SparseMatrix<double> Klat =
         assemble_lattice_stiffness(map_fe_to_springs(m, fe).lattice);
     EXPECT_LT(Eigen::MatrixXd(Kfe - Klat).norm(), 1e-12 * Eigen::MatrixXd(Kfe).norm());
+  }
+}
+
+// The cantilever of the paper's §6.1 (l = 1 m, h = b = 0.01 m, E = 200 GPa, nu = 0.22) on
+// the unstructured Gmsh mesh of 2442 points (tests/data/cantilever_gmsh.geo): clamped in u,
+// v, phi at x = 0, F = 10 N in y split over the nodes at x = l. cond(K_ff) ~ 1e12.
+struct GmshCantilever {
+  TriMesh mesh;
+  Lattice lat;
+  BoundaryConditions bc{0};
+};
+
+GmshCantilever gmsh_cantilever() {
+  GmshCantilever c;
+  c.mesh = read_gmsh(std::string(LSMA_TEST_DATA) + "/cantilever_gmsh_v41.msh");
+  FeModel fe = test::fe_model(ElementModel::lsma, PlaneState::stress);
+  fe.thickness = 0.01;
+  fe.region_material = {Material{"steel", 200e9, 0.22, 7800}};
+  c.lat = map_fe_to_springs(c.mesh, fe).lattice;
+  c.bc = BoundaryConditions(c.mesh.n_nodes());
+  for (int dof = 0; dof < 3; ++dof) add_support(c.bc, c.mesh.node_groups.at("left"), dof, 0.0);
+  add_total_load(c.bc, c.mesh.node_groups.at("right"), 0.0, 10.0, 0.0);
+  return c;
+}
+
+#if defined(__SIZEOF_FLOAT128__)
+using Quad = __float128;
+
+// The exact answer of the lattice's own linear system K_ff d_f = f_f (K from
+// assemble_lattice_stiffness, prescribed values zero) by another method than the solver's:
+// banded Gaussian elimination without pivoting (K_ff is positive definite) in binary128
+// (113-bit significand), DOFs ordered by node x so that the band is narrow. With
+// cond(K_ff) ~ 1e12 its error is ~1e12 * 1e-34, far below a double's rounding. Returns d
+// for every DOF (0 at the prescribed ones), and the residual scale || |K_ff| |d| ||_2.
+struct QuadSolution {
+  std::vector<Quad> d;
+  double abs_k_abs_d = 0;
+};
+
+QuadSolution quad_reference(const Lattice& lat, const BoundaryConditions& bc) {
+  const int n = lat.n_nodes(), nd = dofs_per_node(lat.model), N = nd * n;
+  std::vector<char> fixed(N, 0);
+  for (const auto& p : bc.prescribed) {
+    EXPECT_EQ(p.value, 0.0);
+    if (p.dof < nd) fixed[nd * p.node + p.dof] = 1;
+  }
+  std::vector<int> by_x(n);
+  std::iota(by_x.begin(), by_x.end(), 0);
+  std::stable_sort(by_x.begin(), by_x.end(),
+                   [&](int a, int b) { return lat.nodes.x0[a] < lat.nodes.x0[b]; });
+  std::vector<int> pos(N, -1), dof_at;  // band position of a free DOF, and back
+  for (int a : by_x)
+    for (int k = 0; k < nd; ++k)
+      if (!fixed[nd * a + k]) {
+        pos[nd * a + k] = static_cast<int>(dof_at.size());
+        dof_at.push_back(nd * a + k);
+      }
+  const int nf = static_cast<int>(dof_at.size());
+  const Eigen::SparseMatrix<double> K = assemble_lattice_stiffness(lat);
+  int bw = 0;
+  for (int c = 0; c < K.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K, c); it; ++it)
+      if (pos[it.row()] >= 0 && pos[c] >= 0) bw = std::max(bw, std::abs(pos[it.row()] - pos[c]));
+  const int w = 2 * bw + 1;
+  std::vector<Quad> A(static_cast<std::size_t>(nf) * w, 0), b(nf, 0);
+  auto at = [&](int i, int j) -> Quad& { return A[static_cast<std::size_t>(i) * w + j - i + bw]; };
+  for (int c = 0; c < K.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K, c); it; ++it)
+      if (pos[it.row()] >= 0 && pos[c] >= 0) at(pos[it.row()], pos[c]) = it.value();
+  for (int a = 0; a < n; ++a) {
+    const double f[3] = {bc.fx[a], bc.fy[a], bc.moment[a]};
+    for (int k = 0; k < nd; ++k)
+      if (pos[nd * a + k] >= 0) b[pos[nd * a + k]] = f[k];
+  }
+  for (int p = 0; p < nf; ++p)
+    for (int i = p + 1; i <= std::min(nf - 1, p + bw); ++i) {
+      const Quad l = at(i, p) / at(p, p);
+      if (l == 0) continue;
+      for (int j = p + 1; j <= std::min(nf - 1, p + bw); ++j) at(i, j) -= l * at(p, j);
+      b[i] -= l * b[p];
+    }
+  for (int i = nf - 1; i >= 0; --i) {
+    for (int j = i + 1; j <= std::min(nf - 1, i + bw); ++j) b[i] -= at(i, j) * b[j];
+    b[i] /= at(i, i);
+  }
+  QuadSolution out;
+  out.d.assign(N, 0);
+  for (int i = 0; i < nf; ++i) out.d[dof_at[i]] = b[i];
+  std::vector<double> row(N, 0.0);
+  for (int c = 0; c < K.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K, c); it; ++it)
+      if (!fixed[it.row()] && !fixed[c])
+        row[it.row()] += std::abs(it.value() * static_cast<double>(out.d[c]));
+  double s = 0;
+  for (double r : row) s += r * r;
+  out.abs_k_abs_d = std::sqrt(s);
+  return out;
+}
+
+// |f_f - K_ff d| / |f_f| of the doubles in d, formed in binary128 (products of doubles are
+// exact there, and the sums lose nothing at this size).
+double quad_relative_residual(const Lattice& lat, const BoundaryConditions& bc,
+                              const StaticSolution& sol) {
+  const int n = lat.n_nodes(), nd = dofs_per_node(lat.model), N = nd * n;
+  std::vector<char> fixed(N, 0);
+  for (const auto& p : bc.prescribed)
+    if (p.dof < nd) fixed[nd * p.node + p.dof] = 1;
+  std::vector<Quad> r(N, 0);
+  std::vector<double> d(N, 0);
+  for (int a = 0; a < n; ++a) {
+    r[nd * a] = bc.fx[a], r[nd * a + 1] = bc.fy[a], d[nd * a] = sol.u[a], d[nd * a + 1] = sol.v[a];
+    if (nd == 3) r[nd * a + 2] = bc.moment[a], d[nd * a + 2] = sol.phi[a];
+  }
+  const Eigen::SparseMatrix<double> K = assemble_lattice_stiffness(lat);
+  for (int c = 0; c < K.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K, c); it; ++it)
+      r[it.row()] -= static_cast<Quad>(it.value()) * d[c];
+  double rr = 0, ff = 0;
+  for (int g = 0; g < N; ++g)
+    if (!fixed[g]) {
+      rr += static_cast<double>(r[g] * r[g]);
+      const double f = g % nd == 0   ? bc.fx[g / nd]
+                       : g % nd == 1 ? bc.fy[g / nd]
+                                     : bc.moment[g / nd];
+      ff += f * f;
+    }
+  return std::sqrt(rr / ff);
+}
+
+// The refined solve returns the exact solution of its system rounded to double: every
+// displacement within round-off of the binary128 answer (the plain LDLT solve misses the tip
+// deflection by 1.1e-8 of itself, 5e7 times this tolerance).
+TEST(StaticSolver, RefinedSolveOfAnUnstructuredCantileverIsTheRoundedExactSolution) {
+  const GmshCantilever c = gmsh_cantilever();
+  ASSERT_EQ(c.mesh.n_nodes(), 2442);
+  const StaticSolution sol = solve_static(c.lat, c.bc);
+  EXPECT_LE(sol.relative_residual, 1e-12);
+  EXPECT_GE(sol.refinement_steps, 1);
+  const QuadSolution ref = quad_reference(c.lat, c.bc);
+  const double eps = std::numeric_limits<double>::epsilon();
+  // Componentwise rounding of the refined hi + lo is at most eps/2 of each value; its own
+  // error (relative residual ~1e-23) adds nothing visible. Checked normwise: eps |d|_inf.
+  double d_max = 0, err_max = 0;
+  for (int a = 0; a < c.mesh.n_nodes(); ++a) {
+    const double got[3] = {sol.u[a], sol.v[a], sol.phi[a]};
+    for (int k = 0; k < 3; ++k) {
+      const Quad exact = ref.d[3 * a + k];
+      d_max = std::max(d_max, std::abs(static_cast<double>(exact)));
+      err_max = std::max(err_max, std::abs(static_cast<double>(got[k] - exact)));
+    }
+  }
+  EXPECT_LE(err_max, eps * d_max);
+  // The tip deflection (mean v over the free end): n rounded values and n - 1 additions in
+  // double, each at most eps/2 of the sum.
+  const auto& right = c.mesh.node_groups.at("right");
+  double tip = 0;
+  Quad tip_exact = 0;
+  for (int a : right) {
+    tip += sol.v[a];
+    tip_exact += ref.d[3 * a + 1];
+  }
+  tip /= right.size();
+  tip_exact /= right.size();
+  EXPECT_NEAR(tip, static_cast<double>(tip_exact),
+              right.size() * eps * std::abs(static_cast<double>(tip_exact)));
+  // The doubles themselves cannot reach the target: their residual, formed exactly, is what
+  // the solver reports, and it is bounded by rounding each value, eps/2 || |K| |d| || / |f|.
+  const double f_norm = 10.0 / std::sqrt(static_cast<double>(right.size()));
+  const double rounded = quad_relative_residual(c.lat, c.bc, sol);
+  EXPECT_NEAR(sol.rounded_relative_residual, rounded, 1e-6 * rounded);
+  EXPECT_LE(rounded, 0.5 * eps * ref.abs_k_abs_d / f_norm);
+}
+
+// Without refinement the LDLT answer is returned with its residual, not hidden: the reported
+// figure is the binary128 residual of the doubles returned, and it is far above the target.
+TEST(StaticSolver, UnrefinedResidualIsReportedHonestly) {
+  const GmshCantilever c = gmsh_cantilever();
+  StaticSolveOptions no_refinement;
+  no_refinement.max_refinement_steps = 0;
+  const StaticSolution sol = solve_static(c.lat, c.bc, no_refinement);
+  EXPECT_EQ(sol.refinement_steps, 0);
+  EXPECT_EQ(sol.relative_residual, sol.unrefined_relative_residual);
+  EXPECT_EQ(sol.relative_residual, sol.rounded_relative_residual);  // lo = 0
+  const double exact = quad_relative_residual(c.lat, c.bc, sol);
+  EXPECT_NEAR(sol.relative_residual, exact, 1e-6 * exact);
+  EXPECT_GT(sol.relative_residual, 1e-12);
+}
+#endif
+
+// A residual above options.fail_residual after refinement is a SolveError that says so.
+TEST(StaticSolver, ResidualAboveTheFailureBoundIsASolveError) {
+  const GmshCantilever c = gmsh_cantilever();
+  StaticSolveOptions strict;
+  strict.max_refinement_steps = 0;  // the LDLT residual, ~1e-7
+  strict.fail_residual = 1e-9;
+  try {
+    solve_static(c.lat, c.bc, strict);
+    FAIL() << "expected a SolveError";
+  } catch (const SolveError& e) {
+    EXPECT_NE(std::string(e.what()).find("did not converge: relative residual"), std::string::npos)
+        << e.what();
   }
 }
 

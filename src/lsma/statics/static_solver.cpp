@@ -232,8 +232,9 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
   Eigen::VectorXd res = residual(Kf, f, hi, lo);
   double rho = relative(res);
   sol.unrefined_relative_residual = rho;
-  // Refinement: d += K_ff^-1 r with the factors at hand. Each step shrinks the error by about
-  // cond(K_ff) eps (1e-8 on the slender beams), so two steps reach the double-double floor.
+  // Refinement: d += K_ff^-1 r with the factors at hand. Each step shrinks the residual by the
+  // factorization's own accuracy (1e-8 on the Gmsh cantilever, 2e-6 at 1600 x 16 cells), so
+  // two or three steps reach the double-double floor.
   const double eps = std::numeric_limits<double>::epsilon();
   bool settled = false;  // the last correction moved the doubles by less than their round-off
   while (sol.refinement_steps < options.max_refinement_steps &&

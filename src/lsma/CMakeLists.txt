@@ -1,4 +1,4 @@
 # Each concern lists its own sources.
-foreach(dir core fem mesh lattice mapping bc statics dynamics fracture io run verify)
+foreach(dir core fem mesh lattice mapping bc statics dynamics fracture io output run verify)
   add_subdirectory(${dir})
 endforeach()

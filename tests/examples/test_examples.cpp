@@ -109,7 +109,7 @@ TEST(Examples, StepLoadOvershootsToTwiceTheStaticDeflection) {
   Deck deck = read_deck(deck_path);
   Deck static_deck = deck;
   static_deck.analysis = AnalysisSpec{};
-  static_deck.loads[0].time = TimeFunction::constant_one();
+  static_deck.loads[0].time = TimeFunctionSpec{};
   Problem ps = build_problem(static_deck);
   const double v_static = run_static(ps).probes.at(0).value;
 

@@ -6,12 +6,15 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 #include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "lsma/core/error.hpp"
 #include "lsma/io/deck.hpp"
+#include "lsma/io/key_table.hpp"
 #include "lsma/run/problem.hpp"
 #include "lsma/run/static_run.hpp"
 
@@ -347,7 +350,7 @@ const std::vector<BadDeck> bad_decks = {
      "[[load]]\nset = \"right\"\ntype = \"traction\"\nfx = 1.0\n",
      11,
      1,
-     {"unknown key 'load[1].fx'"}},
+     {"key 'load[1].fx' is only for type = \"total\" or \"nodal\""}},
     {"MomentWithCstModelIsRefused",
      Level::deck,
      "[model]\nelement = \"cst\"\n[[material]]\nE = 1e9\nnu = 0.25\n"
@@ -381,7 +384,7 @@ const std::vector<BadDeck> bad_decks = {
      "\"nonlinear\"\n",
      12,
      1,
-     {"unknown key 'load[1].fx'"}},
+     {"key 'load[1].fx' is only for type = \"total\" or \"nodal\""}},
     {"LoadStepsBelowOneAreRefused",
      Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
@@ -431,7 +434,7 @@ const std::vector<BadDeck> bad_decks = {
      "[analysis]\ntype = \"static\"\nload_steps = 5\n",
      10,
      1,
-     {"unknown key 'analysis.load_steps'"}},
+     {"key 'analysis.load_steps' is only for type = \"nonlinear\""}},
     {"DuplicateProbeNameIsRefused",
      Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"
@@ -506,7 +509,7 @@ const std::vector<BadDeck> bad_decks = {
      "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = -1e-4\n",
      4,
      19,
-     {"material[1].critical_strain", "must be a finite strain >= 0"}},
+     {"material[1].critical_strain", "must be >= 0 (got -0.0001)", "never breaks"}},
     {"FractureInStaticAnalysisIsRefused",
      Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
@@ -549,7 +552,7 @@ const std::vector<BadDeck> bad_decks = {
      "end_time = 1e-3\n[fracture]\nweibull_modulus = -2\n",
      13,
      19,
-     {"fracture.weibull_modulus", "must be a finite number >= 0"}},
+     {"fracture.weibull_modulus", "must be >= 0"}},
     {"NegativeWeibullSeedIsRefused",
      Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
@@ -682,6 +685,86 @@ const std::vector<BadDeck> bad_decks = {
      12,
      7,
      {"probe[1].set", "two different y"}},
+    // --- keys of another variant, and suggestions ----------------------------------------
+    {"EndTimeInAStaticDeckIsOnlyForDynamic",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[analysis]\ntype = \"static\"\nend_time = 1.0\n",
+     10,
+     1,
+     {"key 'analysis.end_time' is only for type = \"dynamic\""}},
+    // No 'type' at all is the static default, and says so in the same words.
+    {"EndTimeWithoutTypeIsOnlyForDynamic",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[analysis]\nend_time = 1.0\n",
+     9,
+     1,
+     {"key 'analysis.end_time' is only for type = \"dynamic\""}},
+    // A key of two analysis types lists both.
+    {"ToleranceInADynamicDeckNamesBothTypes",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1.0\ntolerance = 1e-8\n",
+     11,
+     1,
+     {"key 'analysis.tolerance' is only for type = \"relaxation\" or \"nonlinear\""}},
+    {"GmshFileInARectangleMeshIsOnlyForGmsh",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\nfile = \"a.msh\"\n",
+     8,
+     1,
+     {"key 'mesh.file' is only for kind = \"gmsh\""}},
+    {"RampEndOfAStepIsOnlyForRamp",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[load]]\nset = \"right\"\nfy = 1.0\ntime = { kind = \"step\", t1 = 1e-3 }\n",
+     11,
+     25,
+     {"key 'load[1].time.t1' is only for kind = \"ramp\""}},
+    {"MisspeltModelKeyGetsASuggestion",
+     Level::deck,
+     "[model]\nthicknes = 2\n",
+     2,
+     1,
+     {"unknown key 'model.thicknes': did you mean 'model.thickness'?"}},
+    {"SwappedLettersGetASuggestion",
+     Level::deck,
+     "titel = \"x\"\n[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n",
+     1,
+     1,
+     {"unknown key 'titel': did you mean 'title'?"}},
+    // Suggestions come from the keys of the deck's own analysis type.
+    {"MisspeltDynamicKeyGetsASuggestion",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1.0\nmass_dampng = 1.0\n",
+     11,
+     1,
+     {"unknown key 'analysis.mass_dampng': did you mean 'analysis.mass_damping'?"}},
+    {"MisspeltTableGetsASuggestion",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[suport]]\nset = \"left\"\nfix = [\"u\"]\n",
+     8,
+     3,
+     {"unknown key 'suport': did you mean 'support'?"}},
+    {"RangeRefusalQuotesTheValue",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[analysis]\ntype = \"relaxation\"\ntolerance = 2\n",
+     10,
+     13,
+     {"key 'analysis.tolerance': must lie in (0, 1) (got 2)"}},
 };
 
 class DeckErrors : public ::testing::TestWithParam<BadDeck> {};
@@ -730,9 +813,9 @@ TEST(DeckDefaults, MinimalDeckGetsTheDocumentedDefaults) {
   EXPECT_EQ(d.plane, lsma::PlaneState::stress);
   EXPECT_EQ(d.thickness, 1.0);
   ASSERT_EQ(d.materials.size(), 1u);
-  EXPECT_EQ(d.materials[0].material.name, "material1");
+  EXPECT_EQ(d.materials[0].name, "material1");
   EXPECT_EQ(d.materials[0].region, "");
-  EXPECT_EQ(d.materials[0].material.density, 0.0);
+  EXPECT_EQ(d.materials[0].density, 0.0);
   EXPECT_EQ(d.mesh.kind, lsma::MeshSpec::Kind::rectangle);
   EXPECT_EQ(d.mesh.rectangle.x0, 0.0);
   EXPECT_EQ(d.mesh.rectangle.y0, 0.0);
@@ -791,7 +874,7 @@ TEST(DeckDefaults, LargeIntegerModulusIsReadAsANumber) {
       "[[material]]\nE = 9007199254740993\nnu = 0.25\n"
       "[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = [1, 1]\n",
       "good.toml");
-  EXPECT_DOUBLE_EQ(d.materials[0].material.E, 9007199254740993.0);
+  EXPECT_DOUBLE_EQ(d.materials[0].E, 9007199254740993.0);
 }
 
 TEST(DeckDefaults, FixAndValuesCombinePerDof) {
@@ -840,6 +923,132 @@ TEST(DeckProblem, OptIsAcceptedAndSolvesWithoutAPhiSupport) {
   lsma::Problem p = lsma::build_problem(d);
   const lsma::StaticRun run = lsma::run_static(p);
   EXPECT_LT(run.solution.relative_residual, 1e-10);
+}
+
+// --- suggestions only when close and unambiguous ----------------------------------------
+
+std::string refusal(const std::string& toml) {
+  try {
+    (void)lsma::parse_deck(toml, "bad.toml");
+  } catch (const lsma::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DeckSuggestions, AFarOffKeyGetsNone) {
+  const std::string m = refusal("[[material]]\nE = 1e9\nnu = 0.25\nrho = 7800\n");
+  EXPECT_NE(m.find("unknown key 'material[1].rho'"), std::string::npos) << m;
+  EXPECT_EQ(m.find("did you mean"), std::string::npos) << m;
+}
+
+// 'w' is one edit from both 'u' and 'v': naming either would be a guess.
+TEST(DeckSuggestions, ATieGetsNone) {
+  const std::string m =
+      refusal(std::string(minimal_deck) + "[[support]]\nset = \"left\"\nu = 0.0\nw = 0.0\n");
+  EXPECT_NE(m.find("unknown key 'support[1].w'"), std::string::npos) << m;
+  EXPECT_EQ(m.find("did you mean"), std::string::npos) << m;
+}
+
+TEST(DeckSuggestions, ClosestNameKeepsShortNamesToOneEdit) {
+  EXPECT_EQ(lsma::closest_name("thicknes", {"element", "plane", "thickness"}), "thickness");
+  EXPECT_EQ(lsma::closest_name("titel", {"title", "model"}), "title");
+  EXPECT_EQ(lsma::closest_name("xy", {"u", "v", "phi"}), "");  // two edits from a short name
+  EXPECT_EQ(lsma::closest_name("phy", {"u", "v", "phi"}), "phi");
+  EXPECT_EQ(lsma::closest_name("criterion", {"measure", "contact"}), "");
+}
+
+// --- the key tables against the vocabulary and the docs ---------------------------------
+
+// Every word of a row's only_for must be a value of its section's switch, or the key could
+// never be read.
+TEST(DeckKeyTables, OnlyForNamesValuesOfTheSwitch) {
+  for (const auto& section : lsma::deck_sections())
+    for (const auto& key : section.keys) {
+      std::istringstream words{std::string(key.only_for)};
+      for (std::string w; words >> w;) {
+        bool known = false;
+        if (section.switch_key.empty())
+          known = false;
+        else if (section.heading == "`[analysis]`")
+          known = lsma::parse_name<lsma::AnalysisType>(w).has_value();
+        else if (section.heading == "`[[load]]`")
+          known = lsma::parse_name<lsma::LoadKind>(w).has_value();
+        else if (section.heading == "`[mesh]`")
+          known = lsma::parse_name<lsma::MeshKind>(w).has_value();
+        else if (section.heading == "Time functions")
+          known = lsma::parse_name<lsma::TimeFunctionKind>(w).has_value();
+        EXPECT_TRUE(known) << section.heading << " key " << key.name << ": \"" << w << "\"";
+      }
+      EXPECT_FALSE(key.doc.empty()) << section.heading << " key " << key.name;
+    }
+}
+
+// docs/deck.md is written by hand: each key of each table must appear, as `key`, under the
+// section's heading (up to the next heading of the same level).
+TEST(DeckKeyTables, DocsListEveryKey) {
+  std::ifstream in(LSMA_SOURCE_DIR "/docs/deck.md");
+  ASSERT_TRUE(in) << "docs/deck.md";
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  for (const auto& section : lsma::deck_sections()) {
+    std::string heading = "\n## ";
+    heading += section.heading;
+    const std::size_t begin = doc.find(heading);
+    ASSERT_NE(begin, std::string::npos) << "no heading " << heading;
+    const std::size_t end = doc.find("\n## ", begin + heading.size());
+    const std::string part = doc.substr(begin, end - begin);
+    for (const auto& key : section.keys) {
+      std::string quoted(1, '`');
+      quoted.append(key.name).push_back('`');
+      EXPECT_NE(part.find(quoted), std::string::npos)
+          << "docs/deck.md, " << section.heading << ": key " << quoted << " not documented";
+    }
+  }
+}
+
+// Every name of the vocabulary reads back as its value, and no name is used twice.
+template <lsma::NamedEnum E>
+void expect_round_trip() {
+  std::vector<std::string_view> seen;
+  for (const auto& n : lsma::Vocabulary<E>::names) {
+    EXPECT_EQ(lsma::parse_name<E>(n.name), n.value) << n.name;
+    EXPECT_EQ(lsma::name_of(n.value), n.name);
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), n.name), 0) << n.name;
+    seen.push_back(n.name);
+  }
+  EXPECT_FALSE(lsma::parse_name<E>("no such name").has_value());
+}
+
+TEST(Vocabulary, EveryNameReadsBackAsItsValue) {
+  expect_round_trip<lsma::ElementModel>();
+  expect_round_trip<lsma::PlaneState>();
+  expect_round_trip<lsma::MeshKind>();
+  expect_round_trip<lsma::DiagonalPattern>();
+  expect_round_trip<lsma::SetKind>();
+  expect_round_trip<lsma::Dof>();
+  expect_round_trip<lsma::LoadKind>();
+  expect_round_trip<lsma::TimeFunctionKind>();
+  expect_round_trip<lsma::MotionKind>();
+  expect_round_trip<lsma::AnalysisType>();
+  expect_round_trip<lsma::NonlinearForces>();
+  expect_round_trip<lsma::StrainMeasure>();
+  expect_round_trip<lsma::ProbeQuantity>();
+  expect_round_trip<lsma::ProbeStat>();
+  EXPECT_EQ(lsma::name_list<lsma::ElementModel>(), "\"lsma\", \"cst\", \"born\", \"opt\"");
+}
+
+// The split of max_iterations: relaxation and Newton each keep their own default.
+TEST(DeckDefaults, MaxIterationsDefaultPerAnalysisType) {
+  const auto relax = lsma::parse_deck(
+      std::string(minimal_deck) + "[analysis]\ntype = \"relaxation\"\n", "good.toml");
+  EXPECT_EQ(relax.resolved()["analysis"]["max_iterations"], 1000000);
+  const auto newton = lsma::parse_deck(
+      std::string(minimal_deck) + "[analysis]\ntype = \"nonlinear\"\n", "good.toml");
+  EXPECT_EQ(newton.resolved()["analysis"]["max_iterations"], 25);
+  EXPECT_EQ(newton.resolved()["analysis"]["load_steps"], 10);
+  EXPECT_EQ(newton.resolved()["analysis"].count("end_time"), 0u);
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ double fe_tip_deflection(const CantileverCase& c) {
   fe.model = c.model;
   fe.plane = PlaneState::stress;
   fe.thickness = deck.thickness;
-  fe.region_material = {deck.materials[0].material};
+  fe.region_material = region_materials(deck, mesh);
   const Eigen::SparseMatrix<double> K = assemble_fe_stiffness(mesh, fe);
   const int nd = dofs_per_node(c.model), N = nd * mesh.n_nodes();
   std::vector<int> keep;

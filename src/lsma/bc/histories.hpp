@@ -19,7 +19,8 @@ struct TimedLoad {
 ///   displacement: d(t) = d(0) + amplitude (fn(t) - fn(0))
 ///   velocity:     d(t) = d(0) + amplitude * integral_0^t fn,   v(t) = amplitude fn(t).
 struct PrescribedMotion {
-  enum class Kind { displacement, velocity } kind = Kind::displacement;
+  using Kind = MotionKind;  // core/vocabulary.hpp
+  Kind kind = Kind::displacement;
   std::vector<int> nodes;
   int dof = 0;
   double amplitude = 0.0;

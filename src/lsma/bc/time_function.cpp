@@ -5,20 +5,6 @@
 
 namespace lsma {
 
-std::string to_string(TimeFunction::Kind k) {
-  switch (k) {
-    case TimeFunction::Kind::constant:
-      return "constant";
-    case TimeFunction::Kind::ramp:
-      return "ramp";
-    case TimeFunction::Kind::step:
-      return "step";
-    case TimeFunction::Kind::table:
-      return "table";
-  }
-  return "?";
-}
-
 double TimeFunction::operator()(double t) const {
   switch (kind) {
     case Kind::constant:

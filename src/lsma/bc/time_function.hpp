@@ -6,10 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "lsma/core/vocabulary.hpp"
+
 namespace lsma {
 
 struct TimeFunction {
-  enum class Kind { constant, ramp, step, table } kind = Kind::constant;
+  using Kind = TimeFunctionKind;  // core/vocabulary.hpp
+  Kind kind = Kind::constant;
   double t0 = 0.0, t1 = 0.0;  // ramp: 0 before t0, linear to 1 at t1, 1 after; step: 1 from t0 [s]
   std::vector<double> times, values;  // table: strictly increasing times [s]; held constant outside
 
@@ -24,7 +27,5 @@ struct TimeFunction {
     return {Kind::table, 0.0, 0.0, std::move(t), std::move(v)};
   }
 };
-
-std::string to_string(TimeFunction::Kind k);
 
 }  // namespace lsma

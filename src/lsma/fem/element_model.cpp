@@ -4,31 +4,7 @@
 
 namespace lsma {
 
-std::string to_string(ElementModel m) {
-  switch (m) {
-    case ElementModel::lsma:
-      return "lsma";
-    case ElementModel::cst:
-      return "cst";
-    case ElementModel::born:
-      return "born";
-    case ElementModel::opt:
-      return "opt";
-  }
-  return "?";
-}
-
-std::optional<ElementModel> parse_element_model(std::string_view name) {
-  if (name == "lsma") return ElementModel::lsma;
-  if (name == "cst") return ElementModel::cst;
-  if (name == "born") return ElementModel::born;
-  if (name == "opt") return ElementModel::opt;
-  return std::nullopt;
-}
-
-int dofs_per_node(ElementModel m) {
-  return m == ElementModel::lsma || m == ElementModel::opt ? 3 : 2;
-}
+int dofs_per_node(ElementModel m) { return has_rotation(m) ? 3 : 2; }
 
 Matrix9d element_stiffness_3dof(ElementModel m, const Corners& c, const Eigen::Matrix3d& D,
                                 double thickness) {

@@ -11,19 +11,15 @@
 #include <string>
 #include <string_view>
 
+#include "lsma/core/vocabulary.hpp"
 #include "lsma/fem/elements.hpp"
 
 namespace lsma {
 
-enum class ElementModel { lsma, cst, born, opt };
-
-std::string to_string(ElementModel m);
-std::optional<ElementModel> parse_element_model(std::string_view name);
+// ElementModel, its names and has_rotation are in core/vocabulary.hpp.
 
 /// Active DOFs per node in the FE model: 3 (u, v, phi) for lsma and opt, 2 (u, v) for cst and born.
 int dofs_per_node(ElementModel m);
-/// Whether phi is a degree of freedom of the model.
-inline bool has_rotation(ElementModel m) { return dofs_per_node(m) == 3; }
 /// Whether the element's uniform-phi mode (u = v = 0, phi = c) carries energy (opt). Then the
 /// block rows of K do not sum to zero (paper Eq. 19 fails), and the springs reproduce K d only
 /// if each end measures the relative displacement in a frame turned by its own phi (spec §8,

@@ -4,8 +4,6 @@
 
 namespace lsma {
 
-std::string to_string(PlaneState p) { return p == PlaneState::stress ? "stress" : "strain"; }
-
 bool poisson_ratio_admissible(double nu, PlaneState p) {
   if (!std::isfinite(nu) || nu <= -1.0) return false;
   return p == PlaneState::stress ? nu <= 0.5 : nu < 0.5;

@@ -4,12 +4,11 @@
 #include <Eigen/Dense>
 #include <string>
 
+#include "lsma/core/vocabulary.hpp"
+
 namespace lsma {
 
-enum class PlaneState { stress, strain };
-
-/// "stress" / "strain"
-std::string to_string(PlaneState p);
+// PlaneState and its names are in core/vocabulary.hpp.
 
 /// Isotropic material. Units: E [Pa], density [kg/m^3]. critical_strain: the tensile
 /// strain eps_t at which its springs break (spec §6); 0 = they never break.

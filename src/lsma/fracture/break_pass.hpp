@@ -22,13 +22,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "lsma/core/vocabulary.hpp"
 #include "lsma/fracture/break_event.hpp"
 #include "lsma/lattice/lattice.hpp"
 #include "lsma/mesh/tri_mesh.hpp"
 
 namespace lsma {
 
-enum class StrainMeasure { normal, principal };
+// StrainMeasure and its names are in core/vocabulary.hpp.
 
 /// The event of spring s breaking (its reference midpoint from the lattice).
 BreakEvent make_break_event(const Lattice& lat, int s, double time, long step, double strain,

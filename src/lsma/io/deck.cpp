@@ -1,110 +1,272 @@
 #include "lsma/io/deck.hpp"
 
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "lsma/io/key_table.hpp"
 #include "lsma/io/toml_reader.hpp"
 
 namespace lsma {
-
-std::string to_string(ProbeSpec::Quantity q) {
-  switch (q) {
-    case ProbeSpec::Quantity::u:
-      return "u";
-    case ProbeSpec::Quantity::v:
-      return "v";
-    case ProbeSpec::Quantity::phi:
-      return "phi";
-    case ProbeSpec::Quantity::section_rotation:
-      return "section_rotation";
-  }
-  return "?";
-}
-
-std::string to_string(ProbeSpec::Stat s) {
-  switch (s) {
-    case ProbeSpec::Stat::mean:
-      return "mean";
-    case ProbeSpec::Stat::min:
-      return "min";
-    case ProbeSpec::Stat::max:
-      return "max";
-  }
-  return "?";
-}
-
-std::string to_string(LoadSpec::Kind k) {
-  switch (k) {
-    case LoadSpec::Kind::total:
-      return "total";
-    case LoadSpec::Kind::nodal:
-      return "nodal";
-    case LoadSpec::Kind::traction:
-      return "traction";
-    case LoadSpec::Kind::follower:
-      return "follower";
-  }
-  return "?";
-}
-
-std::string to_string(AnalysisSpec::Kind k) {
-  switch (k) {
-    case AnalysisSpec::Kind::static_solve:
-      return "static";
-    case AnalysisSpec::Kind::dynamic:
-      return "dynamic";
-    case AnalysisSpec::Kind::relaxation:
-      return "relaxation";
-    case AnalysisSpec::Kind::nonlinear:
-      return "nonlinear";
-  }
-  return "?";
-}
-
-std::string to_string(AnalysisSpec::Forces f) {
-  return f == AnalysisSpec::Forces::element ? "element" : "node_frame";
-}
-
-nlohmann::json to_json(const TimeFunction& f) {
-  nlohmann::json j = {{"kind", to_string(f.kind)}};
-  if (f.kind == TimeFunction::Kind::ramp) {
-    j["t0"] = f.t0;
-    j["t1"] = f.t1;
-  }
-  if (f.kind == TimeFunction::Kind::step) j["t0"] = f.t0;
-  if (f.kind == TimeFunction::Kind::table) {
-    j["times"] = f.times;
-    j["values"] = f.values;
-  }
-  return j;
-}
 
 namespace {
 
 constexpr long long max_lattice_points = 50'000'000;  // keeps ids in int and memory sane
 
-// A value echoed in a message as the user wrote it, near enough: std::to_string's fixed six
-// decimals would print nu = 0.5000001 as "0.500000" and E = -1e-9 as "-0.000000".
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
+// --- the key tables, one per section (docs/deck.md explains each key at length) -----------
+
+const std::vector<Key<Deck>>& top_keys() {
+  static const std::vector<Key<Deck>> k = {
+      {"title", &Deck::title, "free text, echoed into summary.json"},
+      {"model", {}, "[model]: element, plane state, thickness"},
+      {"material", {}, "[[material]]: one per region, or a default"},
+      {"mesh", {}, "[mesh]: a generated rectangle or a Gmsh file"},
+      {"sets", {}, "[sets.NAME]: named node sets"},
+      {"support", {}, "[[support]]: prescribed DOFs"},
+      {"load", {}, "[[load]]: forces, tractions, follower loads"},
+      {"probe", {}, "[[probe]]: numbers reported in summary.json"},
+      {"motion", {}, "[[motion]]: driven DOFs of a dynamic analysis"},
+      {"analysis", {}, "[analysis]: which analysis, and its settings"},
+      {"fracture", {}, "[fracture]: spring breaking"},
+      {"output", {}, "[output]: which files are written"},
+  };
+  return k;
+}
+
+const std::vector<Key<Deck>>& model_keys() {
+  static const std::vector<Key<Deck>> k = {
+      {"element", &Deck::model, "element the springs are mapped from"},
+      {"plane", &Deck::plane, "plane state of the elasticity matrix; decides the admissible nu"},
+      {"thickness", &Deck::thickness, "out-of-plane thickness [m]", {}, false, above(0)},
+  };
+  return k;
+}
+
+const std::vector<Key<MaterialSpec>>& material_keys() {
+  static const std::vector<Key<MaterialSpec>> k = {
+      {"name", &MaterialSpec::name, "label in summary.json (default: the region, or material<k>)"},
+      {"region", &MaterialSpec::region, "mesh region it applies to (absent: the default)"},
+      {"E", &MaterialSpec::E, "Young's modulus [Pa]", {}, true, above(0)},
+      // The bound depends on the plane state: checked by hand in read_materials.
+      {"nu", &MaterialSpec::nu, "Poisson's ratio", {}, true},
+      {"density", &MaterialSpec::density, "mass density [kg/m^3]", {}, false, at_least(0)},
+      {"critical_strain",
+       &MaterialSpec::critical_strain,
+       "tensile strain at which its springs break",
+       {},
+       false,
+       at_least(0),
+       "0: the material never breaks"},
+  };
+  return k;
+}
+
+const std::vector<Key<MeshSpec>>& mesh_keys() {
+  static const std::vector<Key<MeshSpec>> k = {
+      {"kind", &MeshSpec::kind, "a generated rectangle or a Gmsh file", {}, true},
+      {"file", {}, "Gmsh .msh file, relative to the deck's folder", "gmsh"},
+      {"size", {}, "side lengths [lx, ly] [m], both > 0", "rectangle"},
+      {"origin", {}, "lower-left corner [x0, y0] [m]", "rectangle"},
+      {"cells", {}, "cells along x and y (or 'points')", "rectangle"},
+      {"points", {}, "lattice points along x and y (or 'cells')", "rectangle"},
+      {"diagonal", {}, "how each cell is cut", "rectangle"},
+  };
+  return k;
+}
+
+const std::vector<Key<NodeSetSpec>>& set_keys() {
+  static const std::vector<Key<NodeSetSpec>> k = {
+      {"group", {}, "the points of a mesh group"},
+      {"box", {}, "the points in [xmin, ymin, xmax, ymax] [m]"},
+      {"nearest", {}, "the one point nearest to [x, y] [m]"},
+  };
+  return k;
+}
+
+const std::vector<Key<SupportSpec>>& support_keys() {
+  static const std::vector<Key<SupportSpec>> k = {
+      {"set", {}, "points supported"},
+      {"fix", {}, "DOFs held at 0"},
+      {"u", {}, "prescribed displacement in x [m]"},
+      {"v", {}, "prescribed displacement in y [m]"},
+      {"phi", {}, "prescribed rotation [rad]"},
+  };
+  return k;
+}
+
+const std::vector<Key<LoadSpec>>& load_keys() {
+  static const std::vector<Key<LoadSpec>> k = {
+      {"set", {}, "points loaded"},
+      {"type", &LoadSpec::kind, "how the load is applied"},
+      {"fx", &LoadSpec::fx, "force in x [N]", "total nodal"},
+      {"fy", &LoadSpec::fy, "force in y [N]", "total nodal"},
+      {"moment", &LoadSpec::moment, "moment about z [N m]", "total nodal"},
+      {"tx", &LoadSpec::tx, "traction in x [Pa]", "traction"},
+      {"ty", &LoadSpec::ty, "traction in y [Pa]", "traction"},
+      {"q", &LoadSpec::q, "line load along the current outward normal [N/m]", "follower", true},
+      {"time", {}, "time function scaling the load in a dynamic analysis"},
+  };
+  return k;
+}
+
+const std::vector<Key<TimeFunctionSpec>>& time_keys() {
+  static const std::vector<Key<TimeFunctionSpec>> k = {
+      {"kind", &TimeFunctionSpec::kind, "the shape of the history", {}, true},
+      {"t0", &TimeFunctionSpec::t0, "start [s]", "ramp step"},
+      {"t1", &TimeFunctionSpec::t1, "end of the ramp [s], > t0", "ramp", true},
+      {"times", {}, "strictly increasing times [s]", "table"},
+      {"values", {}, "one value per time", "table"},
+  };
+  return k;
+}
+
+const std::vector<Key<MotionSpec>>& motion_keys() {
+  static const std::vector<Key<MotionSpec>> k = {
+      {"set", {}, "points driven"},
+      {"dof", &MotionSpec::dof, "the DOF driven", {}, true},
+      {"kind", &MotionSpec::kind, "whether the history gives the velocity or the displacement"},
+      {"value", &MotionSpec::value, "amplitude [m/s, rad/s, m or rad]", {}, true},
+      {"time", {}, "time function: the shape of the history"},
+  };
+  return k;
+}
+
+const std::vector<Key<ProbeSpec>>& probe_keys() {
+  static const std::vector<Key<ProbeSpec>> k = {
+      {"name", &ProbeSpec::name, "key in summary.json probes; non-empty, unique", {}, true},
+      {"set", {}, "points evaluated"},
+      {"quantity",
+       &ProbeSpec::quantity,
+       "u, v [m], phi [rad] or the section rotation [rad]",
+       {},
+       true},
+      {"stat", &ProbeSpec::stat, "statistic over the set"},
+  };
+  return k;
+}
+
+const std::vector<Key<AnalysisSpec>>& analysis_keys() {
+  static const std::vector<Key<AnalysisSpec>> k = {
+      {"type", &AnalysisSpec::kind, "which analysis"},
+  };
+  return k;
+}
+
+const std::vector<Key<DynamicSpec>>& dynamic_keys() {
+  static const std::vector<Key<DynamicSpec>> k = {
+      {"end_time", &DynamicSpec::end_time, "simulated time [s]", "dynamic", true, above(0)},
+      {"dt", &DynamicSpec::dt, "time step [s] (default 0.9 x the stable limit)", "dynamic", false,
+       above(0), "omit it for 0.9 x the stable limit"},
+      {"mass_damping", &DynamicSpec::mass_damping, "alpha [1/s] of the damping force -alpha m v",
+       "dynamic", false, at_least(0)},
+  };
+  return k;
+}
+
+const std::vector<Key<RelaxationSpec>>& relaxation_keys() {
+  static const std::vector<Key<RelaxationSpec>> k = {
+      {"tolerance",
+       &RelaxationSpec::tolerance,
+       "relative force residual to stop at",
+       "relaxation",
+       false,
+       {0, 1, true, true}},
+      {"max_iterations", &RelaxationSpec::max_iterations, "iterations before a solve error",
+       "relaxation", false, at_least(1)},
+  };
+  return k;
+}
+
+const std::vector<Key<NonlinearSpec>>& nonlinear_keys() {
+  static const std::vector<Key<NonlinearSpec>> k = {
+      {"load_steps", &NonlinearSpec::load_steps, "equal load-factor steps to the full load",
+       "nonlinear", false, at_least(1)},
+      {"forces", &NonlinearSpec::forces, "the objective spring forces Newton uses", "nonlinear"},
+      {"tolerance",
+       &NonlinearSpec::tolerance,
+       "relative residual of each Newton solve",
+       "nonlinear",
+       false,
+       {0, 1, true, true}},
+      {"max_iterations",
+       &NonlinearSpec::max_iterations,
+       "Newton iterations per solve",
+       "nonlinear",
+       false,
+       {1, 100000},
+       "Newton iterations per solve"},
+  };
+  return k;
+}
+
+std::vector<KeyInfo> analysis_infos() {
+  std::vector<KeyInfo> all = key_infos(analysis_keys());
+  for (const auto& k : key_infos(dynamic_keys())) all.push_back(k);
+  for (const auto& k : key_infos(relaxation_keys())) all.push_back(k);
+  for (const auto& k : key_infos(nonlinear_keys())) all.push_back(k);
+  return all;
+}
+
+const std::vector<Key<FractureSpec>>& fracture_keys() {
+  static const std::vector<Key<FractureSpec>> k = {
+      {"measure", &FractureSpec::measure, "strain that must pass the critical strain"},
+      {"bonded_interfaces", &FractureSpec::bonded_interfaces,
+       "springs between two materials never break"},
+      {"weibull_modulus",
+       &FractureSpec::weibull_modulus,
+       "Weibull modulus of the spring strengths (0: uniform)",
+       {},
+       false,
+       at_least(0),
+       "0: every spring of a material has its critical_strain"},
+      {"weibull_seed",
+       &FractureSpec::weibull_seed,
+       "seed of the strength field",
+       {},
+       false,
+       at_least(0)},
+      {"contact", &FractureSpec::contact, "broken springs in compression push their ends apart"},
+  };
+  return k;
+}
+
+const std::vector<Key<OutputSpec>>& output_keys() {
+  static const std::vector<Key<OutputSpec>> k = {
+      {"vtu", &OutputSpec::vtu, "write lattice.vtu (dynamic: frames)"},
+      {"vtu_interval",
+       &OutputSpec::vtu_interval,
+       "dynamic: steps between VTU frames (0: the final state only)",
+       {},
+       false,
+       at_least(0)},
+      {"csv_interval",
+       &OutputSpec::csv_interval,
+       "dynamic: steps between rows of timeseries.csv",
+       {},
+       false,
+       at_least(1)},
+  };
+  return k;
+}
+
+// --- readers --------------------------------------------------------------------------------
+
+// The value of key named by the vocabulary of E, or nullopt when absent.
+template <NamedEnum E>
+std::optional<E> read_name(const TomlTable& t, const std::string& key) {
+  const auto s = t.string(key);
+  if (!s) return std::nullopt;
+  const auto v = parse_name<E>(*s);
+  if (!v) t.fail(key, "\"" + *s + "\" is not one of " + name_list<E>());
+  return v;
 }
 
 void read_model(const TomlTable& root, Deck& deck) {
   const auto t = root.table("model");
   if (!t) return;  // all defaults
-  if (auto e = t->choice("element", {"lsma", "cst", "born", "opt"}))
-    deck.model = *parse_element_model(*e);
-  if (auto p = t->choice("plane", {"stress", "strain"}))
-    deck.plane = *p == "stress" ? PlaneState::stress : PlaneState::strain;
-  deck.thickness = t->number("thickness", deck.thickness);
-  if (deck.thickness <= 0) t->fail("thickness", "must be > 0 (got " + num(deck.thickness) + ")");
-  t->finish();
+  read_keys(*t, model_keys(), "", deck);
+  finish_section(*t, key_infos(model_keys()), "", "");
 }
 
 void read_materials(const TomlTable& root, Deck& deck) {
@@ -116,30 +278,20 @@ void read_materials(const TomlTable& root, Deck& deck) {
     const TomlTable& t = list[k];
     MaterialSpec m;
     m.pos = t.table_pos();
-    m.region = t.string("region").value_or("");
-    m.material.name =
-        t.string("name").value_or(m.region.empty() ? "material" + std::to_string(k + 1) : m.region);
-    m.material.E = t.required_number("E");
-    if (m.material.E <= 0)
-      t.fail("E", "Young's modulus must be > 0 (got " + num(m.material.E) + ")");
-    m.material.nu = t.required_number("nu");
-    if (!poisson_ratio_admissible(m.material.nu, deck.plane))
-      t.fail("nu", "Poisson's ratio " + num(m.material.nu) + " is outside " +
-                       (deck.plane == PlaneState::stress ? "(-1, 0.5] for plane stress"
-                                                         : "(-1, 0.5) for plane strain"));
-    m.material.density = t.number("density", 0.0);
-    if (m.material.density < 0) t.fail("density", "must be >= 0");
-    m.material.critical_strain = t.number("critical_strain", 0.0);
-    if (!(m.material.critical_strain >= 0) || std::isinf(m.material.critical_strain))
-      t.fail("critical_strain",
-             "must be a finite strain >= 0 (0: the material never breaks), got " +
-                 num(m.material.critical_strain));
+    read_keys(t, material_keys(), "", m);
+    if (!t.has("name")) m.name = m.region.empty() ? "material" + std::to_string(k + 1) : m.region;
+    // The bound of fem's poisson_ratio_admissible: D finite and positive definite, and a 3D
+    // isotropic solid (nu <= 0.5; strictly below in plane strain, where D is singular there).
+    const bool stress = deck.plane == PlaneState::stress;
+    if (!(m.nu > -1 && (stress ? m.nu <= 0.5 : m.nu < 0.5)))
+      t.fail("nu", "Poisson's ratio " + num(m.nu) + " is outside " +
+                       (stress ? "(-1, 0.5] for plane stress" : "(-1, 0.5) for plane strain"));
     if (!regions.insert(m.region).second)
       t.fail(t.has("region") ? "region" : "E",
              m.region.empty()
                  ? "a second material without 'region': only one default material is allowed"
                  : "region \"" + m.region + "\" already has a material");
-    t.finish();
+    finish_section(t, key_infos(material_keys()), "", "");
     deck.materials.push_back(m);
   }
 }
@@ -149,10 +301,8 @@ void read_mesh(const TomlTable& root, Deck& deck) {
   if (!t) throw InputError(root.table_pos(), "missing [mesh] table");
   MeshSpec& m = deck.mesh;
   m.pos = t->table_pos();
-  const auto kind = t->choice("kind", {"rectangle", "gmsh"});
-  if (!kind) t->fail("kind", "missing (\"rectangle\" or \"gmsh\")");
-  if (*kind == "gmsh") {
-    m.kind = MeshSpec::Kind::gmsh;
+  read_keys(*t, mesh_keys(), "", m);
+  if (m.kind == MeshKind::gmsh) {
     const std::string file = t->required_string("file");
     m.file_pos = t->pos("file");
     std::filesystem::path p(file);
@@ -162,7 +312,6 @@ void read_mesh(const TomlTable& root, Deck& deck) {
     if (!std::filesystem::is_regular_file(m.file))
       t->fail("file", "mesh file \"" + m.file + "\" does not exist");
   } else {
-    m.kind = MeshSpec::Kind::rectangle;
     auto& r = m.rectangle;
     if (auto o = t->numbers<2>("origin")) {
       r.x0 = (*o)[0];
@@ -188,10 +337,9 @@ void read_mesh(const TomlTable& root, Deck& deck) {
     r.nx = static_cast<int>(has_points ? counts[0] - 1 : counts[0]);
     r.ny = static_cast<int>(has_points ? counts[1] - 1 : counts[1]);
     m.count_reading = key;
-    if (auto d = t->choice("diagonal", {"one-way", "alternating", "crossed"}))
-      r.diagonal = *parse_diagonal_pattern(*d);
+    if (auto d = read_name<DiagonalPattern>(*t, "diagonal")) r.diagonal = *d;
   }
-  t->finish();
+  finish_section(*t, key_infos(mesh_keys()), "kind", to_string(m.kind));
 }
 
 void read_sets(const TomlTable& root, Deck& deck) {
@@ -203,13 +351,13 @@ void read_sets(const TomlTable& root, Deck& deck) {
     spec.name = name;
     int selectors = 0;
     if (s->has("group")) {
-      spec.kind = NodeSetSpec::Kind::group;
+      spec.kind = SetKind::group;
       spec.group = *s->string("group");
       spec.pos = s->pos("group");
       ++selectors;
     }
     if (s->has("box")) {
-      spec.kind = NodeSetSpec::Kind::box;
+      spec.kind = SetKind::box;
       spec.box = *s->numbers<4>("box");
       spec.pos = s->pos("box");
       if (spec.box[0] > spec.box[2] || spec.box[1] > spec.box[3])
@@ -217,18 +365,18 @@ void read_sets(const TomlTable& root, Deck& deck) {
       ++selectors;
     }
     if (s->has("nearest")) {
-      spec.kind = NodeSetSpec::Kind::nearest;
+      spec.kind = SetKind::nearest;
       spec.point = *s->numbers<2>("nearest");
       spec.pos = s->pos("nearest");
       ++selectors;
     }
+    finish_section(*s, key_infos(set_keys()), "", "");
     if (selectors != 1)
       throw InputError(s->table_pos(),
                        "set '" + s->path() + "': give exactly one of 'group', 'box' or 'nearest'");
-    s->finish();
     deck.sets.push_back(spec);
   }
-  t->finish();
+  t->finish();  // every key of [sets] was read as a set
 }
 
 SetRef read_set_ref(const TomlTable& t) { return SetRef{t.required_string("set"), t.pos("set")}; }
@@ -237,50 +385,49 @@ void read_supports(const TomlTable& root, Deck& deck) {
   for (const TomlTable& t : root.table_array("support")) {
     SupportSpec s;
     s.set = read_set_ref(t);
-    const char* dof_names[3] = {"u", "v", "phi"};
-    for (int k = 0; k < 3; ++k) s.value[k] = t.number(dof_names[k]);
+    for (const auto& d : Vocabulary<Dof>::names)
+      s.value[static_cast<int>(d.value)] = t.number(std::string(d.name));
     if (auto fix = t.strings("fix")) {
       for (const std::string& d : *fix) {
-        int k = d == "u" ? 0 : d == "v" ? 1 : d == "phi" ? 2 : -1;
-        if (k < 0) t.fail("fix", "\"" + d + "\" is not one of \"u\", \"v\", \"phi\"");
-        if (s.value[k] && *s.value[k] != 0.0)
-          t.fail("fix", "\"" + d + "\" is both fixed and given the value " + num(*s.value[k]));
-        s.value[k] = 0.0;
+        const auto dof = parse_name<Dof>(d);
+        if (!dof) t.fail("fix", "\"" + d + "\" is not one of " + name_list<Dof>());
+        auto& value = s.value[static_cast<int>(*dof)];
+        if (value && *value != 0.0)
+          t.fail("fix", "\"" + d + "\" is both fixed and given the value " + num(*value));
+        value = 0.0;
       }
     }
     if (!s.value[0] && !s.value[1] && !s.value[2])
       t.fail("set", "the support prescribes nothing: give 'fix' or a value for u, v or phi");
-    t.finish();
+    finish_section(t, key_infos(support_keys()), "", "");
     deck.supports.push_back(s);
   }
 }
 
 // time = { kind = "constant" | "ramp" (t0, t1) | "step" (t0) | "table" (times, values) }
-TimeFunction read_time_function(const TomlTable& parent) {
+TimeFunctionSpec read_time_function(const TomlTable& parent) {
   const auto t = parent.table("time");
-  if (!t) return TimeFunction::constant_one();
-  const auto kind = t->choice("kind", {"constant", "ramp", "step", "table"});
-  if (!kind) t->fail("kind", "missing (\"constant\", \"ramp\", \"step\" or \"table\")");
-  TimeFunction f;
-  if (*kind == "ramp") {
-    f = TimeFunction::ramp(t->number("t0", 0.0), t->required_number("t1"));
-    if (!(f.t1 > f.t0)) t->fail("t1", "the ramp must end after it starts (t1 > t0)");
-  } else if (*kind == "step") {
-    f = TimeFunction::step(t->number("t0", 0.0));
-  } else if (*kind == "table") {
+  if (!t) return {};
+  TimeFunctionSpec f;
+  read_keys(*t, time_keys(), "", f);
+  const std::string kind = to_string(f.kind);
+  read_keys(*t, time_keys(), kind, f);
+  if (f.kind == TimeFunctionKind::ramp && !(f.t1 > f.t0))
+    t->fail("t1", "the ramp must end after it starts (t1 > t0)");
+  if (f.kind == TimeFunctionKind::table) {
     auto read_list = [&](const std::string& key) {
       const auto list = t->number_list(key);
       if (!list) t->fail(key, "missing (an array of numbers)");
       return *list;
     };
-    std::vector<double> times = read_list("times"), values = read_list("values");
-    if (times.empty() || times.size() != values.size())
+    f.times = read_list("times");
+    f.values = read_list("values");
+    if (f.times.empty() || f.times.size() != f.values.size())
       t->fail("values", "needs one value per entry of 'times' (and at least one)");
-    for (std::size_t k = 1; k < times.size(); ++k)
-      if (!(times[k] > times[k - 1])) t->fail("times", "must increase strictly");
-    f = TimeFunction::table(std::move(times), std::move(values));
+    for (std::size_t k = 1; k < f.times.size(); ++k)
+      if (!(f.times[k] > f.times[k - 1])) t->fail("times", "must increase strictly");
   }
-  t->finish();
+  finish_section(*t, key_infos(time_keys()), "kind", kind);
   return f;
 }
 
@@ -288,28 +435,15 @@ void read_loads(const TomlTable& root, Deck& deck) {
   for (const TomlTable& t : root.table_array("load")) {
     LoadSpec l;
     l.set = read_set_ref(t);
-    const std::string type =
-        t.choice("type", {"total", "nodal", "traction", "follower"}).value_or("total");
+    read_keys(t, load_keys(), "", l);
     l.type_pos = t.has("type") ? t.pos("type") : t.table_pos();
-    l.kind = type == "total"      ? LoadSpec::Kind::total
-             : type == "nodal"    ? LoadSpec::Kind::nodal
-             : type == "traction" ? LoadSpec::Kind::traction
-                                  : LoadSpec::Kind::follower;
-    if (l.kind == LoadSpec::Kind::traction) {
-      l.tx = t.number("tx", 0.0);
-      l.ty = t.number("ty", 0.0);
-    } else if (l.kind == LoadSpec::Kind::follower) {
-      l.q = t.required_number("q");
-    } else {
-      l.fx = t.number("fx", 0.0);
-      l.fy = t.number("fy", 0.0);
-      l.moment = t.number("moment", 0.0);
-      if (l.moment != 0.0 && !has_rotation(deck.model))
-        t.fail("moment",
-               "the " + to_string(deck.model) + " model has no rotation DOF to carry a moment");
-    }
+    const std::string type = to_string(l.kind);
+    read_keys(t, load_keys(), type, l);
+    if (l.moment != 0.0 && !has_rotation(deck.model))
+      t.fail("moment",
+             "the " + to_string(deck.model) + " model has no rotation DOF to carry a moment");
     l.time = read_time_function(t);
-    t.finish();
+    finish_section(t, key_infos(load_keys()), "type", type);
     deck.loads.push_back(l);
   }
 }
@@ -318,23 +452,13 @@ void read_probes(const TomlTable& root, Deck& deck) {
   std::set<std::string> names;
   for (const TomlTable& t : root.table_array("probe")) {
     ProbeSpec p;
-    p.name = t.required_string("name");
+    read_keys(t, probe_keys(), "", p);
     if (p.name.empty()) t.fail("name", "must not be empty");
     if (!names.insert(p.name).second) t.fail("name", "probe \"" + p.name + "\" is defined twice");
     p.set = read_set_ref(t);
-    const auto q = t.choice("quantity", {"u", "v", "phi", "section_rotation"});
-    if (!q) t.fail("quantity", "missing (\"u\", \"v\", \"phi\" or \"section_rotation\")");
-    p.quantity = *q == "u"     ? ProbeSpec::Quantity::u
-                 : *q == "v"   ? ProbeSpec::Quantity::v
-                 : *q == "phi" ? ProbeSpec::Quantity::phi
-                               : ProbeSpec::Quantity::section_rotation;
-    const std::string stat = t.choice("stat", {"mean", "min", "max"}).value_or("mean");
-    p.stat = stat == "mean"  ? ProbeSpec::Stat::mean
-             : stat == "min" ? ProbeSpec::Stat::min
-                             : ProbeSpec::Stat::max;
-    if (p.quantity == ProbeSpec::Quantity::section_rotation && stat != "mean")
+    if (p.quantity == ProbeQuantity::section_rotation && p.stat != ProbeStat::mean)
       t.fail("stat", "section_rotation is one value per set: use stat = \"mean\"");
-    t.finish();
+    finish_section(t, key_infos(probe_keys()), "", "");
     deck.probes.push_back(p);
   }
 }
@@ -343,16 +467,11 @@ void read_motions(const TomlTable& root, Deck& deck) {
   for (const TomlTable& t : root.table_array("motion")) {
     MotionSpec m;
     m.set = read_set_ref(t);
-    const auto dof = t.choice("dof", {"u", "v", "phi"});
-    if (!dof) t.fail("dof", "missing (\"u\", \"v\" or \"phi\")");
-    m.dof = *dof == "u" ? 0 : *dof == "v" ? 1 : 2;
-    if (m.dof == 2 && !has_rotation(deck.model))
+    read_keys(t, motion_keys(), "", m);
+    if (m.dof == Dof::phi && !has_rotation(deck.model))
       t.fail("dof", "the " + to_string(deck.model) + " model has no rotation DOF to drive");
-    const std::string kind = t.choice("kind", {"displacement", "velocity"}).value_or("velocity");
-    m.kind = kind == "displacement" ? MotionSpec::Kind::displacement : MotionSpec::Kind::velocity;
-    m.value = t.required_number("value");
     m.time = read_time_function(t);
-    t.finish();
+    finish_section(t, key_infos(motion_keys()), "", "");
     deck.motions.push_back(m);
   }
 }
@@ -362,57 +481,24 @@ void read_analysis(const TomlTable& root, Deck& deck) {
   AnalysisSpec& a = deck.analysis;
   if (!t) return;
   a.pos = t->table_pos();
-  const std::string type =
-      t->choice("type", {"static", "dynamic", "relaxation", "nonlinear"}).value_or("static");
-  a.kind = type == "static"       ? AnalysisSpec::Kind::static_solve
-           : type == "dynamic"    ? AnalysisSpec::Kind::dynamic
-           : type == "relaxation" ? AnalysisSpec::Kind::relaxation
-                                  : AnalysisSpec::Kind::nonlinear;
-  if (a.kind == AnalysisSpec::Kind::dynamic) {
-    a.end_time = t->required_number("end_time");
-    if (!(a.end_time > 0)) t->fail("end_time", "must be > 0");
-    a.dt = t->number("dt", 0.0);
-    if (t->has("dt")) a.pos = t->pos("dt");
-    if (a.dt < 0 || (t->has("dt") && a.dt == 0))
-      t->fail("dt", "must be > 0 (omit it for 0.9 x the stable limit)");
-    a.mass_damping = t->number("mass_damping", 0.0);
-    if (a.mass_damping < 0) t->fail("mass_damping", "must be >= 0");
-  }
-  if (a.kind == AnalysisSpec::Kind::relaxation) {
-    a.tolerance = t->number("tolerance", a.tolerance);
-    if (!(a.tolerance > 0 && a.tolerance < 1)) t->fail("tolerance", "must lie in (0, 1)");
-    if (auto it = t->integer("max_iterations")) {
-      if (*it < 1) t->fail("max_iterations", "must be >= 1");
-      a.max_iterations = static_cast<long>(*it);
-    }
-  }
-  if (a.kind == AnalysisSpec::Kind::nonlinear) {
+  read_keys(*t, analysis_keys(), "", a);
+  const std::string type = to_string(a.kind);
+  read_keys(*t, dynamic_keys(), type, a.dynamic);
+  read_keys(*t, relaxation_keys(), type, a.relaxation);
+  read_keys(*t, nonlinear_keys(), type, a.nonlinear);
+  if (a.kind == AnalysisType::dynamic && t->has("dt")) a.pos = t->pos("dt");
+  if (a.kind == AnalysisType::nonlinear) {
     if (deck.model == ElementModel::born)
       t->fail(
           "type",
           "the born model is not objective (it is the contrast of the rotation study): a nonlinear "
           "analysis needs lsma, cst or opt");
-    if (auto steps = t->integer("load_steps")) {
-      if (*steps < 1) t->fail("load_steps", "must be >= 1");
-      a.load_steps = static_cast<long>(*steps);
-    }
-    a.forces = t->choice("forces", {"element", "node_frame"}).value_or("element") == "element"
-                   ? AnalysisSpec::Forces::element
-                   : AnalysisSpec::Forces::node_frame;
-    if (a.forces == AnalysisSpec::Forces::node_frame && !has_rotation(deck.model))
+    if (a.nonlinear.forces == NonlinearForces::node_frame && !has_rotation(deck.model))
       t->fail("forces", "node frames turn with phi, which the " + to_string(deck.model) +
                             " model does not have: use forces = \"element\"");
-    a.tolerance = t->number("tolerance", a.tolerance);
-    if (!(a.tolerance > 0 && a.tolerance < 1)) t->fail("tolerance", "must lie in (0, 1)");
-    a.max_iterations = 25;
-    if (auto it = t->integer("max_iterations")) {
-      if (*it < 1 || *it > 100000)
-        t->fail("max_iterations", "must lie in [1, 100000] (Newton iterations per solve)");
-      a.max_iterations = static_cast<long>(*it);
-    }
   }
-  t->finish();
-  if (a.kind != AnalysisSpec::Kind::dynamic && !deck.motions.empty())
+  finish_section(*t, analysis_infos(), "type", type);
+  if (a.kind != AnalysisType::dynamic && !deck.motions.empty())
     throw InputError(t->pos("type"),
                      "key 'analysis.type': [[motion]] histories need type = \"dynamic\"");
 }
@@ -420,8 +506,7 @@ void read_analysis(const TomlTable& root, Deck& deck) {
 // Follower loads depend on the deformed shape: only the nonlinear analysis follows it.
 void check_follower_loads(const Deck& deck) {
   for (std::size_t k = 0; k < deck.loads.size(); ++k)
-    if (deck.loads[k].kind == LoadSpec::Kind::follower &&
-        deck.analysis.kind != AnalysisSpec::Kind::nonlinear)
+    if (deck.loads[k].kind == LoadKind::follower && deck.analysis.kind != AnalysisType::nonlinear)
       throw InputError(deck.loads[k].type_pos,
                        "key 'load[" + std::to_string(k + 1) +
                            "].type': a follower load needs [analysis] type = \"nonlinear\"");
@@ -432,27 +517,16 @@ void read_fracture(const TomlTable& root, Deck& deck) {
   if (!t) return;
   FractureSpec f;
   f.pos = t->table_pos();
-  if (auto m = t->choice("measure", {"normal", "principal"}))
-    f.measure = *m == "normal" ? StrainMeasure::normal : StrainMeasure::principal;
-  f.bonded_interfaces = t->boolean("bonded_interfaces").value_or(true);
-  f.contact = t->boolean("contact").value_or(true);
-  f.weibull_modulus = t->number("weibull_modulus", 0.0);
-  if (!(f.weibull_modulus >= 0) || std::isinf(f.weibull_modulus))
-    t->fail("weibull_modulus",
-            "must be a finite number >= 0 (0: every spring of a material has its critical_strain)");
-  if (auto seed = t->integer("weibull_seed")) {
-    if (*seed < 0) t->fail("weibull_seed", "must be >= 0");
-    f.weibull_seed = static_cast<long>(*seed);
-  }
-  t->finish();
-  if (deck.analysis.kind != AnalysisSpec::Kind::dynamic)
+  read_keys(*t, fracture_keys(), "", f);
+  finish_section(*t, key_infos(fracture_keys()), "", "");
+  if (deck.analysis.kind != AnalysisType::dynamic)
     throw InputError(f.pos, "[fracture]: spring breaking needs [analysis] type = \"dynamic\"");
   if (deck.model == ElementModel::born)
     throw InputError(f.pos,
                      "[fracture]: element = \"born\" cannot break (its springs are not made of "
                      "triangles); use lsma, opt or cst");
   bool breakable = false;
-  for (const auto& m : deck.materials) breakable = breakable || m.material.critical_strain > 0;
+  for (const auto& m : deck.materials) breakable = breakable || m.critical_strain > 0;
   if (!breakable)
     throw InputError(
         f.pos, "[fracture]: no material can break (give a [[material]] a critical_strain > 0)");
@@ -462,19 +536,40 @@ void read_fracture(const TomlTable& root, Deck& deck) {
 void read_output(const TomlTable& root, Deck& deck) {
   const auto t = root.table("output");
   if (!t) return;
-  deck.output.vtu = t->boolean("vtu").value_or(true);
-  for (const char* key : {"vtu_interval", "csv_interval"})
-    if (auto v = t->integer(key)) {
-      if (*v < 0 || (*v == 0 && std::string(key) == "csv_interval"))
-        t->fail(key,
-                std::string("must be ") + (std::string(key) == "csv_interval" ? ">= 1" : ">= 0"));
-      (std::string(key) == "vtu_interval" ? deck.output.vtu_interval : deck.output.csv_interval) =
-          static_cast<long>(*v);
-    }
-  t->finish();
+  read_keys(*t, output_keys(), "", deck.output);
+  finish_section(*t, key_infos(output_keys()), "", "");
+}
+
+nlohmann::json to_json(const TimeFunctionSpec& f) {
+  nlohmann::json j;
+  echo_keys(time_keys(), "", f, j);
+  echo_keys(time_keys(), to_string(f.kind), f, j);
+  if (f.kind == TimeFunctionKind::table) {
+    j["times"] = f.times;
+    j["values"] = f.values;
+  }
+  return j;
 }
 
 }  // namespace
+
+std::vector<DeckSection> deck_sections() {
+  return {
+      {"Top level", "", key_infos(top_keys())},
+      {"`[model]`", "", key_infos(model_keys())},
+      {"`[[material]]`", "", key_infos(material_keys())},
+      {"`[mesh]`", "kind", key_infos(mesh_keys())},
+      {"`[sets.NAME]`", "", key_infos(set_keys())},
+      {"`[[support]]`", "", key_infos(support_keys())},
+      {"`[[load]]`", "type", key_infos(load_keys())},
+      {"Time functions", "kind", key_infos(time_keys())},
+      {"`[[motion]]`", "", key_infos(motion_keys())},
+      {"`[[probe]]`", "", key_infos(probe_keys())},
+      {"`[analysis]`", "type", analysis_infos()},
+      {"`[fracture]`", "", key_infos(fracture_keys())},
+      {"`[output]`", "", key_infos(output_keys())},
+  };
+}
 
 Deck parse_deck(const std::string& toml_text, const std::string& path) {
   toml::table tbl;
@@ -487,7 +582,7 @@ Deck parse_deck(const std::string& toml_text, const std::string& path) {
   Deck deck;
   deck.path = path;
   const TomlTable root(tbl, path, "");
-  deck.title = root.string("title").value_or("");
+  read_keys(root, top_keys(), "", deck);
   read_model(root, deck);  // first: the plane state decides the admissible nu
   read_materials(root, deck);
   read_mesh(root, deck);
@@ -500,7 +595,7 @@ Deck parse_deck(const std::string& toml_text, const std::string& path) {
   check_follower_loads(deck);
   read_fracture(root, deck);
   read_output(root, deck);
-  root.finish();
+  finish_section(root, key_infos(top_keys()), "", "");
   return deck;
 }
 
@@ -515,17 +610,14 @@ Deck read_deck(const std::string& path) {
 nlohmann::json Deck::resolved() const {
   using nlohmann::json;
   json j;
-  j["title"] = title;
-  j["model"] = {
-      {"element", to_string(model)}, {"plane", to_string(plane)}, {"thickness", thickness}};
-  for (const auto& m : materials)
-    j["material"].push_back({{"name", m.material.name},
-                             {"region", m.region},
-                             {"E", m.material.E},
-                             {"nu", m.material.nu},
-                             {"density", m.material.density},
-                             {"critical_strain", m.material.critical_strain}});
-  if (mesh.kind == MeshSpec::Kind::gmsh) {
+  echo_keys(top_keys(), "", *this, j);
+  echo_keys(model_keys(), "", *this, j["model"]);
+  for (const auto& m : materials) {
+    json e;
+    echo_keys(material_keys(), "", m, e);
+    j["material"].push_back(e);
+  }
+  if (mesh.kind == MeshKind::gmsh) {
     j["mesh"] = {{"kind", "gmsh"}, {"file", mesh.file}};
   } else {
     const auto& r = mesh.rectangle;
@@ -539,74 +631,43 @@ nlohmann::json Deck::resolved() const {
   }
   j["sets"] = json::object();
   for (const auto& s : sets) {
-    if (s.kind == NodeSetSpec::Kind::group) j["sets"][s.name] = {{"group", s.group}};
-    if (s.kind == NodeSetSpec::Kind::box) j["sets"][s.name] = {{"box", s.box}};
-    if (s.kind == NodeSetSpec::Kind::nearest) j["sets"][s.name] = {{"nearest", s.point}};
+    if (s.kind == SetKind::group) j["sets"][s.name] = {{"group", s.group}};
+    if (s.kind == SetKind::box) j["sets"][s.name] = {{"box", s.box}};
+    if (s.kind == SetKind::nearest) j["sets"][s.name] = {{"nearest", s.point}};
   }
   j["support"] = json::array();
   for (const auto& s : supports) {
     json e = {{"set", s.set.name}};
-    const char* n[3] = {"u", "v", "phi"};
-    for (int k = 0; k < 3; ++k)
-      if (s.value[k]) e[n[k]] = *s.value[k];
+    for (const auto& d : Vocabulary<Dof>::names)
+      if (const auto& value = s.value[static_cast<int>(d.value)]) e[std::string(d.name)] = *value;
     j["support"].push_back(e);
   }
   j["load"] = json::array();
   for (const auto& l : loads) {
-    json e = {{"set", l.set.name}, {"type", to_string(l.kind)}, {"time", to_json(l.time)}};
-    if (l.kind == LoadSpec::Kind::traction) {
-      e["tx"] = l.tx;
-      e["ty"] = l.ty;
-    } else if (l.kind == LoadSpec::Kind::follower) {
-      e["q"] = l.q;
-    } else {
-      e["fx"] = l.fx;
-      e["fy"] = l.fy;
-      e["moment"] = l.moment;
-    }
+    json e = {{"set", l.set.name}, {"time", to_json(l.time)}};
+    echo_keys(load_keys(), "", l, e);
+    echo_keys(load_keys(), to_string(l.kind), l, e);
     j["load"].push_back(e);
   }
   j["probe"] = json::array();
-  for (const auto& p : probes)
-    j["probe"].push_back({{"name", p.name},
-                          {"set", p.set.name},
-                          {"quantity", to_string(p.quantity)},
-                          {"stat", to_string(p.stat)}});
+  for (const auto& p : probes) {
+    json e = {{"set", p.set.name}};
+    echo_keys(probe_keys(), "", p, e);
+    j["probe"].push_back(e);
+  }
   j["motion"] = json::array();
-  for (const auto& m : motions)
-    j["motion"].push_back(
-        {{"set", m.set.name},
-         {"dof", m.dof == 0   ? "u"
-                 : m.dof == 1 ? "v"
-                              : "phi"},
-         {"kind", m.kind == MotionSpec::Kind::velocity ? "velocity" : "displacement"},
-         {"value", m.value},
-         {"time", to_json(m.time)}});
-  j["analysis"] = {{"type", to_string(analysis.kind)}};
-  if (analysis.kind == AnalysisSpec::Kind::dynamic) {
-    j["analysis"]["end_time"] = analysis.end_time;
-    j["analysis"]["dt"] = analysis.dt;
-    j["analysis"]["mass_damping"] = analysis.mass_damping;
+  for (const auto& m : motions) {
+    json e = {{"set", m.set.name}, {"time", to_json(m.time)}};
+    echo_keys(motion_keys(), "", m, e);
+    j["motion"].push_back(e);
   }
-  if (analysis.kind == AnalysisSpec::Kind::relaxation ||
-      analysis.kind == AnalysisSpec::Kind::nonlinear) {
-    j["analysis"]["tolerance"] = analysis.tolerance;
-    j["analysis"]["max_iterations"] = analysis.max_iterations;
-  }
-  if (analysis.kind == AnalysisSpec::Kind::nonlinear) {
-    j["analysis"]["load_steps"] = analysis.load_steps;
-    j["analysis"]["forces"] = to_string(analysis.forces);
-  }
-  if (fracture)
-    j["fracture"] = {
-        {"measure", fracture->measure == StrainMeasure::normal ? "normal" : "principal"},
-        {"bonded_interfaces", fracture->bonded_interfaces},
-        {"contact", fracture->contact},
-        {"weibull_modulus", fracture->weibull_modulus},
-        {"weibull_seed", fracture->weibull_seed}};
-  j["output"] = {{"vtu", output.vtu},
-                 {"vtu_interval", output.vtu_interval},
-                 {"csv_interval", output.csv_interval}};
+  echo_keys(analysis_keys(), "", analysis, j["analysis"]);
+  const std::string type = to_string(analysis.kind);
+  echo_keys(dynamic_keys(), type, analysis.dynamic, j["analysis"]);
+  echo_keys(relaxation_keys(), type, analysis.relaxation, j["analysis"]);
+  echo_keys(nonlinear_keys(), type, analysis.nonlinear, j["analysis"]);
+  if (fracture) echo_keys(fracture_keys(), "", *fracture, j["fracture"]);
+  echo_keys(output_keys(), "", output, j["output"]);
   return j;
 }
 

@@ -10,24 +10,39 @@
 #include <string>
 #include <vector>
 
-#include "lsma/bc/time_function.hpp"
 #include "lsma/core/error.hpp"
-#include "lsma/fem/element_model.hpp"
-#include "lsma/fem/material.hpp"
-#include "lsma/fracture/break_pass.hpp"
-#include "lsma/mesh/structured_mesh.hpp"
+#include "lsma/core/vocabulary.hpp"
+#include "lsma/io/deck_section.hpp"
 
 namespace lsma {
 
+// Each struct is one section of the deck and owns its defaults (the member initialisers);
+// its keys, ranges and docs are the section's key table in deck.cpp. The structs are the
+// deck's own: run/problem.cpp turns them into the mesh, material and history types.
+
+/// [[material]]. name defaults to the region name or "material<k>".
 struct MaterialSpec {
-  Material material;   // name defaults to the region name or "material<k>"
+  std::string name;
   std::string region;  // mesh region it applies to; "" = every region not named
-  SourcePos pos;       // the [[material]] table
+  double E = 0.0;      // [Pa]
+  double nu = 0.0;
+  double density = 0.0;          // [kg/m^3]
+  double critical_strain = 0.0;  // tensile strain at which its springs break; 0 = never
+  SourcePos pos;                 // the [[material]] table
+};
+
+/// [mesh] kind = "rectangle": nx x ny cells from (x0, y0), lx x ly.
+struct RectangleMeshSpec {
+  double x0 = 0.0, y0 = 0.0;  // lower-left corner [m]
+  double lx = 1.0, ly = 1.0;  // side lengths [m]
+  int nx = 1, ny = 1;         // cells along x and y
+  DiagonalPattern diagonal = DiagonalPattern::alternating;
 };
 
 struct MeshSpec {
-  enum class Kind { rectangle, gmsh } kind = Kind::rectangle;
-  RectangleSpec rectangle;              // kind == rectangle
+  using Kind = MeshKind;
+  Kind kind = Kind::rectangle;
+  RectangleMeshSpec rectangle;          // kind == rectangle
   std::string count_reading = "cells";  // how the counts were given: "points" or "cells"
   std::string file;                     // kind == gmsh: path as resolved against the deck's folder
   SourcePos pos;                        // the [mesh] table
@@ -35,7 +50,8 @@ struct MeshSpec {
 };
 
 struct NodeSetSpec {
-  enum class Kind { group, box, nearest } kind = Kind::group;
+  using Kind = SetKind;
+  Kind kind = Kind::group;
   std::string name;
   std::string group;              // kind == group
   std::array<double, 4> box{};    // kind == box: xmin, ymin, xmax, ymax [m]
@@ -54,28 +70,36 @@ struct SupportSpec {
   std::array<std::optional<double>, 3> value;  // prescribed u [m], v [m], phi [rad]
 };
 
+/// time = { kind = ... }: the shape of a load's or motion's history (bc/time_function.hpp).
+struct TimeFunctionSpec {
+  TimeFunctionKind kind = TimeFunctionKind::constant;
+  double t0 = 0.0, t1 = 0.0;          // ramp, step [s]
+  std::vector<double> times, values;  // table
+};
+
 struct LoadSpec {
-  enum class Kind { total, nodal, traction, follower } kind = Kind::total;
+  using Kind = LoadKind;
+  Kind kind = Kind::total;
   SetRef set;
   double fx = 0.0, fy = 0.0, moment = 0.0;  // total/nodal: [N], [N], [N m]
   double tx = 0.0, ty = 0.0;                // traction [Pa]
-  double q =
-      0.0;  // follower: [N/m] per unit reference edge length, along the current outward normal
+  double q = 0.0;      // follower: [N/m] per unit reference edge length, along the current normal
   SourcePos type_pos;  // the 'type' value (or the table), for refusals
-  TimeFunction time;   // dynamic analyses scale the load by time(t)
+  TimeFunctionSpec time;  // dynamic analyses scale the load by time(t)
 };
 
 /// A DOF of a node set driven by a history in a dynamic analysis ([[motion]]).
 struct MotionSpec {
+  using Kind = MotionKind;
   SetRef set;
-  int dof = 0;  // 0 u, 1 v, 2 phi
-  enum class Kind { displacement, velocity } kind = Kind::velocity;
+  Dof dof = Dof::u;
+  Kind kind = Kind::velocity;
   double value = 0.0;  // amplitude [m, rad, m/s or rad/s]
-  TimeFunction time;
+  TimeFunctionSpec time;
 };
 
-/// [fracture]: spring breaking in a dynamic analysis (spec §6, docs/fracture.md). The
-/// critical strains are the materials' critical_strain.
+/// [fracture]: spring breaking in a dynamic analysis (docs/fracture.md). The critical
+/// strains are the materials' critical_strain.
 struct FractureSpec {
   StrainMeasure measure = StrainMeasure::normal;
   bool bonded_interfaces = true;  // springs between two materials never break
@@ -85,22 +109,42 @@ struct FractureSpec {
   SourcePos pos;        // the [fracture] table
 };
 
+/// [analysis] keys of type = "dynamic".
+struct DynamicSpec {
+  double end_time = 0.0;      // [s], required
+  double dt = 0.0;            // [s]; 0 = 0.9 x the stable limit
+  double mass_damping = 0.0;  // alpha [1/s] of f = -alpha m v
+};
+
+/// [analysis] keys of type = "relaxation".
+struct RelaxationSpec {
+  double tolerance = 1e-10;         // relative force residual
+  long max_iterations = 1'000'000;  // a run not converged by then is a solve error
+};
+
+/// [analysis] keys of type = "nonlinear" (docs/large_deformation.md).
+struct NonlinearSpec {
+  long load_steps = 10;  // equal load-factor steps to the full load
+  NonlinearForces forces = NonlinearForces::element;
+  double tolerance = 1e-10;  // relative force residual of each Newton solve
+  long max_iterations = 25;  // Newton iterations per solve before the step is halved
+};
+
 struct AnalysisSpec {
-  enum class Kind { static_solve, dynamic, relaxation, nonlinear } kind = Kind::static_solve;
-  /// nonlinear: the objective spring forces Newton uses (docs/large_deformation.md).
-  enum class Forces { element, node_frame } forces = Forces::element;
-  long load_steps = 10;             // nonlinear: equal load-factor steps to the full load
-  double end_time = 0.0;            // dynamic [s]
-  double dt = 0.0;                  // dynamic [s]; 0 = 0.9 x the stable limit
-  double mass_damping = 0.0;        // dynamic: alpha [1/s] of f = -alpha m v
-  double tolerance = 1e-10;         // relaxation, nonlinear: relative force residual
-  long max_iterations = 1'000'000;  // relaxation; nonlinear: per Newton solve (default 25)
-  SourcePos pos;                    // the [analysis] table (or the dt value), for run-time refusals
+  using Kind = AnalysisType;
+  using Forces = NonlinearForces;
+  Kind kind = Kind::static_solve;
+  DynamicSpec dynamic;
+  RelaxationSpec relaxation;
+  NonlinearSpec nonlinear;
+  SourcePos pos;  // the [analysis] table (or the dt value), for run-time refusals
 };
 
 struct ProbeSpec {
-  enum class Quantity { u, v, phi, section_rotation } quantity = Quantity::v;
-  enum class Stat { mean, min, max } stat = Stat::mean;
+  using Quantity = ProbeQuantity;
+  using Stat = ProbeStat;
+  Quantity quantity = Quantity::v;
+  Stat stat = Stat::mean;
   std::string name;
   SetRef set;
 };
@@ -140,11 +184,7 @@ Deck read_deck(const std::string& path);
 /// Same, from TOML text (path is used in messages and to resolve relative mesh files).
 Deck parse_deck(const std::string& toml_text, const std::string& path);
 
-std::string to_string(ProbeSpec::Quantity q);
-std::string to_string(ProbeSpec::Stat s);
-std::string to_string(LoadSpec::Kind k);
-std::string to_string(AnalysisSpec::Kind k);
-std::string to_string(AnalysisSpec::Forces f);
-nlohmann::json to_json(const TimeFunction& f);
+/// The key tables of every section, for the check that docs/deck.md documents each key.
+std::vector<DeckSection> deck_sections();
 
 }  // namespace lsma

@@ -206,12 +206,16 @@ std::vector<std::string> TomlTable::keys() const {
   return out;
 }
 
+std::vector<std::pair<std::string, SourcePos>> TomlTable::unread() const {
+  std::vector<std::pair<std::string, SourcePos>> out;
+  for (auto&& [k, v] : *table_)
+    if (!used_.count(std::string(k.str())))
+      out.emplace_back(std::string(k.str()), source_pos(file_, k.source()));
+  return out;
+}
+
 void TomlTable::finish() const {
-  for (auto&& [k, v] : *table_) {
-    const std::string key(k.str());
-    if (!used_.count(key))
-      throw InputError(source_pos(file_, k.source()), "unknown key '" + name(key) + "'");
-  }
+  for (const auto& [key, pos] : unread()) throw InputError(pos, "unknown key '" + name(key) + "'");
 }
 
 }  // namespace lsma

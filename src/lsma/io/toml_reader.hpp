@@ -10,6 +10,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lsma/core/error.hpp"
@@ -57,6 +58,8 @@ class TomlTable {
 
   /// Refuses any key that no accessor asked for.
   void finish() const;
+  /// The keys that no accessor asked for, in file order, each with its position.
+  std::vector<std::pair<std::string, SourcePos>> unread() const;
 
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }

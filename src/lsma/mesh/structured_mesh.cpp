@@ -6,25 +6,6 @@
 
 namespace lsma {
 
-std::string to_string(DiagonalPattern d) {
-  switch (d) {
-    case DiagonalPattern::one_way:
-      return "one-way";
-    case DiagonalPattern::alternating:
-      return "alternating";
-    case DiagonalPattern::crossed:
-      return "crossed";
-  }
-  return "?";
-}
-
-std::optional<DiagonalPattern> parse_diagonal_pattern(std::string_view name) {
-  if (name == "one-way") return DiagonalPattern::one_way;
-  if (name == "alternating") return DiagonalPattern::alternating;
-  if (name == "crossed") return DiagonalPattern::crossed;
-  return std::nullopt;
-}
-
 TriMesh rectangle_mesh(const RectangleSpec& spec) {
   assert(spec.nx >= 1 && spec.ny >= 1 && spec.lx > 0 && spec.ly > 0);
   TriMesh mesh;

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "lsma/core/vocabulary.hpp"
 #include "lsma/mesh/tri_mesh.hpp"
 
 namespace lsma {
@@ -13,10 +14,7 @@ namespace lsma {
 /// one_way: every cell cut from lower-left to upper-right.
 /// alternating: the cut flips from cell to cell, checkerboard-wise ("union jack" pairs).
 /// crossed: both diagonals, with a node at each cell centre (4 triangles per cell).
-enum class DiagonalPattern { one_way, alternating, crossed };
-
-std::string to_string(DiagonalPattern d);
-std::optional<DiagonalPattern> parse_diagonal_pattern(std::string_view name);
+/// (DiagonalPattern and its names are in core/vocabulary.hpp.)
 
 struct RectangleSpec {
   double x0 = 0.0, y0 = 0.0;  // lower-left corner [m]

@@ -13,7 +13,7 @@
 #include "lsma/fracture/break_log.hpp"
 #include "lsma/fracture/fracture.hpp"
 #include "lsma/io/atomic_file.hpp"
-#include "lsma/io/vtu_writer.hpp"
+#include "lsma/output/vtu_writer.hpp"
 
 namespace lsma {
 
@@ -74,8 +74,8 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
   const auto t_start = std::chrono::steady_clock::now();
   const AnalysisSpec& an = p.deck.analysis;
   DynamicsOptions options;
-  options.dt = an.dt;
-  options.mass_damping = an.mass_damping;
+  options.dt = an.dynamic.dt;
+  options.mass_damping = an.dynamic.mass_damping;
   // Fracture: the break pass, and spring forces measured in node frames turned by phi, which
   // stay free of spurious forces under rotations after springs break (docs/fracture.md).
   std::optional<Fracture> fracture;
@@ -100,15 +100,15 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
   try {
     made.emplace(p.lattice, p.timed_loads, p.motions, options);
   } catch (const InputError& e) {
-    throw InputError(an.pos,
-                     std::string(an.dt > 0 ? "key 'analysis.dt': " : "analysis: ") + e.what());
+    throw InputError(
+        an.pos, std::string(an.dynamic.dt > 0 ? "key 'analysis.dt': " : "analysis: ") + e.what());
   }
   ExplicitDynamics& sim = *made;
 
   DynamicRunResult r;
   r.dt = sim.dt();
   r.dt_limit = sim.bound().dt_limit;
-  const long total = static_cast<long>(std::ceil(an.end_time / r.dt - 1e-9));
+  const long total = static_cast<long>(std::ceil(an.dynamic.end_time / r.dt - 1e-9));
   const OutputSpec& out = p.deck.output;
   const bool series = out.vtu && out.vtu_interval > 0;
 

@@ -63,7 +63,30 @@ const std::vector<int>& resolve_set(const SetRef& ref, const Deck& deck, const T
                                 ") nor a group of the mesh (" + group_list(mesh) + ")");
 }
 
+// The deck's own spec structs, turned into the types of mesh/, fem/ and bc/.
+RectangleSpec rectangle_of(const RectangleMeshSpec& r) {
+  return RectangleSpec{r.x0, r.y0, r.lx, r.ly, r.nx, r.ny, r.diagonal};
+}
+
+Material material_of(const MaterialSpec& m) {
+  return Material{m.name, m.E, m.nu, m.density, m.critical_strain};
+}
+
 }  // namespace
+
+TimeFunction time_function(const TimeFunctionSpec& f) {
+  switch (f.kind) {
+    case TimeFunctionKind::constant:
+      return TimeFunction::constant_one();
+    case TimeFunctionKind::ramp:
+      return TimeFunction::ramp(f.t0, f.t1);
+    case TimeFunctionKind::step:
+      return TimeFunction::step(f.t0);
+    case TimeFunctionKind::table:
+      return TimeFunction::table(f.times, f.values);
+  }
+  return TimeFunction::constant_one();
+}
 
 nlohmann::json summary_header(const Problem& p) {
   nlohmann::json j;
@@ -81,7 +104,7 @@ nlohmann::json summary_header(const Problem& p) {
 
 TriMesh build_mesh(const Deck& deck) {
   if (deck.mesh.kind == MeshSpec::Kind::gmsh) return read_gmsh(deck.mesh.file);
-  return rectangle_mesh(deck.mesh.rectangle);
+  return rectangle_mesh(rectangle_of(deck.mesh.rectangle));
 }
 
 std::vector<Material> region_materials(const Deck& deck, const TriMesh& mesh) {
@@ -114,7 +137,7 @@ std::vector<Material> region_materials(const Deck& deck, const TriMesh& mesh) {
                                           "\" has no material: add a [[material]] "
                                           "with region = \"" +
                                           r + "\" or one without 'region'");
-    out.push_back(chosen->material);
+    out.push_back(material_of(*chosen));
   }
   return out;
 }
@@ -179,7 +202,7 @@ Problem build_problem(const Deck& deck) {
         break;  // above
     }
     TimedLoad timed;
-    timed.fn = l.time;
+    timed.fn = time_function(l.time);
     for (int a = 0; a < p.mesh.n_nodes(); ++a) {
       p.bc.fx[a] += one.fx[a];
       p.bc.fy[a] += one.fy[a];
@@ -209,10 +232,7 @@ Problem build_problem(const Deck& deck) {
     const auto& m = deck.motions[k];
     const auto& nodes =
         resolve_set(m.set, deck, p.mesh, p.sets, "motion[" + std::to_string(k + 1) + "].set");
-    p.motions.push_back({m.kind == MotionSpec::Kind::velocity
-                             ? PrescribedMotion::Kind::velocity
-                             : PrescribedMotion::Kind::displacement,
-                         nodes, m.dof, m.value, m.time});
+    p.motions.push_back({m.kind, nodes, static_cast<int>(m.dof), m.value, time_function(m.time)});
   }
   for (std::size_t k = 0; k < deck.probes.size(); ++k) {
     const auto& probe = deck.probes[k];

@@ -10,6 +10,7 @@
 #include "lsma/bc/boundary_conditions.hpp"
 #include "lsma/bc/follower_load.hpp"
 #include "lsma/bc/histories.hpp"
+#include "lsma/bc/time_function.hpp"
 #include "lsma/fem/fe_assembly.hpp"
 #include "lsma/io/deck.hpp"
 #include "lsma/lattice/lattice.hpp"
@@ -46,6 +47,9 @@ Problem build_problem(const Deck& deck);
 
 /// Builds just the mesh of a deck (for audit and tests).
 TriMesh build_mesh(const Deck& deck);
+
+/// The history a deck's time function describes.
+TimeFunction time_function(const TimeFunctionSpec& f);
 
 /// One material per mesh region, from the deck's materials (region name or default).
 std::vector<Material> region_materials(const Deck& deck, const TriMesh& mesh);

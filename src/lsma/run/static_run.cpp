@@ -9,7 +9,7 @@
 #include "lsma/core/error.hpp"
 #include "lsma/dynamics/element_corotated_forces.hpp"
 #include "lsma/io/atomic_file.hpp"
-#include "lsma/io/vtu_writer.hpp"
+#include "lsma/output/vtu_writer.hpp"
 #include "lsma/run/probes.hpp"
 #include "lsma/statics/load_stepping.hpp"
 
@@ -25,9 +25,9 @@ void run_nonlinear(Problem& p, StaticRun& run) {
   check_supports(p.lattice, p.bc.prescribed);  // Newton's LU would not always see a free mode
   std::optional<ElementBlocks> elements;
   NewtonOptions options;
-  options.tolerance = a.tolerance;
-  options.max_iterations = static_cast<int>(a.max_iterations);
-  if (a.forces == AnalysisSpec::Forces::element) {
+  options.tolerance = a.nonlinear.tolerance;
+  options.max_iterations = static_cast<int>(a.nonlinear.max_iterations);
+  if (a.nonlinear.forces == AnalysisSpec::Forces::element) {
     elements = element_blocks(p.mesh, p.fe, p.lattice);
     options.elements = &*elements;
   }
@@ -44,8 +44,8 @@ void run_nonlinear(Problem& p, StaticRun& run) {
     };
   };
   double lambda_done = 0;
-  for (long k = 1; k <= a.load_steps; ++k) {
-    const double lambda = static_cast<double>(k) / static_cast<double>(a.load_steps);
+  for (long k = 1; k <= a.nonlinear.load_steps; ++k) {
+    const double lambda = static_cast<double>(k) / static_cast<double>(a.nonlinear.load_steps);
     const LoadStepResult step =
         step_load_factor(p.lattice, p.bc.prescribed, loads_at, lambda_done, lambda, options, 1e-6);
     lambda_done = lambda;
@@ -77,13 +77,13 @@ StaticRun run_static(Problem& p) {
   if (p.deck.analysis.kind == AnalysisSpec::Kind::nonlinear) {
     run_nonlinear(p, run);
   } else if (p.deck.analysis.kind == AnalysisSpec::Kind::relaxation) {
-    run.relaxation = relax_to_equilibrium(p.lattice, p.bc, p.deck.analysis.tolerance,
-                                          p.deck.analysis.max_iterations);
+    run.relaxation = relax_to_equilibrium(p.lattice, p.bc, p.deck.analysis.relaxation.tolerance,
+                                          p.deck.analysis.relaxation.max_iterations);
     if (!run.relaxation->converged)
       throw SolveError("dynamic relaxation did not converge: relative force residual " +
                        std::to_string(run.relaxation->relative_residual) + " after " +
                        std::to_string(run.relaxation->iterations) + " iterations (tolerance " +
-                       std::to_string(p.deck.analysis.tolerance) +
+                       std::to_string(p.deck.analysis.relaxation.tolerance) +
                        "); raise analysis.max_iterations");
     run.solution.u = p.lattice.nodes.u;
     run.solution.v = p.lattice.nodes.v;
@@ -104,7 +104,7 @@ nlohmann::json run_summary(const Problem& p, const StaticRun& run) {
   nlohmann::json j = summary_header(p);
   if (!run.levels.empty()) {
     j["solver"] = {{"kind", "Newton over load levels (complex-step tangent, SparseLU)"},
-                   {"forces", to_string(p.deck.analysis.forces)},
+                   {"forces", to_string(p.deck.analysis.nonlinear.forces)},
                    {"relative_residual", run.solution.relative_residual},
                    {"levels", nlohmann::json::array()}};
     for (const auto& l : run.levels)

@@ -30,7 +30,10 @@ Deck cantilever_deck(const CantileverCase& c) {
   d.plane = PlaneState::stress;
   d.thickness = beam.b;
   MaterialSpec m;
-  m.material = {"steel", beam.E, beam.nu, 7800.0};
+  m.name = "steel";
+  m.E = beam.E;
+  m.nu = beam.nu;
+  m.density = 7800.0;
   d.materials.push_back(m);
   d.mesh.kind = MeshSpec::Kind::rectangle;
   d.mesh.rectangle.lx = beam.l;

@@ -1,4 +1,4 @@
-#include "lsma/io/vtu_writer.hpp"
+#include "lsma/output/vtu_writer.hpp"
 
 #include <cstdio>
 #include <string>

@@ -1,0 +1,1 @@
+target_sources(lsma_lib PRIVATE vtu_writer.cpp)

@@ -1,7 +1,8 @@
 // The input deck: a TOML file turned into plain structs, with every default resolved and
 // the position of every value kept, so that checks that need the mesh (an unknown group
 // name, an empty node set) can still point at the line of the deck. The full key reference
-// is docs/deck.md. The deck reader knows no solver.
+// is docs/deck.md. The deck reader knows no solver: io/ includes only core/ (errors and the
+// vocabulary of names, core/vocabulary.hpp) and itself (scripts/check_io_includes.sh).
 #pragma once
 
 #include <array>

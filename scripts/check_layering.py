@@ -26,7 +26,9 @@ FORBIDDEN = {
     "bc": {"fem"},
 }
 # Folders that may include only the listed folders.
-ONLY = {}
+ONLY = {
+    "io": {"io", "core"},  # the deck reader knows no solver, no mesh, no element
+}
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"lsma/([^"]+)"')
 

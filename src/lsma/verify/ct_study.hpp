@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "lsma/dynamics/explicit_dynamics.hpp"
+#include "lsma/fem/material.hpp"
 #include "lsma/fracture/break_pass.hpp"
 #include "lsma/fracture/crack_analytics.hpp"
 #include "lsma/verify/cantilever_study.hpp"

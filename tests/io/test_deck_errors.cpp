@@ -571,6 +571,100 @@ const std::vector<BadDeck> bad_decks = {
      13,
      1,
      {"unknown key 'fracture.criterion'"}},
+    // Lines 1-4 material (breakable), 5-8 mesh, 9-11 [analysis] dynamic with end_time.
+    {"DtAndDtSafetyTogetherAreRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n"
+     "dt = 1e-7\ndt_safety = 0.3\n",
+     13,
+     13,
+     {"analysis.dt_safety", "'analysis.dt'", "not both"}},
+    {"DtSafetyAboveOneIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n"
+     "dt_safety = 1.5\n",
+     12,
+     13,
+     {"analysis.dt_safety", "must lie in (0, 1] (got 1.5)"}},
+    {"DtSafetyOfZeroIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n"
+     "dt_safety = 0\n",
+     12,
+     13,
+     {"analysis.dt_safety", "must lie in (0, 1]"}},
+    {"DtSafetyInAStaticAnalysisIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"static\"\ndt_safety = 0.3\n",
+     10,
+     1,
+     {"key 'analysis.dt_safety' is only for type = \"dynamic\""}},
+    {"RotationByLessThanAQuarterTurnIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\nrotate = 45\n",
+     8,
+     10,
+     {"mesh.rotate", "45 is not a multiple of 90"}},
+    {"RotationCentreOfOneNumberIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\nrotate = 90\n"
+     "rotate_about = [1.0]\n",
+     9,
+     16,
+     {"mesh.rotate_about"}},
+    {"StopWithoutFractureIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n[[stop]]\nbreak_in = [0.0, 0.0, 2.0, 0.1]\n",
+     12,
+     12,
+     {"stop[1].break_in", "only with a [fracture] table"}},
+    {"StopInAStaticAnalysisIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[stop]]\nbreak_in = [0.0, 0.0, 2.0, 0.1]\n",
+     9,
+     12,
+     {"stop[1].break_in", "needs [analysis] type = \"dynamic\""}},
+    {"StopBoxInsideOutIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n"
+     "[fracture]\n[[stop]]\nbreak_in = [2.0, 0.0, 0.0, 0.1]\n",
+     14,
+     12,
+     {"stop[1].break_in", "xmin <= xmax"}},
+    {"StopWithoutABoxIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n"
+     "[fracture]\n[[stop]]\nname = \"edge\"\n",
+     13,
+     1,
+     {"stop[1].break_in", "missing"}},
+    {"MisspeltStopBoxIsNamed",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n"
+     "[fracture]\n[[stop]]\nbrake_in = [0.0, 0.0, 2.0, 0.1]\n",
+     14,
+     1,
+     {"unknown key 'stop[1].brake_in'", "did you mean 'stop[1].break_in'"}},
     {"MotionInStaticAnalysisIsRefused",
      Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"

@@ -1,5 +1,6 @@
 #include "lsma/io/deck.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -27,6 +28,7 @@ const std::vector<Key<Deck>>& top_keys() {
       {"load", {}, "[[load]]: forces, tractions, follower loads"},
       {"probe", {}, "[[probe]]: numbers reported in summary.json"},
       {"motion", {}, "[[motion]]: driven DOFs of a dynamic analysis"},
+      {"stop", {}, "[[stop]]: rules that end a dynamic analysis early"},
       {"analysis", {}, "[analysis]: which analysis, and its settings"},
       {"fracture", {}, "[fracture]: spring breaking"},
       {"output", {}, "[output]: which files are written"},
@@ -71,6 +73,8 @@ const std::vector<Key<MeshSpec>>& mesh_keys() {
       {"cells", {}, "cells along x and y (or 'points')", "rectangle"},
       {"points", {}, "lattice points along x and y (or 'cells')", "rectangle"},
       {"diagonal", {}, "how each cell is cut", "rectangle"},
+      {"rotate", &MeshSpec::rotate, "turn the whole scene by this many degrees (a multiple of 90)"},
+      {"rotate_about", {}, "the point [x, y] [m] the scene turns about"},
   };
   return k;
 }
@@ -132,6 +136,16 @@ const std::vector<Key<MotionSpec>>& motion_keys() {
   return k;
 }
 
+const std::vector<Key<StopSpec>>& stop_keys() {
+  static const std::vector<Key<StopSpec>> k = {
+      {"name", &StopSpec::name, "label in summary.json (default stop<k>)"},
+      {"break_in",
+       {},
+       "stop when a spring breaks with its midpoint in [xmin, ymin, xmax, ymax] [m]"},
+  };
+  return k;
+}
+
 const std::vector<Key<ProbeSpec>>& probe_keys() {
   static const std::vector<Key<ProbeSpec>> k = {
       {"name", &ProbeSpec::name, "key in summary.json probes; non-empty, unique", {}, true},
@@ -158,6 +172,13 @@ const std::vector<Key<DynamicSpec>>& dynamic_keys() {
       {"end_time", &DynamicSpec::end_time, "simulated time [s]", "dynamic", true, above(0)},
       {"dt", &DynamicSpec::dt, "time step [s] (default 0.9 x the stable limit)", "dynamic", false,
        above(0), "omit it for 0.9 x the stable limit"},
+      {"dt_safety",
+       &DynamicSpec::dt_safety,
+       "time step as a fraction of the stable limit (instead of dt)",
+       "dynamic",
+       false,
+       {0, 1, true, false},
+       "a fraction of the stable limit"},
       {"mass_damping", &DynamicSpec::mass_damping, "alpha [1/s] of the damping force -alpha m v",
        "dynamic", false, at_least(0)},
   };
@@ -339,6 +360,11 @@ void read_mesh(const TomlTable& root, Deck& deck) {
     m.count_reading = key;
     if (auto d = read_name<DiagonalPattern>(*t, "diagonal")) r.diagonal = *d;
   }
+  if (std::fmod(m.rotate, 90.0) != 0.0)
+    t->fail("rotate", num(m.rotate) +
+                          " is not a multiple of 90 degrees (only quarter turns keep boxes boxes "
+                          "and are exact)");
+  if (auto c = t->numbers<2>("rotate_about")) m.rotate_about = *c;
   finish_section(*t, key_infos(mesh_keys()), "kind", to_string(m.kind));
 }
 
@@ -476,6 +502,27 @@ void read_motions(const TomlTable& root, Deck& deck) {
   }
 }
 
+void read_stops(const TomlTable& root, Deck& deck) {
+  const auto list = root.table_array("stop");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const TomlTable& t = list[k];
+    StopSpec s;
+    read_keys(t, stop_keys(), "", s);
+    if (!t.has("name")) s.name = "stop" + std::to_string(k + 1);
+    const auto box = t.numbers<4>("break_in");
+    finish_section(t, key_infos(stop_keys()), "", "");  // first: a misspelt break_in is named
+    if (!box) t.fail("break_in", "missing ([xmin, ymin, xmax, ymax] in m)");
+    s.box = *box;
+    s.pos = t.pos("break_in");
+    if (s.box[0] > s.box[2] || s.box[1] > s.box[3])
+      t.fail("break_in", "expected [xmin, ymin, xmax, ymax] with xmin <= xmax and ymin <= ymax");
+    if (deck.analysis.kind != AnalysisType::dynamic)
+      t.fail("break_in", "a stop rule needs [analysis] type = \"dynamic\"");
+    if (!deck.fracture) t.fail("break_in", "springs break only with a [fracture] table");
+    deck.stops.push_back(s);
+  }
+}
+
 void read_analysis(const TomlTable& root, Deck& deck) {
   const auto t = root.table("analysis");
   AnalysisSpec& a = deck.analysis;
@@ -486,7 +533,10 @@ void read_analysis(const TomlTable& root, Deck& deck) {
   read_keys(*t, dynamic_keys(), type, a.dynamic);
   read_keys(*t, relaxation_keys(), type, a.relaxation);
   read_keys(*t, nonlinear_keys(), type, a.nonlinear);
+  if (a.kind == AnalysisType::dynamic && t->has("dt") && t->has("dt_safety"))
+    t->fail("dt_safety", "give either 'analysis.dt' or 'analysis.dt_safety', not both");
   if (a.kind == AnalysisType::dynamic && t->has("dt")) a.pos = t->pos("dt");
+  if (a.kind == AnalysisType::dynamic && t->has("dt_safety")) a.pos = t->pos("dt_safety");
   if (a.kind == AnalysisType::nonlinear) {
     if (deck.model == ElementModel::born)
       t->fail(
@@ -564,6 +614,7 @@ std::vector<DeckSection> deck_sections() {
       {"`[[load]]`", "type", key_infos(load_keys())},
       {"Time functions", "kind", key_infos(time_keys())},
       {"`[[motion]]`", "", key_infos(motion_keys())},
+      {"`[[stop]]`", "", key_infos(stop_keys())},
       {"`[[probe]]`", "", key_infos(probe_keys())},
       {"`[analysis]`", "type", analysis_infos()},
       {"`[fracture]`", "", key_infos(fracture_keys())},
@@ -594,6 +645,7 @@ Deck parse_deck(const std::string& toml_text, const std::string& path) {
   read_analysis(root, deck);
   check_follower_loads(deck);
   read_fracture(root, deck);
+  read_stops(root, deck);
   read_output(root, deck);
   finish_section(root, key_infos(top_keys()), "", "");
   return deck;
@@ -629,6 +681,8 @@ nlohmann::json Deck::resolved() const {
                  {"counts_given_as", mesh.count_reading},
                  {"diagonal", to_string(r.diagonal)}};
   }
+  j["mesh"]["rotate"] = mesh.rotate;
+  j["mesh"]["rotate_about"] = mesh.rotate_about;
   j["sets"] = json::object();
   for (const auto& s : sets) {
     if (s.kind == SetKind::group) j["sets"][s.name] = {{"group", s.group}};
@@ -661,6 +715,8 @@ nlohmann::json Deck::resolved() const {
     echo_keys(motion_keys(), "", m, e);
     j["motion"].push_back(e);
   }
+  j["stop"] = json::array();
+  for (const auto& s : stops) j["stop"].push_back({{"name", s.name}, {"break_in", s.box}});
   echo_keys(analysis_keys(), "", analysis, j["analysis"]);
   const std::string type = to_string(analysis.kind);
   echo_keys(dynamic_keys(), type, analysis.dynamic, j["analysis"]);

@@ -46,8 +46,14 @@ struct MeshSpec {
   RectangleMeshSpec rectangle;          // kind == rectangle
   std::string count_reading = "cells";  // how the counts were given: "points" or "cells"
   std::string file;                     // kind == gmsh: path as resolved against the deck's folder
-  SourcePos pos;                        // the [mesh] table
-  SourcePos file_pos;                   // the 'file' value
+  // The whole scene turned by `rotate` degrees (a multiple of 90, so that boxes stay boxes and
+  // the turn is exact) about rotate_about: the mesh, the box and point selectors, the stop
+  // boxes and the directions of supports, loads and motions (run/problem.cpp). Probes keep
+  // reading the global axes.
+  double rotate = 0.0;                   // [degrees]
+  std::array<double, 2> rotate_about{};  // [m]
+  SourcePos pos;                         // the [mesh] table
+  SourcePos file_pos;                    // the 'file' value
 };
 
 struct NodeSetSpec {
@@ -113,7 +119,8 @@ struct FractureSpec {
 /// [analysis] keys of type = "dynamic".
 struct DynamicSpec {
   double end_time = 0.0;      // [s], required
-  double dt = 0.0;            // [s]; 0 = 0.9 x the stable limit
+  double dt = 0.0;            // [s]; 0 = dt_safety (or 0.9) x the stable limit
+  double dt_safety = 0.0;     // dt as a fraction of the stable limit; 0 = not given
   double mass_damping = 0.0;  // alpha [1/s] of f = -alpha m v
 };
 
@@ -139,6 +146,14 @@ struct AnalysisSpec {
   RelaxationSpec relaxation;
   NonlinearSpec nonlinear;
   SourcePos pos;  // the [analysis] table (or the dt value), for run-time refusals
+};
+
+/// [[stop]]: a dynamic run ends before end_time when a spring breaks with its reference
+/// midpoint in the box (closed), e.g. a crack reaching an edge.
+struct StopSpec {
+  std::string name;             // label in summary.json (default "stop<k>")
+  std::array<double, 4> box{};  // break_in: xmin, ymin, xmax, ymax [m]
+  SourcePos pos;                // the 'break_in' value
 };
 
 struct ProbeSpec {
@@ -169,6 +184,7 @@ struct Deck {
   std::vector<LoadSpec> loads;
   std::vector<ProbeSpec> probes;
   std::vector<MotionSpec> motions;
+  std::vector<StopSpec> stops;
   AnalysisSpec analysis;
   std::optional<FractureSpec> fracture;
   OutputSpec output;

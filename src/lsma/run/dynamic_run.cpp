@@ -71,7 +71,8 @@ std::string pvd_index(const std::vector<std::pair<double, std::string>>& frames)
 
 }  // namespace
 
-DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const ProgressFn& progress) {
+DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const ProgressFn& progress,
+                             const StepObserver& observer) {
   const auto t_start = std::chrono::steady_clock::now();
   const AnalysisSpec& an = p.deck.analysis;
   DynamicsOptions options;
@@ -96,14 +97,19 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     options.forces = SpringForceModel::node_frame;
     options.frame = NodeFrame::phi;
   }
+  // After the element blocks: the limit is that of the lattice the integrator steps.
+  if (an.dynamic.dt_safety > 0)
+    options.dt = an.dynamic.dt_safety * stable_time_step(p.lattice).dt_limit;
   // The integrator refuses a dt above the stable limit and nodes without mass: both are
   // deck errors, reported at the deck's [analysis] (or its dt).
   std::optional<ExplicitDynamics> made;
   try {
     made.emplace(p.lattice, p.timed_loads, p.motions, options);
   } catch (const InputError& e) {
-    throw InputError(
-        an.pos, std::string(an.dynamic.dt > 0 ? "key 'analysis.dt': " : "analysis: ") + e.what());
+    throw InputError(an.pos, std::string(an.dynamic.dt > 0          ? "key 'analysis.dt': "
+                                         : an.dynamic.dt_safety > 0 ? "key 'analysis.dt_safety': "
+                                                                    : "analysis: ") +
+                                 e.what());
   }
   ExplicitDynamics& sim = *made;
 
@@ -112,13 +118,17 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
   r.dt_limit = sim.bound().dt_limit;
   const long total = static_cast<long>(std::ceil(an.dynamic.end_time / r.dt - 1e-9));
   const OutputSpec& out = p.deck.output;
-  const bool series = out.vtu && out.vtu_interval > 0;
+  const bool files = !out_dir.empty();
+  const bool series = files && out.vtu && out.vtu_interval > 0;
 
-  std::error_code ec;
-  std::filesystem::create_directories(
-      series ? std::filesystem::path(out_dir) / "frames" : std::filesystem::path(out_dir), ec);
-  if (ec) throw InputError(out_dir + ": cannot create output directory: " + ec.message());
-  TimeSeriesCsv csv((std::filesystem::path(out_dir) / "timeseries.csv").string(), p.deck.probes);
+  std::optional<TimeSeriesCsv> csv;
+  if (files) {
+    std::error_code ec;
+    std::filesystem::create_directories(
+        series ? std::filesystem::path(out_dir) / "frames" : std::filesystem::path(out_dir), ec);
+    if (ec) throw InputError(out_dir + ": cannot create output directory: " + ec.message());
+    csv.emplace((std::filesystem::path(out_dir) / "timeseries.csv").string(), p.deck.probes);
+  }
   std::vector<std::pair<double, std::string>> frames;
   const auto& nd = p.lattice.nodes;
   auto write_frame = [&](long step) {
@@ -131,42 +141,64 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
                           pvd_index(frames));
   };
 
-  csv.row(0, sim.energy(), evaluate_probes(p));
+  // [[stop]]: the first rule with a new break in its box ends the run after this step.
+  std::size_t checked = 0;
+  auto stop_rule = [&]() -> const StopSpec* {
+    if (!fracture) return nullptr;
+    const auto& log = fracture->log();
+    const StopSpec* hit = nullptr;
+    for (; checked < log.size(); ++checked)
+      for (std::size_t s = 0; s < p.stop_boxes.size() && !hit; ++s) {
+        const auto& b = p.stop_boxes[s];
+        const BreakEvent& ev = log[checked];
+        if (ev.x >= b[0] && ev.x <= b[2] && ev.y >= b[1] && ev.y <= b[3]) hit = &p.deck.stops[s];
+      }
+    return hit;
+  };
+
+  if (csv) csv->row(0, sim.energy(), evaluate_probes(p));
   if (series) write_frame(0);
   auto t_report = std::chrono::steady_clock::now();
   const auto t_loop = t_report;
-  for (long k = 1; k <= total; ++k) {
+  long k = 0;
+  for (bool last = total == 0; !last;) {
     sim.step();
-    if (k % out.csv_interval == 0 || k == total) csv.row(k, sim.energy(), evaluate_probes(p));
-    if (series && (k % out.vtu_interval == 0 || k == total)) write_frame(k);
-    if (progress && (seconds_since(t_report) > 0.5 || k == total)) {
+    ++k;
+    if (observer) observer(sim);
+    const StopSpec* stop = stop_rule();
+    if (stop) r.stopped_by = stop->name;
+    last = stop || k == total;
+    if (csv && (k % out.csv_interval == 0 || last)) csv->row(k, sim.energy(), evaluate_probes(p));
+    if (series && (k % out.vtu_interval == 0 || last)) write_frame(k);
+    if (progress && (seconds_since(t_report) > 0.5 || last)) {
       t_report = std::chrono::steady_clock::now();
       const double rate = k / std::max(1e-9, seconds_since(t_loop));
       progress({k, total, rate, (total - k) / rate});
     }
   }
-  csv.close();
-  r.steps = total;
+  if (csv) csv->close();
+  r.steps = k;
+  r.end_time = sim.time();
   r.energy = sim.energy();
   r.probes = evaluate_probes(p);
   r.frames = static_cast<long>(frames.size());
   p.times.solve = seconds_since(t_loop);
+  if (fracture) r.breaks = fracture->log();
+  r.seconds = seconds_since(t_start);
+  if (!files) return r;
   if (out.vtu && !series)
     write_file_atomically((std::filesystem::path(out_dir) / "lattice.vtu").string(),
                           lattice_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data()));
   if (fracture)
     write_file_atomically((std::filesystem::path(out_dir) / "breaks.csv").string(),
                           break_log_csv(fracture->log()));
-  r.seconds = seconds_since(t_start);
 
   nlohmann::json j = summary_header(p);
-  j["dynamics"] = {{"integrator", "Beeman"},
-                   {"dt", r.dt},
-                   {"dt_limit", r.dt_limit},
-                   {"steps", r.steps},
-                   {"end_time", sim.time()},
-                   {"frames", r.frames},
-                   {"steps_per_second", r.steps / std::max(1e-9, p.times.solve)}};
+  j["dynamics"] = {
+      {"integrator", "Beeman"}, {"dt", r.dt},
+      {"dt_limit", r.dt_limit}, {"steps", r.steps},
+      {"end_time", sim.time()}, {"stopped_by", r.stopped_by},
+      {"frames", r.frames},     {"steps_per_second", r.steps / std::max(1e-9, p.times.solve)}};
   const EnergyLedger& e = r.energy;
   j["energy"] = {{"kinetic_translational", e.kinetic_translational},
                  {"kinetic_rotational", e.kinetic_rotational},

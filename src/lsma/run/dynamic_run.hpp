@@ -3,8 +3,10 @@
 //   DIR/timeseries.csv   energies, balance and probes every csv_interval steps
 //   DIR/frames/*.vtu     lattice states every vtu_interval steps, indexed by DIR/lattice.pvd
 //                        (vtu_interval = 0: only the final state, as DIR/lattice.vtu)
-//   DIR/summary.json     counts, resolved deck, time step and its limit, final energies,
-//                        probes, timings
+//   DIR/breaks.csv       with [fracture]: every broken spring
+//   DIR/summary.json     counts, resolved deck, time step and its limit, why the run stopped
+//                        (end_time or a [[stop]] rule), final energies, probes, timings
+// An empty DIR writes nothing: studies run decks through the same loop and read the result.
 // Every file is written to a temporary name and renamed, so none ever looks whole when it
 // is not. The directory is created only after the run could be set up.
 #pragma once
@@ -13,6 +15,7 @@
 #include <string>
 
 #include "lsma/dynamics/explicit_dynamics.hpp"
+#include "lsma/fracture/break_event.hpp"
 #include "lsma/run/probes.hpp"
 #include "lsma/run/problem.hpp"
 
@@ -25,16 +28,22 @@ struct ProgressInfo {
 /// Called about twice a second of wall time, and once at the end.
 using ProgressFn = std::function<void(const ProgressInfo&)>;
 
+/// Called after every step with the integrator (its time, step count, energies, forces); for
+/// studies that sample the run, as the verification of the compact tension test does.
+using StepObserver = std::function<void(const ExplicitDynamics&)>;
+
 struct DynamicRunResult {
   long steps = 0;
-  double dt = 0, dt_limit = 0;
+  double dt = 0, dt_limit = 0, end_time = 0;
+  std::string stopped_by = "end_time";  // or the name of the [[stop]] rule that ended the run
   EnergyLedger energy;
   std::vector<ProbeValue> probes;
+  std::vector<BreakEvent> breaks;  // with [fracture]: the break log, as breaks.csv holds it
   long frames = 0;
   double seconds = 0;
 };
 
 DynamicRunResult run_dynamic(Problem& problem, const std::string& out_dir,
-                             const ProgressFn& progress);
+                             const ProgressFn& progress, const StepObserver& observer = {});
 
 }  // namespace lsma

@@ -2,7 +2,10 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <optional>
 
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/gmsh_reader.hpp"
@@ -23,7 +26,7 @@ std::string group_list(const TriMesh& mesh) {
   return s.empty() ? "none" : s;
 }
 
-std::vector<int> select_nodes(const NodeSetSpec& spec, const TriMesh& mesh) {
+std::vector<int> select_nodes(const NodeSetSpec& spec, const TriMesh& mesh, const SceneTurn& turn) {
   std::vector<int> ids;
   switch (spec.kind) {
     case NodeSetSpec::Kind::group: {
@@ -34,15 +37,19 @@ std::vector<int> select_nodes(const NodeSetSpec& spec, const TriMesh& mesh) {
       ids = it->second;
       break;
     }
-    case NodeSetSpec::Kind::box:
-      ids = nodes_in_box(mesh, spec.box[0], spec.box[1], spec.box[2], spec.box[3]);
+    case NodeSetSpec::Kind::box: {
+      const auto b = turn.box(spec.box);
+      ids = nodes_in_box(mesh, b[0], b[1], b[2], b[3]);
       if (ids.empty())
         throw InputError(spec.pos,
                          "key 'sets." + spec.name + ".box': no lattice point lies in the box");
       break;
-    case NodeSetSpec::Kind::nearest:
-      ids = {nearest_node(mesh, spec.point[0], spec.point[1])};
+    }
+    case NodeSetSpec::Kind::nearest: {
+      const auto q = turn.point(spec.point[0], spec.point[1]);
+      ids = {nearest_node(mesh, q[0], q[1])};
       break;
+    }
   }
   return ids;
 }
@@ -53,7 +60,8 @@ const std::vector<int>& resolve_set(const SetRef& ref, const Deck& deck, const T
                                     const std::string& key) {
   if (auto it = sets.find(ref.name); it != sets.end()) return it->second;
   for (const auto& spec : deck.sets)
-    if (spec.name == ref.name) return sets[ref.name] = select_nodes(spec, mesh);
+    if (spec.name == ref.name)
+      return sets[ref.name] = select_nodes(spec, mesh, scene_turn(deck.mesh));
   if (auto it = mesh.node_groups.find(ref.name); it != mesh.node_groups.end())
     return sets[ref.name] = it->second;
   std::string defined;
@@ -73,6 +81,33 @@ Material material_of(const MaterialSpec& m) {
 }
 
 }  // namespace
+
+std::array<double, 2> SceneTurn::point(double x, double y) const {
+  const double dx = x - cx, dy = y - cy;
+  return {cx + (cos * dx - sin * dy), cy + (sin * dx + cos * dy)};
+}
+
+std::array<double, 2> SceneTurn::vector(double x, double y) const {
+  return {cos * x - sin * y, sin * x + cos * y};
+}
+
+std::array<double, 4> SceneTurn::box(const std::array<double, 4>& b) const {
+  const auto p = point(b[0], b[1]), q = point(b[2], b[3]);
+  return {std::min(p[0], q[0]), std::min(p[1], q[1]), std::max(p[0], q[0]), std::max(p[1], q[1])};
+}
+
+std::pair<int, double> SceneTurn::dof(int d) const {
+  if (d == 2) return {2, 1.0};
+  const auto e = d == 0 ? vector(1, 0) : vector(0, 1);  // exactly +-e_x or +-e_y
+  return e[0] != 0 ? std::pair<int, double>{0, e[0]} : std::pair<int, double>{1, e[1]};
+}
+
+SceneTurn scene_turn(const MeshSpec& mesh) {
+  // A multiple of 90 degrees (the deck reader checks it): cos and sin are exactly 0 or +-1.
+  const long quarter = ((std::lround(mesh.rotate / 90.0) % 4) + 4) % 4;
+  const double c[4] = {1, 0, -1, 0}, s[4] = {0, 1, 0, -1};
+  return {c[quarter], s[quarter], mesh.rotate_about[0], mesh.rotate_about[1]};
+}
 
 TimeFunction time_function(const TimeFunctionSpec& f) {
   switch (f.kind) {
@@ -103,8 +138,18 @@ nlohmann::json summary_header(const Problem& p) {
 }
 
 TriMesh build_mesh(const Deck& deck) {
-  if (deck.mesh.kind == MeshSpec::Kind::gmsh) return read_gmsh(deck.mesh.file);
-  return rectangle_mesh(rectangle_of(deck.mesh.rectangle));
+  TriMesh mesh = deck.mesh.kind == MeshSpec::Kind::gmsh
+                     ? read_gmsh(deck.mesh.file)
+                     : rectangle_mesh(rectangle_of(deck.mesh.rectangle));
+  if (deck.mesh.rotate != 0.0) {
+    const SceneTurn turn = scene_turn(deck.mesh);
+    for (int a = 0; a < mesh.n_nodes(); ++a) {
+      const auto p = turn.point(mesh.x[a], mesh.y[a]);
+      mesh.x[a] = p[0];
+      mesh.y[a] = p[1];
+    }
+  }
+  return mesh;
 }
 
 std::vector<Material> region_materials(const Deck& deck, const TriMesh& mesh) {
@@ -164,13 +209,22 @@ Problem build_problem(const Deck& deck) {
   for (const auto& spec : deck.sets)
     resolve_set(SetRef{spec.name, spec.pos}, deck, p.mesh, p.sets, "sets." + spec.name);
 
+  // Directions turn with the scene: a support, motion or load along x of the deck acts along
+  // the turned x axis (a quarter turn maps it onto +-u or +-v exactly).
+  const SceneTurn turn = scene_turn(deck.mesh);
   p.bc = BoundaryConditions(p.mesh.n_nodes());
   for (std::size_t k = 0; k < deck.supports.size(); ++k) {
     const auto& s = deck.supports[k];
     const auto& nodes =
         resolve_set(s.set, deck, p.mesh, p.sets, "support[" + std::to_string(k + 1) + "].set");
+    std::array<std::optional<double>, 3> value;
     for (int d = 0; d < 3; ++d)
-      if (s.value[d]) add_support(p.bc, nodes, d, *s.value[d]);
+      if (s.value[d]) {
+        const auto [dof, sign] = turn.dof(d);
+        value[dof] = sign * *s.value[d];
+      }
+    for (int d = 0; d < 3; ++d)
+      if (value[d]) add_support(p.bc, nodes, d, *value[d]);
   }
   for (std::size_t k = 0; k < deck.loads.size(); ++k) {
     const auto& l = deck.loads[k];
@@ -185,15 +239,16 @@ Problem build_problem(const Deck& deck) {
       continue;
     }
     BoundaryConditions one(p.mesh.n_nodes());  // this load alone, for its time function
+    const auto f = turn.vector(l.fx, l.fy), tr = turn.vector(l.tx, l.ty);
     switch (l.kind) {
       case LoadSpec::Kind::total:
-        add_total_load(one, nodes, l.fx, l.fy, l.moment);
+        add_total_load(one, nodes, f[0], f[1], l.moment);
         break;
       case LoadSpec::Kind::nodal:
-        add_nodal_load(one, nodes, l.fx, l.fy, l.moment);
+        add_nodal_load(one, nodes, f[0], f[1], l.moment);
         break;
       case LoadSpec::Kind::traction:
-        if (add_edge_traction(one, p.mesh, p.lattice, nodes, l.tx, l.ty, deck.thickness) == 0)
+        if (add_edge_traction(one, p.mesh, p.lattice, nodes, tr[0], tr[1], deck.thickness) == 0)
           throw InputError(l.set.pos, "key '" + key + "': set \"" + l.set.name +
                                           "\" holds no boundary edge (a traction needs two "
                                           "neighbouring boundary points)");
@@ -232,8 +287,10 @@ Problem build_problem(const Deck& deck) {
     const auto& m = deck.motions[k];
     const auto& nodes =
         resolve_set(m.set, deck, p.mesh, p.sets, "motion[" + std::to_string(k + 1) + "].set");
-    p.motions.push_back({m.kind, nodes, static_cast<int>(m.dof), m.value, time_function(m.time)});
+    const auto [dof, sign] = turn.dof(static_cast<int>(m.dof));
+    p.motions.push_back({m.kind, nodes, dof, sign * m.value, time_function(m.time)});
   }
+  for (const auto& s : deck.stops) p.stop_boxes.push_back(turn.box(s.box));
   for (std::size_t k = 0; k < deck.probes.size(); ++k) {
     const auto& probe = deck.probes[k];
     const std::string key = "probe[" + std::to_string(k + 1) + "].set";

@@ -3,8 +3,10 @@
 // regions without a material) are made here and point back at the deck's lines.
 #pragma once
 
+#include <array>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lsma/bc/boundary_conditions.hpp"
@@ -35,8 +37,21 @@ struct Problem {
   std::vector<PrescribedMotion> motions;  // supports (held at their value) and [[motion]]s
   std::vector<FollowerLoad>
       follower_loads;  // type = "follower" loads (nonlinear analysis), not in bc
+  std::vector<std::array<double, 4>> stop_boxes;  // the deck's [[stop]] break_in boxes, turned
   PhaseTimes times;
 };
+
+/// The deck's quarter turn of the whole scene ([mesh] rotate about rotate_about), with its
+/// cosine and sine exact: x' = c + R (x - c).
+struct SceneTurn {
+  double cos = 1, sin = 0, cx = 0, cy = 0;
+  std::array<double, 2> point(double x, double y) const;
+  std::array<double, 2> vector(double x, double y) const;
+  std::array<double, 4> box(const std::array<double, 4>& b) const;  // xmin, ymin, xmax, ymax
+  /// The DOF a displacement along `dof` (0 u, 1 v, 2 phi) becomes, and its sign.
+  std::pair<int, double> dof(int dof) const;
+};
+SceneTurn scene_turn(const MeshSpec& mesh);
 
 /// The part of every run's summary.json that describes the problem: version, deck, threads,
 /// counts, model, the resolved deck and the mapping check.
@@ -45,7 +60,7 @@ nlohmann::json summary_header(const Problem& p);
 /// Builds the mesh (generated or read), the lattice and the boundary conditions.
 Problem build_problem(const Deck& deck);
 
-/// Builds just the mesh of a deck (for audit and tests).
+/// Builds just the mesh of a deck, turned as the deck says (for audit and tests).
 TriMesh build_mesh(const Deck& deck);
 
 /// The history a deck's time function describes.

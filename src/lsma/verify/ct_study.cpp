@@ -5,15 +5,15 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "lsma/core/error.hpp"
 #include "lsma/fracture/break_log.hpp"
-#include "lsma/fracture/fracture.hpp"
-#include "lsma/mapping/element_blocks.hpp"
-#include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/boundary_edges.hpp"
 #include "lsma/mesh/gmsh_reader.hpp"
+#include "lsma/run/dynamic_run.hpp"
+#include "lsma/run/problem.hpp"
 #include "lsma/verify/format.hpp"
 #include "lsma/verify/paper_tables.hpp"
 #include "lsma/verify/plot_script.hpp"
@@ -22,23 +22,24 @@ namespace lsma {
 
 namespace {
 
-// docs/model.md §9, case 6.4. Concrete after Ozbolt et al.; density not given by the paper.
-const Material concrete{"concrete", 36e9, 0.18, 2400};
-const Material steel{"steel", 200e9, 0.3, 7850};
-constexpr double concrete_eps_t = 0.116e-3;
-constexpr double thickness = 0.025;  // [m]; a 2D strain criterion does not depend on it
-constexpr double centre = 0.1;       // of the 0.2 m square
+// The notch tip (examples/compact_tension/ct.geo) and the centre line of the specimen.
+constexpr double ct_centre_x = 0.1;
 constexpr double notch_tip_y = 0.136;
-
-// +90 degrees about the centre of the specimen, and back.
-std::array<double, 2> turn(double x, double y, bool forward) {
-  const double dx = x - centre, dy = y - centre;
-  return forward ? std::array<double, 2>{centre - dy, centre + dx}
-                 : std::array<double, 2>{centre + dy, centre - dx};
-}
 
 std::string ct_mesh_path(const std::string& source_dir, const std::string& lattice) {
   return source_dir + "/examples/compact_tension/ct_" + lattice + ".msh";
+}
+
+const MaterialSpec& ct_material(const Deck& deck, const std::string& region) {
+  for (const auto& m : deck.materials)
+    if (m.region == region) return m;
+  throw InputError(deck.path + ": the compact tension deck has no [[material]] for region \"" +
+                   region + "\"");
+}
+
+Material ct_concrete(const Deck& deck) {
+  const MaterialSpec& m = ct_material(deck, "concrete");
+  return Material{m.name, m.E, m.nu, m.density, m.critical_strain};
 }
 
 }  // namespace
@@ -101,125 +102,104 @@ bool shows_paper_finding(double v, const CrackAnalysis& a, std::string* finding)
   return a.branches >= 2;
 }
 
+Deck ct_deck(const CtCase& c, const std::string& source_dir) {
+  Deck deck = read_deck(source_dir + "/examples/compact_tension/ct.toml");
+  // The overrides below rely on the deck's shape: say so if it changes.
+  if (deck.mesh.kind != MeshKind::gmsh || deck.motions.size() != 1 ||
+      deck.motions[0].time.kind != TimeFunctionKind::ramp || !deck.fracture || deck.stops.empty())
+    throw InputError(deck.path +
+                     ": the compact tension study needs a Gmsh [mesh], one ramped [[motion]] (the "
+                     "loaded sleeve), [fracture] and a [[stop]] rule");
+  deck.model = c.model;
+  deck.mesh.file =
+      (std::filesystem::path(deck.mesh.file).parent_path() / ("ct_" + c.lattice + ".msh")).string();
+  deck.mesh.rotate = c.rotated ? 90.0 : 0.0;
+  deck.fracture->measure = c.measure;
+  MotionSpec& sleeve = deck.motions[0];
+  sleeve.value = c.v;
+  // The sleeve has moved v (t - rise / 2) once its speed has ramped up.
+  const double rise = sleeve.time.t1 - sleeve.time.t0;
+  deck.analysis.dynamic.end_time = c.max_opening / c.v + 0.5 * rise;
+  return deck;
+}
+
 CtResult run_ct(const CtCase& c, const std::string& source_dir) {
   const auto t0 = std::chrono::steady_clock::now();
-  TriMesh mesh = read_gmsh(ct_mesh_path(source_dir, c.lattice));
-  if (c.rotated)
-    for (int a = 0; a < mesh.n_nodes(); ++a) {
-      const auto p = turn(mesh.x[a], mesh.y[a], true);
-      mesh.x[a] = p[0];
-      mesh.y[a] = p[1];
-    }
-  FeModel fe;
-  fe.model = c.model;
-  fe.plane = PlaneState::stress;
-  fe.thickness = thickness;
-  std::vector<double> eps_t;
-  for (const auto& name : mesh.region_names) {
-    if (name == "concrete") {
-      fe.region_material.push_back(concrete);
-      eps_t.push_back(concrete_eps_t);
-    } else if (name == "steel") {
-      fe.region_material.push_back(steel);
-      eps_t.push_back(0.0);  // the plates never break
-    } else {
-      throw InputError(mesh.source + ": unexpected region \"" + name +
-                       "\" (ct meshes have concrete and steel)");
-    }
-  }
-  Lattice lat = map_fe_to_springs(mesh, fe).lattice;
-  FractureOptions fo;
-  fo.strength.critical_strain_by_region = eps_t;
-  fo.strength.bonded_interfaces = true;
-  fo.measure = c.measure;
-  add_element_blocks(mesh, fe, lat);
-  Fracture fracture(lat, mesh, fo);
-
-  // Sleeves: the left plate's inner face held (u, v, phi), the right one's driven along the
-  // loading direction at speed v (ramped over rise_time), held across it and in phi.
-  const auto& fixed = mesh.node_groups.at("sleeve_fixed");
-  const auto& loaded = mesh.node_groups.at("sleeve_loaded");
-  const int drive = c.rotated ? 1 : 0, across = 1 - drive;
-  std::vector<PrescribedMotion> motions;
-  for (int dof = 0; dof < 3; ++dof)
-    motions.push_back({PrescribedMotion::Kind::displacement, fixed, dof, 0.0, {}});
-  motions.push_back(
-      {PrescribedMotion::Kind::velocity, loaded, drive, c.v, TimeFunction::ramp(0.0, c.rise_time)});
-  motions.push_back({PrescribedMotion::Kind::displacement, loaded, across, 0.0, {}});
-  motions.push_back({PrescribedMotion::Kind::displacement, loaded, 2, 0.0, {}});
-
-  DynamicsOptions o;
-  o.forces = SpringForceModel::node_frame;
-  o.frame = NodeFrame::phi;
-  o.fracture = &fracture;
-  o.dt = c.dt_factor * stable_time_step(lat).dt_limit;
-  ExplicitDynamics dyn(lat, {}, motions, o);
+  const Deck deck = ct_deck(c, source_dir);
+  Problem p = build_problem(deck);
+  const Lattice& lat = p.lattice;
+  const TriMesh& mesh = p.mesh;
 
   CtResult r;
   r.c = c;
+  r.deck = deck;
   r.nodes = lat.n_nodes();
   r.springs = lat.n_springs();
-  r.dt = dyn.dt();
-  r.rayleigh_speed = rayleigh_speed_plane_stress(concrete);
-  // Sleeve travel: v (t - rise_time / 2) after the ramp.
-  auto travel = [&](double t) {
-    return t < c.rise_time ? 0.5 * c.v * t * t / c.rise_time : c.v * (t - 0.5 * c.rise_time);
-  };
-  const std::vector<double>& fdrive = dyn.internal_force(drive);
+  r.rayleigh_speed = rayleigh_speed_plane_stress(ct_concrete(deck));
+  // The peak sleeve force and the worst energy balance, sampled every 20 steps: the loaded
+  // sleeve is the deck's motion, the last of the problem's (after the supports' holds).
+  const PrescribedMotion& drive = p.motions.back();
+  const double sign = drive.amplitude < 0 ? -1.0 : 1.0;  // the force along the loading direction
   double max_external = 0, worst = 0;
-  std::size_t checked = 0;
-  bool reached_bottom = false;
-  while (travel(dyn.time()) < c.max_opening && !reached_bottom) {
-    dyn.step();
-    if (dyn.step_count() % 20 == 0) {
-      const EnergyLedger e = dyn.energy();
-      max_external = std::max(max_external, std::abs(e.external_work));
-      if (max_external > 0) worst = std::max(worst, std::abs(e.balance()) / max_external);
-      double f = 0;
-      for (int a : loaded) f -= fdrive[a];
-      r.peak_sleeve_force = std::max(r.peak_sleeve_force, f);
-    }
-    const auto& log = fracture.log();
-    for (; checked < log.size(); ++checked) {
-      const auto p = c.rotated ? turn(log[checked].x, log[checked].y, false)
-                               : std::array<double, 2>{log[checked].x, log[checked].y};
-      if (p[1] < c.stop_distance) reached_bottom = true;
-    }
-  }
-  r.steps = dyn.step_count();
-  r.end_time = dyn.time();
-  r.sleeve_travel = travel(dyn.time());
-  r.energy = dyn.energy();
+  auto sample = [&](const ExplicitDynamics& sim) {
+    if (sim.step_count() % 20 != 0) return;
+    const EnergyLedger e = sim.energy();
+    max_external = std::max(max_external, std::abs(e.external_work));
+    if (max_external > 0) worst = std::max(worst, std::abs(e.balance()) / max_external);
+    const std::vector<double>& fdrive = sim.internal_force(drive.dof);
+    double f = 0;
+    for (int a : drive.nodes) f -= fdrive[a];
+    r.peak_sleeve_force = std::max(r.peak_sleeve_force, sign * f);
+  };
+  const DynamicRunResult run = run_dynamic(p, "", {}, sample);
+
+  const double rise = deck.motions[0].time.t1 - deck.motions[0].time.t0;
+  auto travel = [&](double t) {
+    return t < rise ? 0.5 * c.v * t * t / rise : c.v * (t - 0.5 * rise);
+  };
+  r.dt = run.dt;
+  r.steps = run.steps;
+  r.end_time = run.end_time;
+  r.stopped_by = run.stopped_by;
+  r.sleeve_travel = travel(run.end_time);
+  r.energy = run.energy;
   max_external = std::max(max_external, std::abs(r.energy.external_work));
   r.worst_balance =
       std::max(worst, max_external > 0 ? std::abs(r.energy.balance()) / max_external : 0.0);
-  const auto& log = fracture.log();
+  const std::vector<BreakEvent>& log = run.breaks;
   if (!log.empty()) r.first_break_time = log.front().time;
   for (const auto& ev : log) r.broken += ev.mode != BreakMode::released;
 
+  // The crack is measured in the frame of the run and drawn back in the unrotated one.
+  const SceneTurn turn = scene_turn(deck.mesh);
+  MeshSpec turned_back = deck.mesh;
+  turned_back.rotate = -deck.mesh.rotate;
+  const SceneTurn unturn = scene_turn(turned_back);
+  auto fwd = [&](std::array<double, 2> q) { return c.rotated ? turn.point(q[0], q[1]) : q; };
+  auto back = [&](std::array<double, 2> q) { return c.rotated ? unturn.point(q[0], q[1]) : q; };
   CrackFrame frame;
-  const auto tip =
-      c.rotated ? turn(centre, notch_tip_y, true) : std::array<double, 2>{centre, notch_tip_y};
+  const auto tip = fwd({ct_centre_x, notch_tip_y});
   frame.tip_x = tip[0];
   frame.tip_y = tip[1];
-  frame.dir_x = c.rotated ? 1.0 : 0.0;  // (0, -1) turned by +90 degrees is (1, 0)
-  frame.dir_y = c.rotated ? 0.0 : -1.0;
-  frame.loaded_x = c.rotated ? 0.0 : 1.0;  // (1, 0) turned is (0, 1)
-  frame.loaded_y = c.rotated ? 1.0 : 0.0;
+  const auto dir = c.rotated ? turn.vector(0, -1) : std::array<double, 2>{0, -1};
+  const auto loaded = c.rotated ? turn.vector(1, 0) : std::array<double, 2>{1, 0};
+  frame.dir_x = dir[0];
+  frame.dir_y = dir[1];
+  frame.loaded_x = loaded[0];
+  frame.loaded_y = loaded[1];
   frame.min_branch_length = 0.015;
   frame.tip_tolerance = 0.012;
   frame.speed_window = 10e-6;
   r.crack = analyse_crack(mesh, lat, log, frame);
   r.shows_finding = shows_paper_finding(c.v, r.crack);
-  auto back = [&](std::array<double, 2> p) { return c.rotated ? turn(p[0], p[1], false) : p; };
-  for (auto& p : r.crack.main_path) p = back(p);
+  for (auto& q : r.crack.main_path) q = back(q);
   for (auto& step : r.crack.tip_history) {
-    const auto p = back({step.x, step.y});
-    step.x = p[0];
-    step.y = p[1];
+    const auto q = back({step.x, step.y});
+    step.x = q[0];
+    step.y = q[1];
   }
   for (auto& path : r.crack.branch_paths)
-    for (auto& p : path) p = back(p);
+    for (auto& q : path) q = back(q);
   for (const auto& ev : log) {
     const int i = lat.springs.i[ev.spring], j = lat.springs.j[ev.spring];
     const auto a = back({lat.nodes.x0[i], lat.nodes.y0[i]}),
@@ -302,24 +282,33 @@ StudyReport ct_study() {
   rep.name = "ct";
   nlohmann::json j;
   j["case"] = "dynamic compact tension (paper 6.4)";
+  // The setup as the deck states it (every run shares it but for the overrides of ct_deck).
+  const Deck& deck = results.front().deck;
+  const MaterialSpec& concrete = ct_material(deck, "concrete");
+  const MaterialSpec& steel = ct_material(deck, "steel");
+  const double rise_time = deck.motions[0].time.t1 - deck.motions[0].time.t0;
+  const double dt_safety = deck.analysis.dynamic.dt_safety;
+  const auto& stop_box = deck.stops.front().box;
   j["setup"] = {
+      {"deck", "examples/compact_tension/ct.toml"},
       {"geometry", "examples/compact_tension/ct.geo"},
       {"concrete",
        {{"E", concrete.E},
         {"nu", concrete.nu},
         {"density", concrete.density},
-        {"eps_t", concrete_eps_t}}},
+        {"eps_t", concrete.critical_strain}}},
       {"steel", {{"E", steel.E}, {"nu", steel.nu}, {"density", steel.density}, {"breaks", false}}},
       {"plane", "stress"},
-      {"thickness", thickness},
+      {"thickness", deck.thickness},
       {"spring_forces", "node frames turned by phi (objective after breakage)"},
       {"breaking",
        "normal strain of the current chord > eps_t; the broken spring's triangles are released"},
       {"interfaces", "bonded (never break)"},
-      {"rise_time", cases.front().rise_time},
-      {"dt_factor", cases.front().dt_factor},
+      {"rise_time", rise_time},
+      {"dt_factor", dt_safety},
       {"max_opening", cases.front().max_opening},
-      {"stop_distance", cases.front().stop_distance},
+      {"stop_distance", stop_box[3]},  // from the bottom edge, y = 0
+      {"stop_box", stop_box},
       {"rayleigh_speed", results.front().rayleigh_speed},
       {"seconds", seconds}};
   j["meshes"] = nlohmann::json::object();
@@ -380,12 +369,10 @@ StudyReport ct_study() {
       "the top edge, "
       "sleeves on the plates' inner faces; assumptions in docs/fracture.md). Sleeve speed ramped "
       "over " +
-      fmt("%.0f", cases.front().rise_time * 1e6) +
-      " us, dt = " + fmt("%.2f", cases.front().dt_factor) +
+      fmt("%.0f", rise_time * 1e6) + " us, dt = " + fmt("%.2f", dt_safety) +
       " x the stable limit, node-frame spring forces, normal-strain breaking. A run stops when the "
       "crack is " +
-      fmt("%.0f", cases.front().stop_distance * 1e3) +
-      " mm from the bottom edge or the sleeve has moved " +
+      fmt("%.0f", stop_box[3] * 1e3) + " mm from the bottom edge or the sleeve has moved " +
       fmt("%.1f", cases.front().max_opening * 1e3) +
       " mm. Classification: branched = at least 2 branches longer "
       "than 15 mm; straight = main crack within 10 degrees of the centre line; otherwise turned "

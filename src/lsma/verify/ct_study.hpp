@@ -12,23 +12,26 @@
 #include "lsma/fem/material.hpp"
 #include "lsma/fracture/break_pass.hpp"
 #include "lsma/fracture/crack_analytics.hpp"
+#include "lsma/io/deck.hpp"
 #include "lsma/verify/cantilever_study.hpp"
 
 namespace lsma {
 
-/// One compact-tension run. Geometry: examples/compact_tension/ct.geo (notch from the middle
-/// of the top edge down to the tip at (0.1, 0.136) m; sleeves on the plates' inner faces).
+/// One compact-tension run: the deck examples/compact_tension/ct.toml (geometry ct.geo: notch
+/// from the middle of the top edge down to the tip at (0.1, 0.136) m; sleeves on the plates'
+/// inner faces; the sleeve's speed ramped up, dt a fraction of the stable limit, a stop rule
+/// when the crack nears the bottom edge) with these overrides. The defaults are the deck's.
 struct CtCase {
-  std::string lattice = "coarse";  // examples/compact_tension/ct_<lattice>.msh
+  std::string lattice = "coarse";  // [mesh] file = ct_<lattice>.msh
   ElementModel model = ElementModel::lsma;
-  double v = 0.304;      // sleeve speed [m/s]
-  bool rotated = false;  // the whole problem turned by +90 degrees about the centre
+  double v = 0.304;      // sleeve speed [m/s]: the [[motion]]'s value
+  bool rotated = false;  // [mesh] rotate = 90 (about the deck's rotate_about, the centre)
   StrainMeasure measure = StrainMeasure::normal;
-  double rise_time = 100e-6;    // the sleeve's speed ramps up linearly over this time [s]
-  double dt_factor = 0.3;       // dt = dt_factor * the Gershgorin stable limit
-  double max_opening = 0.6e-3;  // stop when the sleeve has moved this far [m] ...
-  double stop_distance = 0.01;  // ... or when the crack is this close to the bottom edge [m]
+  double max_opening = 0.6e-3;  // end_time: when the sleeve has moved this far [m]
 };
+
+/// The deck of a case: ct.toml read from `source_dir`/examples/compact_tension/, overridden.
+Deck ct_deck(const CtCase& c, const std::string& source_dir);
 
 /// Rayleigh wave speed of a plane-stress sheet [m/s].
 double rayleigh_speed_plane_stress(const Material& m);
@@ -47,9 +50,11 @@ bool shows_paper_finding(double v, const CrackAnalysis& a, std::string* finding 
 
 struct CtResult {
   CtCase c;
+  Deck deck;  // as run
   int nodes = 0, springs = 0, broken = 0;
   long steps = 0;
   double dt = 0, end_time = 0, sleeve_travel = 0, first_break_time = -1;
+  std::string stopped_by;        // "end_time" or the deck's [[stop]] rule
   double rayleigh_speed = 0;     // of the concrete [m/s]
   double peak_sleeve_force = 0;  // [N], x (loading) component on the driven plate
   EnergyLedger energy;
@@ -66,7 +71,8 @@ struct CtResult {
 /// breaking at the three speeds.
 std::vector<CtCase> ct_cases();
 
-/// Runs one case. `source_dir` holds examples/compact_tension/.
+/// Runs one case through the pipeline of `lsma run` (build_problem, run_dynamic) without
+/// writing files. `source_dir` holds examples/compact_tension/.
 CtResult run_ct(const CtCase& c, const std::string& source_dir);
 
 StudyReport ct_study();

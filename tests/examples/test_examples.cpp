@@ -16,6 +16,7 @@
 #include "lsma/run/problem.hpp"
 #include "lsma/run/static_run.hpp"
 #include "lsma/verify/cantilever_study.hpp"
+#include "lsma/verify/ct_study.hpp"
 
 namespace lsma {
 namespace {
@@ -178,7 +179,10 @@ namespace {
 
 // The compact tension deck: springs break from the notch down through the ligament, every
 // break is in breaks.csv, and the ledger with the fracture term closes within 1 % of the work.
-TEST(Examples, CompactTensionDeckCracksTheLigamentAndClosesTheLedger) {
+// It is the scene of `lsma verify ct`: the study's row for (coarse, lsma, 0.304 m/s, normal,
+// unrotated) is the same run, bit for bit. And the run ends as its [[stop]] rule says: in the
+// first step in which a spring breaks within 10 mm of the bottom edge, at dt_safety x the limit.
+TEST(Examples, CompactTensionDeckCracksTheLigamentAndIsTheStudysRow) {
   const auto out =
       std::filesystem::temp_directory_path() / ("lsma_example_ct_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
@@ -187,20 +191,28 @@ TEST(Examples, CompactTensionDeckCracksTheLigamentAndClosesTheLedger) {
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream in(out / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  std::ifstream csv(out / "breaks.csv");
+  std::ifstream csv(out / "breaks.csv", std::ios::binary);
+  std::stringstream whole;
+  whole << csv.rdbuf();
+  const std::string breaks = whole.str();
+  std::stringstream lines(breaks);
   std::string line;
-  std::getline(csv, line);
+  std::getline(lines, line);
   EXPECT_EQ(line, "time,step,spring,x,y,strain,threshold,mode");
   int rows = 0;
   double lowest = 1.0;
-  while (std::getline(csv, line)) {
+  long last_step = 0, first_step_at_bottom = -1;
+  while (std::getline(lines, line)) {
     ++rows;
     std::stringstream ss(line);
     std::string field;
     std::vector<std::string> f;
     while (std::getline(ss, field, ',')) f.push_back(field);
     ASSERT_EQ(f.size(), 8u) << line;
-    lowest = std::min(lowest, std::stod(f[4]));
+    const double y = std::stod(f[4]);
+    lowest = std::min(lowest, y);
+    last_step = std::stol(f[1]);
+    if (y <= 0.01 && first_step_at_bottom < 0) first_step_at_bottom = last_step;
   }
   EXPECT_EQ(rows, j["fracture"]["broken"].get<int>() + j["fracture"]["released"].get<int>());
   EXPECT_GT(rows, 20);
@@ -208,6 +220,24 @@ TEST(Examples, CompactTensionDeckCracksTheLigamentAndClosesTheLedger) {
   const auto& e = j["energy"];
   EXPECT_GT(e["fracture_dissipation"].get<double>(), 0);
   EXPECT_LT(std::abs(e["balance"].get<double>()), 0.01 * e["external_work"].get<double>());
+
+  const auto& dyn = j["dynamics"];
+  EXPECT_EQ(dyn["stopped_by"], "crack_at_bottom");
+  EXPECT_EQ(dyn["steps"].get<long>(), first_step_at_bottom);
+  EXPECT_EQ(last_step, first_step_at_bottom);
+  EXPECT_EQ(dyn["dt"].get<double>(), 0.3 * dyn["dt_limit"].get<double>());
+
+  const CtResult row = run_ct(CtCase{}, LSMA_SOURCE_DIR);
+  EXPECT_EQ(breaks, row.break_log_csv);
+  EXPECT_EQ(dyn["dt"].get<double>(), row.dt);
+  EXPECT_EQ(dyn["steps"].get<long>(), row.steps);
+  EXPECT_EQ(dyn["end_time"].get<double>(), row.end_time);
+  EXPECT_EQ(j["fracture"]["broken"].get<int>(), row.broken);
+  EXPECT_EQ(j["nodes"].get<int>(), row.nodes);
+  EXPECT_EQ(j["springs"].get<int>(), row.springs);
+  EXPECT_EQ(e["external_work"].get<double>(), row.energy.external_work);
+  EXPECT_EQ(e["balance"].get<double>(), row.energy.balance());
+  EXPECT_EQ(dyn["stopped_by"], row.stopped_by);
   std::filesystem::remove_all(out);
 }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <ostream>
 #include <sstream>
@@ -1146,3 +1147,44 @@ TEST(DeckDefaults, MaxIterationsDefaultPerAnalysisType) {
 }
 
 }  // namespace
+
+// [mesh] rotate turns the whole scene: the mesh, box and nearest sets, the directions of
+// supports and loads. The lattice models are covariant (isotropic materials, springs on
+// chords), so the turned deck's answer is the unturned one turned, point by point (the
+// lattice keeps its point ids): d' = R d, phi' = phi, to solver round-off.
+TEST(DeckProblem, ATurnedDeckSolvesTheSameProblemTurned) {
+  const std::string scene = std::string(minimal_deck) +
+                            "[sets.mid]\nbox = [1.0, 0.0, 1.0, 1.0]\n"
+                            "[sets.tip]\nnearest = [2.0, 1.0]\n"
+                            "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
+                            "[[support]]\nset = \"tip\"\nv = 1e-3\n"
+                            "[[load]]\nset = \"mid\"\nfx = 0.5\nfy = -1.0\n"
+                            "[[load]]\nset = \"right\"\ntype = \"traction\"\ntx = 2.0\nty = 1.0\n";
+  lsma::Problem p = lsma::build_problem(lsma::parse_deck(scene, "good.toml"));
+  const lsma::StaticRun base = lsma::run_static(p);
+  double scale = 0;
+  for (int a = 0; a < p.mesh.n_nodes(); ++a)
+    scale = std::max({scale, std::abs(base.solution.u[a]), std::abs(base.solution.v[a])});
+  ASSERT_GT(scale, 0);
+  const double cx = 0.7, cy = 0.3;
+  for (int quarter : {1, 2, -1}) {
+    const double deg = 90.0 * quarter, c = std::round(std::cos(deg * M_PI / 180)),
+                 s = std::round(std::sin(deg * M_PI / 180));
+    lsma::Deck d = lsma::parse_deck(scene, "good.toml");
+    d.mesh.rotate = deg;
+    d.mesh.rotate_about = {cx, cy};
+    lsma::Problem q = lsma::build_problem(d);
+    EXPECT_EQ(q.sets.at("mid"), p.sets.at("mid")) << deg;
+    EXPECT_EQ(q.sets.at("tip"), p.sets.at("tip")) << deg;
+    const lsma::StaticRun turned = lsma::run_static(q);
+    for (int a = 0; a < p.mesh.n_nodes(); ++a) {
+      const double dx = p.mesh.x[a] - cx, dy = p.mesh.y[a] - cy;
+      EXPECT_NEAR(q.mesh.x[a], cx + c * dx - s * dy, 1e-15) << deg;
+      EXPECT_NEAR(q.mesh.y[a], cy + s * dx + c * dy, 1e-15) << deg;
+      const double u = base.solution.u[a], v = base.solution.v[a];
+      EXPECT_NEAR(turned.solution.u[a], c * u - s * v, 1e-9 * scale) << deg << " point " << a;
+      EXPECT_NEAR(turned.solution.v[a], s * u + c * v, 1e-9 * scale) << deg << " point " << a;
+      EXPECT_NEAR(turned.solution.phi[a], base.solution.phi[a], 1e-9 * scale) << deg;
+    }
+  }
+}

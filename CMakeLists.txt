@@ -19,6 +19,12 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No floating-point contraction: g++ fuses a * b + c into one FMA wherever the target has FMA
+# (-ffp-contract=fast is its default for C++), which makes the bits depend on the flags and on
+# which functions carry target("avx2,fma"). With it off, every FMA in lsma is one the source
+# asks for (the AVX2 kernel's _mm256_fmadd_pd); on the build of 2026-12-17 it changed no bit of
+# `lsma verify ct` or `verify waves` (docs/performance.md, "Determinism").
+add_compile_options(-ffp-contract=off)
 if(LSMA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -28,16 +34,33 @@ endif()
 add_library(lsma_lib STATIC)
 set_target_properties(lsma_lib PROPERTIES OUTPUT_NAME lsma)
 target_include_directories(lsma_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_definitions(lsma_lib PUBLIC LSMA_VERSION="${PROJECT_VERSION}"
-  LSMA_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(lsma_lib PUBLIC LSMA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(lsma_lib PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 add_subdirectory(src/lsma)
 
+# The paper's verification studies: their own library on top of the core one. They find
+# their data (meshes, figure scripts) at run time (verify/data_dir.hpp): CMake copies
+# examples/ and scripts/ to build/share/lsma, beside the binary, and `cmake --install` puts
+# them in <prefix>/share/lsma.
+add_library(lsma_studies STATIC)
+target_link_libraries(lsma_studies PUBLIC lsma_lib)
+add_subdirectory(src/lsma/verify)
+add_custom_target(lsma_data ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/examples
+          ${CMAKE_BINARY_DIR}/share/lsma/examples
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/scripts
+          ${CMAKE_BINARY_DIR}/share/lsma/scripts
+  COMMENT "Copying examples/ and scripts/ to share/lsma (the studies' run-time data)")
+
 # The command-line program, built to build/lsma.
 add_executable(lsma apps/lsma_main.cpp)
-target_link_libraries(lsma PRIVATE lsma_lib CLI11::CLI11)
+target_link_libraries(lsma PRIVATE lsma_studies CLI11::CLI11)
 set_target_properties(lsma PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_dependencies(lsma lsma_data)
+include(GNUInstallDirs)
+install(TARGETS lsma RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY examples scripts DESTINATION ${CMAKE_INSTALL_DATADIR}/lsma)
 
 if(LSMA_BUILD_TESTS)
   enable_testing()

@@ -4,6 +4,7 @@
 Fails (exit 1, one line per finding) when
   - a folder includes from a folder it may not (the `forbidden` table below: the element
     stays behind the mapping, so the solvers never see which element the springs came from);
+  - a folder of the core library includes the studies (verify/, a target of its own);
   - the includes between folders form a cycle (folder A includes B and B, perhaps through
     others, includes A);
   - the includes between files form a cycle.
@@ -86,6 +87,8 @@ def main():
             files[rel].add(target)
             if target_folder != folder:
                 folders.setdefault(folder, set()).add(target_folder)
+            if target_folder == "verify" and folder != "verify":
+                problems.append(f"{root.name}/{rel}:{number}: the core library may not include the studies ({target})")
             if target_folder in FORBIDDEN.get(folder, ()):
                 problems.append(f"{root.name}/{rel}:{number}: {folder}/ may not include {target_folder}/ ({target})")
             if folder in ONLY and target_folder not in ONLY[folder]:

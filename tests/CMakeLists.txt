@@ -32,9 +32,10 @@ add_executable(lsma_tests
   verify/test_ct.cpp
   examples/test_examples.cpp
 )
-target_link_libraries(lsma_tests PRIVATE lsma_lib GTest::gtest GTest::gtest_main)
+target_link_libraries(lsma_tests PRIVATE lsma_studies GTest::gtest GTest::gtest_main)
 target_compile_definitions(lsma_tests PRIVATE
   LSMA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  LSMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LSMA_EXE="$<TARGET_FILE:lsma>")
 add_dependencies(lsma_tests lsma)
 # ctest -j N runs N test processes at once: with OpenMP's default team of one thread per

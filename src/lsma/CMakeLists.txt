@@ -1,4 +1,5 @@
-# Each concern lists its own sources.
-foreach(dir core fem mesh lattice forces mapping bc statics dynamics fracture io output run verify)
+# The core library: each concern lists its own sources. verify/ (the studies) is a target of
+# its own (top-level CMakeLists.txt).
+foreach(dir core fem mesh lattice forces mapping bc statics dynamics fracture io output run)
   add_subdirectory(${dir})
 endforeach()

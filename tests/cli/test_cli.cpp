@@ -70,10 +70,13 @@ class Cli : public ::testing::Test {
     return p;
   }
 
-  CliResult lsma(const std::string& args) const {
+  CliResult lsma(const std::string& args) const { return lsma_with_env("", args); }
+
+  /// The program with `env` (e.g. "NAME=value") set for it.
+  CliResult lsma_with_env(const std::string& env, const std::string& args) const {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd =
-        quoted(LSMA_EXE) + " " + args + " >" + quoted(out.string()) + " 2>" + quoted(err.string());
+    const std::string cmd = (env.empty() ? "" : "env " + env + " ") + quoted(LSMA_EXE) + " " +
+                            args + " >" + quoted(out.string()) + " 2>" + quoted(err.string());
     CliResult r;
     r.exit_code = exit_status(std::system(cmd.c_str()));
     r.out = read_text(out);
@@ -350,6 +353,37 @@ TEST_F(Cli, RunWithoutOutIsRefusedByTheOptionParser) {
   const CliResult r = lsma("run " + quoted(deck("good.toml", good_deck).string()));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("--out is required"), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+namespace {
+
+// The studies find their data (figure scripts, meshes) at run time beside the binary, not
+// through a source path compiled in: a run from an unrelated working folder draws the
+// rotation study's figure with the copied scripts/plot_rotation.py.
+TEST_F(Cli, StudiesFindTheirDataFromAnotherWorkingFolder) {
+  const fs::path elsewhere = dir_ / "elsewhere";
+  fs::create_directories(elsewhere);
+  const std::string cmd = "cd " + quoted(elsewhere.string()) + " && env -u LSMA_DATA_DIR " +
+                          quoted(LSMA_EXE) + " verify rotation --quiet --out out >" +
+                          quoted((dir_ / "stdout.txt").string()) + " 2>" +
+                          quoted((dir_ / "stderr.txt").string());
+  ASSERT_EQ(exit_status(std::system(cmd.c_str())), 0) << read_text(dir_ / "stderr.txt");
+  const std::string md = read_text(elsewhere / "out" / "rotation.md");
+  EXPECT_EQ(md.find("was not made"), std::string::npos) << md;
+  EXPECT_TRUE(fs::exists(elsewhere / "out" / "rotation.png"));
+}
+
+// A data folder set by hand that holds no data is refused, named, before any study runs.
+TEST_F(Cli, AWrongDataFolderIsNamed) {
+  const fs::path empty = dir_ / "no_data_here";
+  fs::create_directories(empty);
+  const CliResult r = lsma_with_env("LSMA_DATA_DIR=" + quoted(empty.string()),
+                                    "verify ct --out " + quoted((dir_ / "out").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("LSMA_DATA_DIR=" + empty.string()), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "ct.md"));
 }
 
 }  // namespace

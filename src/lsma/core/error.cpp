@@ -1,5 +1,6 @@
 #include "lsma/core/error.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <string_view>
 
@@ -49,10 +50,15 @@ namespace detail {
 
 void fail_check(const char* file, int line, const char* condition, const std::string& message) {
   // Paths relative to the repository, as a reader finds them: __FILE__ is absolute, or
-  // relative to the build folder when ccache's base_dir rewrites it ("../src/...").
+  // relative to the build folder when ccache's base_dir rewrites it ("../src/..."); what
+  // follows the repository's top folder (src/, tests/, apps/, bench/) is the same in both,
+  // and no source path needs to be compiled in.
   std::string_view path = file;
-  if (constexpr std::string_view root = LSMA_SOURCE_DIR "/"; path.starts_with(root))
-    path.remove_prefix(root.size());
+  std::size_t top = std::string_view::npos;
+  for (std::string_view folder : {"/src/", "/tests/", "/apps/", "/bench/"})
+    if (const auto at = path.rfind(folder); at != std::string_view::npos)
+      top = top == std::string_view::npos ? at : std::max(top, at);
+  if (top != std::string_view::npos) path.remove_prefix(top + 1);
   while (path.starts_with("../") || path.starts_with("./")) path.remove_prefix(path.find('/') + 1);
   std::string what =
       std::string(path) + ":" + std::to_string(line) + ": check `" + condition + "` failed";

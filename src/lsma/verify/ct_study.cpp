@@ -14,6 +14,7 @@
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/boundary_edges.hpp"
 #include "lsma/mesh/gmsh_reader.hpp"
+#include "lsma/verify/data_dir.hpp"
 #include "lsma/verify/format.hpp"
 #include "lsma/verify/paper_tables.hpp"
 #include "lsma/verify/plot_script.hpp"
@@ -281,6 +282,7 @@ std::vector<CtCase> ct_cases() {
 StudyReport ct_study() {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<CtCase> cases = ct_cases();
+  const std::string data = data_dir();  // the meshes, found at run time
   std::vector<CtResult> results(cases.size());
   std::vector<std::exception_ptr> errors(cases.size());  // kept whole: its kind is the exit code
   // One case per thread (each run is too small to gain from two); nested regions run serially,
@@ -288,7 +290,7 @@ StudyReport ct_study() {
 #pragma omp parallel for schedule(dynamic)
   for (int k = 0; k < static_cast<int>(cases.size()); ++k) {
     try {
-      results[k] = run_ct(cases[k], LSMA_SOURCE_DIR);
+      results[k] = run_ct(cases[k], data);
     } catch (...) {
       errors[k] = std::current_exception();
     }
@@ -326,7 +328,7 @@ StudyReport ct_study() {
   for (const char* lattice : {"coarse", "fine"})
     j["meshes"][lattice] = {
         {"file", "examples/compact_tension/ct_" + std::string(lattice) + ".msh"},
-        {"boundary", outline(ct_mesh_path(LSMA_SOURCE_DIR, lattice))}};
+        {"boundary", outline(ct_mesh_path(data, lattice))}};
   j["runs"] = nlohmann::json::array();
   double worst_balance = 0;
   bool tip_below_rayleigh = true;

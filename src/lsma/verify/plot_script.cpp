@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 
+#include "lsma/verify/data_dir.hpp"
+
 namespace lsma {
 
 namespace {
@@ -16,7 +18,7 @@ std::string shell_quote(const std::string& s) {
 
 std::string run_plot_script(const std::string& script, const std::string& dir,
                             const std::string& png) {
-  const std::string path = std::string(LSMA_SOURCE_DIR) + "/scripts/" + script;
+  const std::string path = data_dir() + "/scripts/" + script;
   const std::string cmd =
       "/usr/bin/python3 " + shell_quote(path) + " " + shell_quote(dir) + " >/dev/null 2>&1";
   if (std::system(cmd.c_str()) == 0) return "";

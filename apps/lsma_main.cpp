@@ -79,8 +79,12 @@ int cmd_run(const std::string& deck_path, const std::string& out_dir, bool quiet
                   deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(),
                   run.relaxation->iterations, run.relaxation->relative_residual);
     else
-      std::printf("%s: %d nodes, %d springs, solve backward error %.1e\n", deck_path.c_str(),
-                  p.lattice.n_nodes(), p.lattice.n_springs(), run.solution.backward_error);
+      std::printf(
+          "%s: %d nodes, %d springs, relative residual %.1e after %d refinement steps "
+          "(%.1e in the written doubles)\n",
+          deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(),
+          run.solution.relative_residual, run.solution.refinement_steps,
+          run.solution.rounded_relative_residual);
     for (const auto& pr : run.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
     std::printf("wrote %s/summary.json%s%s\n", out_dir.c_str(),
                 run.levels.empty() ? "" : ", levels.csv",

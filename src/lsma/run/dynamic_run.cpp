@@ -185,20 +185,24 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
   p.times.solve = seconds_since(t_loop);
   if (fracture) r.breaks = fracture->log();
   r.seconds = seconds_since(t_start);
-  if (!files) return r;
+  if (!files) return r;  // a study's run: the caller reads the result
   if (out.vtu && !series)
     write_file_atomically((std::filesystem::path(out_dir) / "lattice.vtu").string(),
                           lattice_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data()));
   if (fracture)
     write_file_atomically((std::filesystem::path(out_dir) / "breaks.csv").string(),
                           break_log_csv(fracture->log()));
+  r.seconds = seconds_since(t_start);
 
   nlohmann::json j = summary_header(p);
-  j["dynamics"] = {
-      {"integrator", "Beeman"}, {"dt", r.dt},
-      {"dt_limit", r.dt_limit}, {"steps", r.steps},
-      {"end_time", sim.time()}, {"stopped_by", r.stopped_by},
-      {"frames", r.frames},     {"steps_per_second", r.steps / std::max(1e-9, p.times.solve)}};
+  j["dynamics"] = {{"integrator", "Beeman"},
+                   {"dt", r.dt},
+                   {"dt_limit", r.dt_limit},
+                   {"steps", r.steps},
+                   {"end_time", sim.time()},
+                   {"frames", r.frames},
+                   {"steps_per_second", r.steps / std::max(1e-9, p.times.solve)}};
+  j["dynamics"]["stopped_by"] = r.stopped_by;  // "end_time" or a [[stop]] rule
   const EnergyLedger& e = r.energy;
   j["energy"] = {{"kinetic_translational", e.kinetic_translational},
                  {"kinetic_rotational", e.kinetic_rotational},

@@ -16,6 +16,7 @@
 #include "lsma/core/error.hpp"
 #include "lsma/io/deck.hpp"
 #include "lsma/io/key_table.hpp"
+#include "lsma/run/dynamic_run.hpp"
 #include "lsma/run/problem.hpp"
 #include "lsma/run/static_run.hpp"
 
@@ -1187,4 +1188,36 @@ TEST(DeckProblem, ATurnedDeckSolvesTheSameProblemTurned) {
       EXPECT_NEAR(turned.solution.phi[a], base.solution.phi[a], 1e-9 * scale) << deg;
     }
   }
+}
+
+// dt_safety needs the stable limit, which needs every point's mass: a dynamic deck without a
+// density is refused at the key, before anything is written.
+TEST(DeckProblem, DtSafetyWithoutAMassIsRefusedAtItsKey) {
+  lsma::Problem p = lsma::build_problem(
+      lsma::parse_deck(std::string(minimal_deck) +
+                           "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\ndt_safety = 0.5\n",
+                       "bad.toml"));
+  std::string message;
+  try {
+    (void)lsma::run_dynamic(p, "", {});
+  } catch (const lsma::InputError& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message.rfind("bad.toml:11:13: key 'analysis.dt_safety': ", 0), 0u) << message;
+  EXPECT_NE(message.find("density > 0"), std::string::npos) << message;
+}
+
+// dt_safety is the fraction of the stable limit the run steps with; without a [[stop]] rule
+// the run goes to end_time, and says so.
+TEST(DeckProblem, DtSafetyIsTheFractionOfTheStableLimit) {
+  lsma::Problem p = lsma::build_problem(
+      lsma::parse_deck("[[material]]\nE = 1e9\nnu = 0.25\ndensity = 1000.0\n"
+                       "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+                       "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\ndt_safety = 0.5\n",
+                       "good.toml"));
+  const lsma::DynamicRunResult r = lsma::run_dynamic(p, "", {});
+  EXPECT_EQ(r.dt, 0.5 * r.dt_limit);
+  EXPECT_EQ(r.steps, static_cast<long>(std::ceil(1e-3 / r.dt - 1e-9)));
+  EXPECT_EQ(r.stopped_by, "end_time");
+  EXPECT_GE(r.end_time, 1e-3 * (1 - 1e-12));
 }

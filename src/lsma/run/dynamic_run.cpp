@@ -97,13 +97,13 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     options.forces = SpringForceModel::node_frame;
     options.frame = NodeFrame::phi;
   }
-  // After the element blocks: the limit is that of the lattice the integrator steps.
-  if (an.dynamic.dt_safety > 0)
-    options.dt = an.dynamic.dt_safety * stable_time_step(p.lattice).dt_limit;
   // The integrator refuses a dt above the stable limit and nodes without mass: both are
   // deck errors, reported at the deck's [analysis] (or its dt).
   std::optional<ExplicitDynamics> made;
   try {
+    // After the element blocks: the limit is that of the lattice the integrator steps.
+    if (an.dynamic.dt_safety > 0)
+      options.dt = an.dynamic.dt_safety * stable_time_step(p.lattice).dt_limit;
     made.emplace(p.lattice, p.timed_loads, p.motions, options);
   } catch (const InputError& e) {
     throw InputError(an.pos, std::string(an.dynamic.dt > 0          ? "key 'analysis.dt': "

@@ -47,9 +47,10 @@ int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::s
   const auto r = lsma::run_dynamic(p, out_dir, quiet ? lsma::ProgressFn{} : progress_printer());
   if (!quiet) {
     std::printf(
-        "%s: %d nodes, %d springs, %ld steps of %.4g s (limit %.4g s), energy balance %.2e J\n",
+        "%s: %d nodes, %d springs, %ld steps of %.4g s (limit %.4g s) to t = %.4g s, stopped by "
+        "%s, energy balance %.2e J\n",
         deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), r.steps, r.dt, r.dt_limit,
-        r.energy.balance());
+        r.end_time, r.stopped_by.c_str(), r.energy.balance());
     for (const auto& pr : r.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
     std::printf("wrote %s/summary.json, timeseries.csv%s\n", out_dir.c_str(),
                 r.frames > 0        ? ", lattice.pvd and frames/"

@@ -1,8 +1,14 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
 
 #include "lsma/fem/fe_assembly.hpp"
 #include "lsma/run/problem.hpp"
@@ -109,6 +115,57 @@ TEST(CantileverStudy, FineLsmaLatticeIsWithinOnePercentOfBeamTheory) {
   EXPECT_LT(std::abs(r.tip_deflection - beam.theory_deflection()) / beam.theory_deflection(), 0.01);
   EXPECT_LT(std::abs(r.tip_rotation_section - beam.theory_rotation()) / beam.theory_rotation(),
             0.01);
+}
+
+// The study's scene is the committed deck: §6.1's beam, supports, load and probes as the
+// paper gives them (CantileverData), whatever the case overrides.
+TEST(CantileverStudy, CommittedDeckHoldsTheBeamOfSectionSixOne) {
+  const CantileverData beam;
+  const Deck d = cantilever_deck({ElementModel::cst, 20, 2, "cells", DiagonalPattern::crossed});
+  EXPECT_EQ(d.model, ElementModel::cst);
+  EXPECT_EQ(d.plane, PlaneState::stress);
+  EXPECT_EQ(d.thickness, beam.b);
+  ASSERT_EQ(d.materials.size(), 1u);
+  EXPECT_EQ(d.materials[0].E, beam.E);
+  EXPECT_EQ(d.materials[0].nu, beam.nu);
+  EXPECT_EQ(d.mesh.rectangle.lx, beam.l);
+  EXPECT_EQ(d.mesh.rectangle.ly, beam.h);
+  EXPECT_EQ(d.mesh.rectangle.nx, 20);
+  EXPECT_EQ(d.mesh.rectangle.ny, 2);
+  EXPECT_EQ(d.mesh.rectangle.diagonal, DiagonalPattern::crossed);
+  ASSERT_EQ(d.supports.size(), 1u);
+  EXPECT_EQ(d.supports[0].set.name, "left");
+  for (const auto& v : d.supports[0].value) EXPECT_EQ(v, 0.0);
+  ASSERT_EQ(d.loads.size(), 1u);
+  EXPECT_EQ(d.loads[0].kind, LoadSpec::Kind::total);
+  EXPECT_EQ(d.loads[0].set.name, "right");
+  EXPECT_EQ(d.loads[0].fx, 0.0);
+  EXPECT_EQ(d.loads[0].fy, beam.F);
+  EXPECT_EQ(cantilever_deck({ElementModel::lsma, 20, 2, "points", DiagonalPattern::crossed})
+                .mesh.rectangle.nx,
+            19);
+}
+
+// `lsma run` of the committed deck and the study's row for the deck's own case (lsma,
+// 400 x 4 points, alternating) are one pipeline: the same probes to the last bit.
+TEST(CantileverStudy, LsmaRunOfTheDeckGivesTheStudyRowBitForBit) {
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("lsma_cantilever_deck_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(out);
+  const std::string cmd = std::string(LSMA_EXE) + " run --quiet " + LSMA_SOURCE_DIR +
+                          "/examples/cantilever/cantilever.toml --out " + out.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream in(out / "summary.json");
+  ASSERT_TRUE(in.good());
+  const nlohmann::json j = nlohmann::json::parse(in);
+  std::filesystem::remove_all(out);
+  const auto row =
+      run_cantilever({ElementModel::lsma, 400, 4, "points", DiagonalPattern::alternating});
+  EXPECT_EQ(j["nodes"].get<int>(), row.nodes);
+  EXPECT_EQ(j["springs"].get<int>(), row.springs);
+  EXPECT_EQ(j["probes"]["tip_deflection"].get<double>(), row.tip_deflection);
+  EXPECT_EQ(j["probes"]["tip_rotation_section"].get<double>(), row.tip_rotation_section);
+  EXPECT_EQ(j["probes"]["tip_rotation_phi"].get<double>(), row.tip_rotation_phi);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "lsma/run/problem.hpp"
 #include "lsma/run/static_run.hpp"
+#include "lsma/verify/data_dir.hpp"
 #include "lsma/verify/format.hpp"
 #include "lsma/verify/paper_tables.hpp"
 
@@ -22,47 +23,15 @@ std::string lattice_name(int mx, int my) { return std::to_string(mx) + "x" + std
 }  // namespace
 
 Deck cantilever_deck(const CantileverCase& c) {
-  const CantileverData beam;
-  Deck d;
-  d.path = "<built-in>";
-  d.title = "cantilever " + lattice_name(c.mx, c.my) + " (" + c.reading + ")";
+  // The scene is the committed deck; a case changes only the model, the counts and how they
+  // are read, and the diagonal pattern (the deck itself is the lsma 400 x 4 points case).
+  Deck d = read_deck(data_dir() + "/examples/cantilever/cantilever.toml");
   d.model = c.model;
-  d.plane = PlaneState::stress;
-  d.thickness = beam.b;
-  MaterialSpec m;
-  m.name = "steel";
-  m.E = beam.E;
-  m.nu = beam.nu;
-  m.density = 7800.0;
-  d.materials.push_back(m);
-  d.mesh.kind = MeshSpec::Kind::rectangle;
-  d.mesh.rectangle.lx = beam.l;
-  d.mesh.rectangle.ly = beam.h;
   const bool points = c.reading == "points";
   d.mesh.rectangle.nx = points ? c.mx - 1 : c.mx;
   d.mesh.rectangle.ny = points ? c.my - 1 : c.my;
   d.mesh.rectangle.diagonal = c.diagonal;
   d.mesh.count_reading = c.reading;
-  SupportSpec clamp;
-  clamp.set.name = "left";
-  clamp.value = {0.0, 0.0, 0.0};
-  d.supports.push_back(clamp);
-  LoadSpec tip;
-  tip.kind = LoadSpec::Kind::total;
-  tip.set.name = "right";
-  tip.fy = beam.F;
-  d.loads.push_back(tip);
-  ProbeSpec p;
-  p.set.name = "right";
-  p.name = "tip_deflection";
-  p.quantity = ProbeSpec::Quantity::v;
-  d.probes.push_back(p);
-  p.name = "tip_rotation_section";
-  p.quantity = ProbeSpec::Quantity::section_rotation;
-  d.probes.push_back(p);
-  p.name = "tip_rotation_phi";
-  p.quantity = ProbeSpec::Quantity::phi;
-  d.probes.push_back(p);
   return d;
 }
 

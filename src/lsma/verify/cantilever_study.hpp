@@ -35,8 +35,9 @@ struct CantileverData {
   double theory_rotation() const { return F * l * l / (2.0 * EI()); }
 };
 
-/// The deck of one case (plane stress, thickness b, left end fixed in u, v, phi, the total
-/// force F split over the right end's lattice points), as examples/cantilever holds it.
+/// The deck of one case: <data>/examples/cantilever/cantilever.toml (plane stress, thickness
+/// b, left end fixed in u, v, phi, the total force F split over the right end's lattice
+/// points; data_dir()) with the case's model, counts, count reading and diagonal pattern.
 Deck cantilever_deck(const CantileverCase& c);
 
 CantileverRow run_cantilever(const CantileverCase& c);

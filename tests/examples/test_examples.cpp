@@ -83,7 +83,8 @@ TEST(Examples, FollowerCantileverDeckWritesItsLoadLevels) {
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line,
-            "load_factor,newton_iterations,step_cuts,relative_residual,tip_u,tip_v,tip_rotation");
+            "load_factor,newton_iterations,step_cuts,relative_residual,tip_u,tip_v,tip_rotation,"
+            "tip_phi");
   int rows = 0;
   double factor = 0, tip_u = 0;
   while (std::getline(csv, line)) {
@@ -92,7 +93,7 @@ TEST(Examples, FollowerCantileverDeckWritesItsLoadLevels) {
     std::string f;
     std::vector<double> values;
     while (std::getline(fields, f, ',')) values.push_back(std::stod(f));
-    ASSERT_EQ(values.size(), 7u) << line;
+    ASSERT_EQ(values.size(), 8u) << line;
     EXPECT_GT(values[0], factor);
     factor = values[0];
     tip_u = values[4];

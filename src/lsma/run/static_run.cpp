@@ -21,7 +21,7 @@ namespace {
 // Newton over the deck's load levels: dead loads and follower loads scaled by the load
 // factor k / load_steps, each level from the previous equilibrium (step_load_factor halves a
 // step that fails). Section rotations are unwrapped from level to level, past +-pi.
-void run_nonlinear(Problem& p, StaticRun& run) {
+void run_nonlinear(Problem& p, StaticRun& run, const LevelCallback& on_level) {
   const AnalysisSpec& a = p.deck.analysis;
   check_supports(p.lattice, p.bc.prescribed);  // Newton's LU would not always see a free mode
   std::optional<ElementBlocks> elements;
@@ -62,6 +62,7 @@ void run_nonlinear(Problem& p, StaticRun& run) {
       const double before = run.levels.empty() ? 0.0 : run.levels.back().probes[r].value;
       theta += 2 * M_PI * std::round((before - theta) / (2 * M_PI));
     }
+    if (on_level) on_level(p, level);
     run.levels.push_back(std::move(level));
   }
   run.solution.u = p.lattice.nodes.u;
@@ -72,11 +73,11 @@ void run_nonlinear(Problem& p, StaticRun& run) {
 
 }  // namespace
 
-StaticRun run_static(Problem& p) {
+StaticRun run_static(Problem& p, const LevelCallback& on_level) {
   StaticRun run;
   const auto t0 = std::chrono::steady_clock::now();
   if (p.deck.analysis.kind == AnalysisSpec::Kind::nonlinear) {
-    run_nonlinear(p, run);
+    run_nonlinear(p, run, on_level);
   } else if (p.deck.analysis.kind == AnalysisSpec::Kind::relaxation) {
     run.relaxation = relax_to_equilibrium(p.lattice, p.bc, p.deck.analysis.relaxation.tolerance,
                                           p.deck.analysis.relaxation.max_iterations);

@@ -1,6 +1,7 @@
 // The static analysis of a problem, its probes, and its output directory.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -29,10 +30,15 @@ struct StaticRun {
   std::vector<ProbeValue> probes;
 };
 
+/// Called after each converged level of a nonlinear analysis, the lattice at that level's
+/// equilibrium (for what the probes do not hold, e.g. a deformed line of points).
+using LevelCallback = std::function<void(const Problem&, const LoadLevel&)>;
+
 /// The static answer of the problem: a sparse direct solve, dynamic relaxation when the
 /// deck asks for analysis type "relaxation", or Newton over load levels with objective
-/// spring forces and follower loads for "nonlinear" (SolveError if it does not converge).
-StaticRun run_static(Problem& problem);
+/// spring forces and follower loads for "nonlinear" (SolveError if it does not converge;
+/// on_level, if given, sees every level).
+StaticRun run_static(Problem& problem, const LevelCallback& on_level = {});
 
 /// summary.json of a run: counts, resolved deck, timings, probes, solver figures.
 nlohmann::json run_summary(const Problem& problem, const StaticRun& run);

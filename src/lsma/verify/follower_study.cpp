@@ -7,14 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "lsma/bc/follower_load.hpp"
 #include "lsma/core/error.hpp"
-#include "lsma/forces/element_corotated_forces.hpp"
-#include "lsma/mapping/element_blocks.hpp"
-#include "lsma/mapping/spring_mapping.hpp"
-#include "lsma/mesh/structured_mesh.hpp"
-#include "lsma/statics/load_stepping.hpp"
-#include "lsma/statics/newton_solver.hpp"
+#include "lsma/run/problem.hpp"
+#include "lsma/run/static_run.hpp"
+#include "lsma/verify/data_dir.hpp"
 #include "lsma/verify/elastica.hpp"
 #include "lsma/verify/format.hpp"
 #include "lsma/verify/plot_script.hpp"
@@ -29,83 +25,62 @@ constexpr double EI = E * b * h * h * h / 12.0;
 
 }  // namespace
 
+Deck follower_deck(const FollowerCase& c) {
+  // The scene is the committed deck; a case changes only the model, the cells, the diagonal
+  // pattern and the load levels (the deck's q0 = 10 in ten steps becomes q0_max in
+  // load_steps steps).
+  Deck d = read_deck(data_dir() + "/examples/follower_cantilever/follower_cantilever.toml");
+  d.model = c.model;
+  d.mesh.rectangle.nx = c.nx;
+  d.mesh.rectangle.ny = c.ny;
+  d.mesh.rectangle.diagonal = c.diagonal;
+  d.mesh.count_reading = "cells";
+  d.analysis.nonlinear.load_steps = c.load_steps;
+  for (auto& load : d.loads)
+    if (load.kind == LoadSpec::Kind::follower) load.q = c.q0_max * EI / (l * l * l);
+  return d;
+}
+
 FollowerResult run_follower(const FollowerCase& c) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<double> levels = c.q0_levels;
-  if (levels.empty())
-    for (int k = 1; k <= 40; ++k) levels.push_back(k);
-  RectangleSpec rs;
-  rs.lx = l;
-  rs.ly = h;
-  rs.nx = c.nx;
-  rs.ny = c.ny;
-  rs.diagonal = c.diagonal;
-  const TriMesh mesh = rectangle_mesh(rs);
-  FeModel fe;
-  fe.model = c.model;
-  fe.plane = PlaneState::stress;
-  fe.thickness = b;
-  fe.region_material = {Material{"beam", E, nu, 1.0}};
-  Lattice lat = map_fe_to_springs(mesh, fe).lattice;
-  const ElementBlocks elements = element_blocks(mesh, fe, lat);
-  BoundaryConditions clamp(mesh.n_nodes());
-  for (int d = 0; d < 3; ++d) add_support(clamp, mesh.node_groups.at("left"), d, 0.0);
-  FollowerLoad load = follower_load_on(mesh, lat, mesh.node_groups.at("top"), EI / (l * l * l));
-  const auto& tip = mesh.node_groups.at("right");
+  std::vector<double> levels;  // as run_static's load factors k / load_steps, times q0_max
+  for (int k = 1; k <= c.load_steps; ++k) levels.push_back(c.q0_max * k / c.load_steps);
+  Problem p = build_problem(follower_deck(c));
   std::vector<int> axis;  // the mid-line row (ny even) or the bottom row
   for (int i = 0; i <= c.nx; ++i) axis.push_back((c.ny % 2 == 0 ? c.ny / 2 : 0) * (c.nx + 1) + i);
 
   const std::vector<ElasticaPoint> ref = follower_elastica(levels);
   FollowerResult out;
-  out.nodes = lat.n_nodes();
-  out.springs = lat.n_springs();
-  double q_done = 0, previous_theta = 0;
-  for (std::size_t k = 0; k < levels.size(); ++k) {
-    const double q0 = levels[k];
-    // Newton from the previous level; a level that does not converge is split in halves.
-    const LoadsAtFactor loads_at = [&](double scale) -> ExternalForces {
-      return [&load, scale](const Lattice& L, const Complex* u, const Complex* v, Complex* fx,
-                            Complex* fy, Complex* m) {
-        add_follower_forces(load, L.nodes, u, v, scale, fx, fy, m);
-      };
+  out.nodes = p.lattice.n_nodes();
+  out.springs = p.lattice.n_springs();
+  const auto on_level = [&](const Problem& P, const LoadLevel& level) {
+    auto probe = [&](const char* name) {
+      for (const auto& v : level.probes)
+        if (v.name == name) return v.value;
+      throw InputError(P.deck.path + ": the follower study needs a probe named '" + name + "'");
     };
-    NewtonOptions opt;
-    opt.tolerance = 1e-10;
-    opt.max_iterations = 25;
-    opt.elements = &elements;
-    const LoadStepResult step =
-        step_load_factor(lat, clamp.prescribed, loads_at, q_done, q0, opt, 1e-3);
-    const NewtonResult& nr = step.last;
-    const int total_iterations = step.iterations;
-    q_done = q0;
+    const std::size_t k = out.rows.size();
     FollowerRow r;
-    r.q0 = q0;
-    for (int a : tip) {
-      r.ux_over_l += lat.nodes.u[a] / l / tip.size();
-      r.uy_over_l += lat.nodes.v[a] / l / tip.size();
-      r.tip_phi += lat.nodes.phi[a] / tip.size();
-    }
-    {  // the end section's rotation from positions: its bottom-to-top vector turned by -90 deg
-      const int bot = tip.front(), top = tip.back();
-      const double tx = lat.nodes.x0[top] + lat.nodes.u[top] - lat.nodes.x0[bot] - lat.nodes.u[bot];
-      const double ty = lat.nodes.y0[top] + lat.nodes.v[top] - lat.nodes.y0[bot] - lat.nodes.v[bot];
-      double theta = std::atan2(-tx, ty);
-      theta += 2 * M_PI * std::round((previous_theta - theta) / (2 * M_PI));  // continuous past pi
-      r.tip_rotation = previous_theta = theta;
-    }
+    r.q0 = levels[k];
+    r.ux_over_l = probe("tip_u") / l;
+    r.uy_over_l = probe("tip_v") / l;
+    r.tip_phi = probe("tip_phi");
+    r.tip_rotation = probe("tip_rotation");  // finite, continuous from level to level
     r.ref_ux_over_l = ref[k].tip_x - 1.0;
     r.ref_uy_over_l = ref[k].tip_y;
     r.ref_tip_rotation = ref[k].tip_rotation;
     r.error_percent_of_l = 100 * std::max(std::abs(r.ux_over_l - r.ref_ux_over_l),
                                           std::abs(r.uy_over_l - r.ref_uy_over_l));
-    r.newton_iterations = total_iterations;
-    r.newton_residual = nr.relative_residual;
+    r.newton_iterations = level.newton_iterations;
+    r.newton_residual = level.relative_residual;
+    const auto& nd = P.lattice.nodes;
     for (int a : axis) {
-      r.axis_x.push_back((lat.nodes.x0[a] + lat.nodes.u[a]) / l);
-      r.axis_y.push_back((lat.nodes.y0[a] + lat.nodes.v[a] - h / 2) / l);
+      r.axis_x.push_back((nd.x0[a] + nd.u[a]) / l);
+      r.axis_y.push_back((nd.y0[a] + nd.v[a] - h / 2) / l);
     }
     out.rows.push_back(std::move(r));
-  }
+  };
+  run_static(p, on_level);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
@@ -149,7 +124,7 @@ StudyReport follower_study() {
                 {"nodes", res.nodes},
                 {"springs", res.springs},
                 {"spring_forces", "element co-rotated (objective)"},
-                {"solver", "Newton per load level, coloured finite-difference tangent, SparseLU"},
+                {"solver", "Newton per load level, coloured complex-step tangent, SparseLU"},
                 {"newton_tolerance", 1e-10},
                 {"seconds", res.seconds}};
   const double worst = max_error(res);
@@ -198,13 +173,14 @@ StudyReport follower_study() {
       cells(c) + " cells (" + to_string(c.diagonal) + "), " + std::to_string(res.nodes) +
       " points, " + std::to_string(res.springs) +
       " springs, element co-rotated spring forces. Newton per level to a relative force residual "
-      "of 1e-10. "
+      "of 1e-10. The deck is examples/follower_cantilever/follower_cantilever.toml with these "
+      "cells and " +
+      std::to_string(c.load_steps) + " equal load steps to q0 = " + fmt("%.0f", c.q0_max) +
+      ", run as `lsma run` runs it. "
       "Reference: the inextensible elastica solved here by shooting (`verify/elastica.cpp`). Tip "
-      "displacement = "
-      "mean over the free end's lattice points; tip rotation = the end section's rotation from its "
-      "corner "
-      "positions (the mean nodal phi, in the JSON as tip_phi, overshoots it: Allman's phi is a "
-      "vertex "
+      "displacement = mean over the free end's lattice points; tip rotation = the rotation of "
+      "the best rigid fit of the end section's points (the deck's section_rotation probe; the "
+      "mean nodal phi, in the JSON as tip_phi, overshoots it: Allman's phi is a vertex "
       "rotation).\n\n";
   md +=
       "| q0 | ux/l | elastica | uy/l | elastica | tip rotation [rad] | elastica theta | error [% "

@@ -1,5 +1,6 @@
 // Shared pieces of the Google Benchmark programs: the structured benchmark lattice (the
-// topology of LAMMPS's triangular network, bench/lammps_compare.py), wall-time measurement
+// topology of LAMMPS's triangular network, bench/lammps_compare.py), built from a deck like
+// every other scene, wall-time measurement
 // and the per-spring counters.
 #pragma once
 
@@ -8,13 +9,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <string>
 #include <vector>
 
-#include "lsma/mapping/spring_mapping.hpp"
-#include "lsma/mesh/structured_mesh.hpp"
+#include "lsma/io/deck.hpp"
+#include "lsma/run/problem.hpp"
 
 namespace lsma_bench {
 
@@ -24,6 +27,20 @@ inline int grid_side(long nodes) {
   return std::max(2, static_cast<int>(std::lround(std::sqrt(static_cast<double>(nodes)))));
 }
 
+/// The benchmark scene as a deck (the pipeline of `lsma run`): a steel plate of side x side
+/// lattice points, 1 cm cells, one-way diagonals, plane stress, thickness 0.01 m.
+inline std::string plate_deck(ElementModel model, int side) {
+  char size[64], cells[64];
+  std::snprintf(size, sizeof size, "[%.17g, %.17g]", 0.01 * (side - 1), 0.01 * (side - 1));
+  std::snprintf(cells, sizeof cells, "[%d, %d]", side - 1, side - 1);
+  return std::string("title = \"benchmark plate\"\n[model]\nelement = \"") +
+         lsma::to_string(model) +
+         "\"\nplane = \"stress\"\nthickness = 0.01\n"
+         "[[material]]\nname = \"steel\"\nE = 210e9\nnu = 0.3\ndensity = 7800.0\n"
+         "[mesh]\nkind = \"rectangle\"\nsize = " +
+         size + "\ncells = " + cells + "\ndiagonal = \"one-way\"\n";
+}
+
 // One lattice kept at a time: the benchmarks of one (model, size) run one after another.
 inline const lsma::Lattice& lattice(ElementModel model, long nodes) {
   static std::unique_ptr<lsma::Lattice> cached;
@@ -31,18 +48,9 @@ inline const lsma::Lattice& lattice(ElementModel model, long nodes) {
   static long cached_nodes = -1;
   if (!cached || cached_model != model || cached_nodes != nodes) {
     cached.reset();
-    const int side = grid_side(nodes);
-    lsma::RectangleSpec spec;
-    spec.nx = spec.ny = side - 1;
-    spec.lx = spec.ly = 0.01 * (side - 1);  // 1 cm cells
-    spec.diagonal = lsma::DiagonalPattern::one_way;
-    lsma::FeModel fe;
-    fe.model = model;
-    fe.plane = lsma::PlaneState::stress;
-    fe.thickness = 0.01;
-    fe.region_material = {lsma::Material{"steel", 210e9, 0.3, 7800}};
     cached = std::make_unique<lsma::Lattice>(
-        lsma::map_fe_to_springs(lsma::rectangle_mesh(spec), fe).lattice);
+        lsma::build_problem(lsma::parse_deck(plate_deck(model, grid_side(nodes)), "<bench>"))
+            .lattice);
     // A small smooth displacement field so that the springs carry force and the lattice moves.
     auto& nd = cached->nodes;
     for (int a = 0; a < nd.size(); ++a) {

@@ -13,6 +13,7 @@
 #include "lsma/forces/reference_forces.hpp"
 #include "lsma/fracture/break_log.hpp"
 #include "lsma/fracture/fracture.hpp"
+#include "lsma/mapping/born_model.hpp"
 #include "lsma/mapping/element_blocks.hpp"
 
 namespace lsma {
@@ -396,6 +397,11 @@ TEST(FractureDynamics, BornModelIsRefused) {
   fo.strength.critical_strain_by_region = {1e-3};
   EXPECT_THROW(add_element_blocks(p.mesh, fe, p.lattice), InputError);
   EXPECT_THROW(Fracture(p.lattice, p.mesh, fo), InternalError);  // the deck refuses it first
+  // The same for a Born lattice made from a cst one directly (the rotation study's way).
+  auto c = steel_plate(ElementModel::cst, 0.02, 0.01, 4, 2);
+  const Lattice born = born_lattice(c.lattice);
+  EXPECT_FALSE(born.springs_from_triangles);
+  EXPECT_THROW(element_blocks(c.mesh, test::steel_fe(ElementModel::cst), born), InputError);
 }
 
 // A triangle's co-rotated frame would smear across a crack through it: refused.

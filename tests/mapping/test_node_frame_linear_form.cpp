@@ -1,5 +1,5 @@
-// The node-frame form of the linear spring forces (lattice.hpp), which maps an element whose
-// uniform-phi mode carries energy (opt). Reference: K d of the textbook FE assembly.
+// The node-frame form of the linear spring forces (forces/reference_forces.hpp), which maps an
+// element whose uniform-phi mode carries energy (opt). Reference: K d of the textbook FE assembly.
 #include <gtest/gtest.h>
 
 #include <cmath>

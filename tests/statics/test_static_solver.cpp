@@ -126,7 +126,8 @@ TEST(StaticSolver, MissingSupportsNameTheFreeRigidMotion) {
   }
 }
 
-// For opt this holds only with the node-frame terms in the diagonal blocks (lattice.hpp).
+// For opt this holds only with the node-frame terms in the diagonal blocks
+// (forces/stiffness_entries.hpp).
 TEST(StaticSolver, LatticeStiffnessEqualsFeStiffness) {
   const TriMesh m = test::distorted_two_material_mesh(4);
   for (auto model : {ElementModel::lsma, ElementModel::cst, ElementModel::opt}) {

@@ -9,9 +9,9 @@
 //  - a rigid motion (any rotation theta with phi = theta, any translation) gives D = 0 in
 //    every spring, intact or after breakage: no spurious force at any angle;
 //  - the linear limit is the FE model's K d: it is the node-frame form of
-//  forces/reference_forces.hpp, whose
-//    terms phi_a S_ab (Y_ab, -X_ab, 0) are what K's rigid-rotation identity puts on the
-//    diagonal (they sum to zero at an intact node of lsma or cst, not of opt).
+//    forces/reference_forces.hpp, whose terms phi_a S_ab (Y_ab, -X_ab, 0) are what K's
+//    rigid-rotation identity puts on the diagonal (they sum to zero at an intact node of
+//    lsma or cst, not of opt).
 //  - it derives from no potential: energy and angular momentum are conserved up to terms of
 //    second order in the strain (docs/large_deformation.md).
 // One pass over the nodes like SpringForceKernel (each node turns its own frame and sums its

@@ -42,7 +42,8 @@ class Fracture {
   /// The lattice must be the one mapped from mesh, intact, with its triangle blocks
   /// (lat.elements: mapping/element_blocks.hpp, add_element_blocks). The Born model is
   /// refused (InputError): its blocks are not the sum of triangle blocks, so there is nothing
-  /// consistent to release.
+  /// consistent to release. The fracture reads the triangles' blocks from lat.elements
+  /// (their broken flags are not kept up to date): the lattice must outlive it.
   Fracture(const Lattice& lat, const TriMesh& mesh, const FractureOptions& options);
 
   /// Breaks what passes its threshold (see BreakPass), releases the triangles on both sides
@@ -69,7 +70,7 @@ class Fracture {
   bool contact_on_ = true;
   bool release_ = true;
   std::vector<BreakEvent> log_;
-  ElementBlocks elements_;                       // each triangle's blocks and springs
+  const ElementBlocks& elements_;  // lat.elements: each triangle's blocks and springs (read only)
   std::vector<std::array<int, 2>> spring_tris_;  // up to two triangles per spring (-1: none)
   std::vector<std::uint8_t> released_;           // per triangle
   std::vector<int> live_tris_;                   // per spring: triangles not yet released

@@ -6,6 +6,8 @@ namespace lsma {
 
 Lattice born_lattice(const Lattice& cst) {
   Lattice born = cst;
+  born.springs_from_triangles = false;  // k_n n n^T + k_s s s^T is no sum of triangle blocks
+  born.elements = {};
   const auto& nd = cst.nodes;
   for (int s = 0; s < cst.n_springs(); ++s) {
     const auto k = spring_frame_stiffness(cst, s);

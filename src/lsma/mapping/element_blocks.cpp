@@ -15,7 +15,7 @@ ElementBlocks element_blocks(const TriMesh& mesh, const FeModel& fe, const Latti
         "co-rotation): use lsma, opt or cst");
   ElementBlocks eb;
   eb.tri = mesh.tri;
-  eb.phi_offsets = uniform_phi_carries_energy(fe.model);
+  eb.phi_offsets = lat.node_frame_forces;
   eb.spring.resize(mesh.tri.size());
   const auto& sp = lat.springs;
   auto find = [&](int a, int b) {  // springs are sorted by (i, j), i < j

@@ -36,7 +36,6 @@ MappingResult map_fe_to_springs(const TriMesh& mesh, const FeModel& fe) {
   lat.dofs_per_node = dofs_per_node(fe.model);
   lat.node_frame_forces = uniform_phi_carries_energy(fe.model);
   lat.edge_moment_factor = consistent_edge_moment_factor(fe.model);
-  lat.springs_from_triangles = fe.model != ElementModel::born;
   lat.nodes.resize(n);
   lat.springs.resize(m);
   for (int a = 0; a < n; ++a) {

@@ -4,4 +4,5 @@ target_sources(lsma_lib PRIVATE
   linear_kernel.cpp
   node_frame_forces.cpp
   element_corotated_forces.cpp
+  stiffness_entries.cpp
 )

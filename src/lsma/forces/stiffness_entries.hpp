@@ -12,7 +12,9 @@
 // has the same bits on every run.
 #pragma once
 
+#include <Eigen/Sparse>
 #include <cstddef>
+#include <vector>
 
 #include "lsma/forces/reference_forces.hpp"
 #include "lsma/lattice/lattice.hpp"
@@ -47,5 +49,9 @@ void for_each_stiffness_entry(const Lattice& lat, int nd, Emit&& emit) {
     }
   }
 }
+
+/// The lattice stiffness in the active DOFs (lat.dofs_per_node per node, node-major), from
+/// for_each_stiffness_entry: the K of the static solve, the audit and the tests.
+Eigen::SparseMatrix<double> assemble_lattice_stiffness(const Lattice& lat);
 
 }  // namespace lsma

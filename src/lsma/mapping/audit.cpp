@@ -42,16 +42,8 @@ double lattice_force_residual(const TriMesh& mesh, const FeModel& fe, const Latt
 }
 
 double lattice_stiffness_residual(const TriMesh& mesh, const FeModel& fe, const Lattice& lat) {
-  const int nd = lat.dofs_per_node;
-  const int N = nd * lat.n_nodes();
-  std::vector<Eigen::Triplet<double>> trip;
-  for_each_stiffness_entry(lat, nd, [&](int a, int p, int b, int q, double k) {
-    trip.emplace_back(nd * a + p, nd * b + q, k);
-  });
-  Eigen::SparseMatrix<double> K_lattice(N, N);
-  K_lattice.setFromTriplets(trip.begin(), trip.end());
   const Eigen::SparseMatrix<double> K = assemble_fe_stiffness(mesh, fe);
-  return (K_lattice - K).norm() / K.norm();
+  return (assemble_lattice_stiffness(lat) - K).norm() / K.norm();
 }
 
 MappingAudit audit_mapping(const TriMesh& mesh, const FeModel& fe, const Lattice& lat,

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "lsma/bc/boundary_conditions.hpp"
+#include "lsma/forces/stiffness_entries.hpp"
 #include "lsma/lattice/lattice.hpp"
 
 namespace lsma {
@@ -38,9 +39,6 @@ struct StaticSolution {
   double factor_seconds = 0.0;
   double refinement_seconds = 0.0;
 };
-
-/// Lattice stiffness in the model's active DOFs (lat.dofs_per_node per node).
-Eigen::SparseMatrix<double> assemble_lattice_stiffness(const Lattice& lat);
 
 /// Throws SolveError naming the zero-energy modes of the intact lattice (translations, the
 /// rigid rotation, Allman's equal-rotation mode) that the prescribed DOFs leave free.

@@ -379,11 +379,16 @@ TEST_F(Cli, StudiesFindTheirDataFromAnotherWorkingFolder) {
 TEST_F(Cli, AWrongDataFolderIsNamed) {
   const fs::path empty = dir_ / "no_data_here";
   fs::create_directories(empty);
-  const CliResult r = lsma_with_env("LSMA_DATA_DIR=" + quoted(empty.string()),
-                                    "verify ct --out " + quoted((dir_ / "out").string()));
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("LSMA_DATA_DIR=" + empty.string()), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(dir_ / "out" / "ct.md"));
+  // rotation needs its data only for the figure, after its tables: still refused first.
+  for (const char* study : {"ct", "rotation"}) {
+    const fs::path out = dir_ / (std::string("out_") + study);
+    const CliResult r =
+        lsma_with_env("LSMA_DATA_DIR=" + quoted(empty.string()),
+                      std::string("verify ") + study + " --out " + quoted(out.string()));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("LSMA_DATA_DIR=" + empty.string()), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << study;
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "lsma/core/error.hpp"
 #include "lsma/io/atomic_file.hpp"
 #include "lsma/verify/ct_study.hpp"
+#include "lsma/verify/data_dir.hpp"
 #include "lsma/verify/follower_study.hpp"
 #include "lsma/verify/rotation_study.hpp"
 #include "lsma/verify/waves_study.hpp"
@@ -43,6 +44,7 @@ void run_studies(const std::vector<std::string>& names, const std::string& out_d
   }
   if (chosen.empty())
     for (const auto& s : studies()) chosen.push_back(&s);
+  data_dir();  // the studies' decks, meshes and figure scripts: refused before anything runs
 
   OutputDir out(out_dir);
   std::vector<std::pair<const Study*, StudyReport>> done;  // for the after_write hooks

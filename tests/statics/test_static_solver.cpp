@@ -33,6 +33,30 @@ TriMesh bar(DiagonalPattern d) {
   return rectangle_mesh(s);
 }
 
+// Every DOF prescribed (a rigid rotation here): nothing is left to solve, and the answer is
+// the prescribed field itself, whatever the loads (for cst, phi is no DOF and stays 0).
+TEST(StaticSolver, EverythingPrescribedGivesThePrescribedField) {
+  const double theta = 1e-3;
+  for (auto model : {ElementModel::lsma, ElementModel::cst}) {
+    const TriMesh m = bar(DiagonalPattern::alternating);
+    const Lattice lat = map_fe_to_springs(m, one_material(model)).lattice;
+    BoundaryConditions bc(m.n_nodes());
+    for (int a = 0; a < m.n_nodes(); ++a) {
+      add_support(bc, {a}, 0, -theta * m.y[a]);
+      add_support(bc, {a}, 1, theta * m.x[a]);
+      add_support(bc, {a}, 2, theta);
+      bc.fx[a] = 1.0;  // a load on prescribed DOFs only changes the reactions
+    }
+    const StaticSolution sol = solve_static(lat, bc);
+    ASSERT_EQ(sol.n_free, 0);
+    for (int a = 0; a < m.n_nodes(); ++a) {
+      EXPECT_EQ(sol.u[a], -theta * m.y[a]);
+      EXPECT_EQ(sol.v[a], theta * m.x[a]);
+      EXPECT_EQ(sol.phi[a], lat.has_rotation() ? theta : 0.0);
+    }
+  }
+}
+
 // Uniaxial tension sigma on both ends, statically determinate supports: u = sigma x / E,
 // v = -nu sigma y / E, phi = 0 (plane stress). Exact for both elements only if the edge
 // traction is distributed consistently: for Allman that includes the corner moments of the

@@ -134,6 +134,18 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
   int n_free = 0;
   for (int g = 0; g < N; ++g)
     if (!is_prescribed[g]) free_index[g] = n_free++;
+  if (n_free == 0) {  // everything prescribed: nothing to factor, the field is the answer
+    StaticSolution sol;
+    sol.u.assign(n, 0.0);
+    sol.v.assign(n, 0.0);
+    sol.phi.assign(n, 0.0);
+    for (int a = 0; a < n; ++a) {
+      sol.u[a] = hi[nd * a];
+      sol.v[a] = hi[nd * a + 1];
+      if (nd == 3) sol.phi[a] = hi[nd * a + 2];
+    }
+    return sol;
+  }
 
   Eigen::VectorXd f = Eigen::VectorXd::Zero(n_free);
   for (int a = 0; a < n; ++a) {

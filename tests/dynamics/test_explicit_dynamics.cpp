@@ -345,12 +345,11 @@ TEST(ExplicitDynamics, FreeSpinningBodyKeepsEnergyAndAngularMomentumWithObjectiv
   fe.plane = PlaneState::stress;
   fe.thickness = 0.01;
   fe.region_material = {Material{"steel", 210e9, 0.3, 7800}};
-  const ElementBlocks eb = element_blocks(p.mesh, fe, p.lattice);
+  add_element_blocks(p.mesh, fe, p.lattice);
   auto spin = [&](SpringForceModel model) {
     Lattice saved = p.lattice;
     DynamicsOptions o;
     o.forces = model;
-    o.elements = &eb;
     ExplicitDynamics probe(p.lattice, {}, {}, o);
     const double omega = 2 * M_PI / (1e4 * probe.dt());
     ExplicitDynamics sim(p.lattice, {}, {}, o);

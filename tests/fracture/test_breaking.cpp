@@ -412,10 +412,8 @@ TEST(FractureDynamics, ElementCorotationIsRefusedWithFracture) {
   fo.strength.critical_strain_by_region = {1e-3};
   add_element_blocks(p.mesh, fe, p.lattice);
   Fracture fracture(p.lattice, p.mesh, fo);
-  const ElementBlocks& eb = p.lattice.elements;
   DynamicsOptions o;
   o.forces = SpringForceModel::element_corotated;
-  o.elements = &eb;
   o.fracture = &fracture;
   try {
     ExplicitDynamics dyn(p.lattice, {}, {}, o);

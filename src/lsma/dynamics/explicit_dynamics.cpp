@@ -25,14 +25,14 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
       alpha_(options.mass_damping),
       force_model_(options.forces),
       frame_kernel_(options.frame),
-      elements_(options.elements),
+      elements_(&lat.elements),
       fracture_(options.fracture) {
   LSMA_REQUIRE(!(fracture_ && force_model_ == SpringForceModel::element_corotated),
                "dynamics: fracture works with the linear or node-frame spring forces, not element "
                "co-rotation");
-  LSMA_REQUIRE(force_model_ != SpringForceModel::element_corotated || elements_,
+  LSMA_REQUIRE(force_model_ != SpringForceModel::element_corotated || !elements_->empty(),
                "dynamics: element co-rotated forces need the triangles' blocks "
-               "(DynamicsOptions::elements)");
+               "(lat.elements: add_element_blocks)");
   const int n = lat.n_nodes();
   nd_ = lat.dofs_per_node;
   bound_ = stable_time_step(lat);

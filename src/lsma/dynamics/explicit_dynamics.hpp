@@ -35,16 +35,15 @@ class Fracture;  // fracture/fracture.hpp
 /// Which spring forces drive the motion: the linear springs on global displacement
 /// differences (exact small-displacement model, the paper's), or an objective construction
 /// for large rotations (docs/large_deformation.md): node frames, or element co-rotation
-/// (serial for now; needs DynamicsOptions::elements). The energy ledger's elastic term is
-/// -1/2 f . d, exact for the linear springs only.
+/// (serial for now; needs the lattice's triangle blocks, lat.elements). The energy ledger's elastic
+/// term is -1/2 f . d, exact for the linear springs only.
 enum class SpringForceModel { linear, node_frame, element_corotated };
 
 struct DynamicsOptions {
   double dt = 0.0;            // [s]; 0 = default_dt_safety * the stable limit
   double mass_damping = 0.0;  // alpha [1/s] of f_d = -alpha m v (and -alpha J omega)
   SpringForceModel forces = SpringForceModel::linear;
-  NodeFrame frame = NodeFrame::chords;      // for node_frame forces
-  const ElementBlocks* elements = nullptr;  // for element_corotated forces
+  NodeFrame frame = NodeFrame::chords;  // for node_frame forces
   /// Spring breaking (fracture/): a break pass after the positions of every step, contact
   /// of broken springs, and the released energy in the ledger. Not owned.
   Fracture* fracture = nullptr;

@@ -24,13 +24,12 @@ namespace {
 void run_nonlinear(Problem& p, StaticRun& run, const LevelCallback& on_level) {
   const AnalysisSpec& a = p.deck.analysis;
   check_supports(p.lattice, p.bc.prescribed);  // Newton's LU would not always see a free mode
-  std::optional<ElementBlocks> elements;
   NewtonOptions options;
   options.tolerance = a.nonlinear.tolerance;
   options.max_iterations = static_cast<int>(a.nonlinear.max_iterations);
   if (a.nonlinear.forces == AnalysisSpec::Forces::element) {
-    elements = element_blocks(p.mesh, p.fe, p.lattice);
-    options.elements = &*elements;
+    add_element_blocks(p.mesh, p.fe, p.lattice);
+    options.element_forces = true;
   }
   const LoadsAtFactor loads_at = [&p](double lambda) -> ExternalForces {
     return [&p, lambda](const Lattice& L, const Complex* u, const Complex* v, Complex* fx,

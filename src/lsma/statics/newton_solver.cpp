@@ -139,7 +139,9 @@ NewtonResult solve_nonlinear_static(Lattice& lat, const std::vector<PrescribedDo
   for (int a = 0; a < n; ++a) by_colour[colour[a]].push_back(a);
   const double h = 1e-30;  // complex step: no subtraction, so it can be tiny
 
-  Residual res(lat, external, options.frame, options.elements);
+  LSMA_REQUIRE(!options.element_forces || !lat.elements.empty(),
+               "element co-rotated forces need the lattice's triangle blocks (add_element_blocks)");
+  Residual res(lat, external, options.frame, options.element_forces ? &lat.elements : nullptr);
   auto free_norm = [&]() {
     double s = 0;
     for (int a = 0; a < n; ++a)

@@ -35,8 +35,9 @@ struct NewtonOptions {
   double floor_tolerance = 1e-6;
   int max_iterations = 30;
   NodeFrame frame = NodeFrame::chords;  // frames of the node-frame forces (models with phi)
-  // If set, the forces are the element co-rotated ones of these blocks instead.
-  const ElementBlocks* elements = nullptr;
+  // If set, the forces are the element co-rotated ones of the lattice's triangle blocks
+  // (lat.elements, mapping/element_blocks.hpp) instead.
+  bool element_forces = false;
 };
 
 struct NewtonResult {

@@ -117,6 +117,23 @@ void check_supports(const Lattice& lat, const std::vector<PrescribedDof>& prescr
   }
 }
 
+namespace {
+
+// The node arrays u, v, phi of a DOF vector with nd DOFs per node (phi = 0 when nd = 2).
+void store_field(const Eigen::VectorXd& d, int nd, StaticSolution& sol) {
+  const int n = static_cast<int>(d.size()) / nd;
+  sol.u.assign(n, 0.0);
+  sol.v.assign(n, 0.0);
+  sol.phi.assign(n, 0.0);
+  for (int a = 0; a < n; ++a) {
+    sol.u[a] = d[nd * a];
+    sol.v[a] = d[nd * a + 1];
+    if (nd == 3) sol.phi[a] = d[nd * a + 2];
+  }
+}
+
+}  // namespace
+
 StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
                             const StaticSolveOptions& options) {
   const int n = lat.n_nodes();
@@ -136,14 +153,7 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
     if (!is_prescribed[g]) free_index[g] = n_free++;
   if (n_free == 0) {  // everything prescribed: nothing to factor, the field is the answer
     StaticSolution sol;
-    sol.u.assign(n, 0.0);
-    sol.v.assign(n, 0.0);
-    sol.phi.assign(n, 0.0);
-    for (int a = 0; a < n; ++a) {
-      sol.u[a] = hi[nd * a];
-      sol.v[a] = hi[nd * a + 1];
-      if (nd == 3) sol.phi[a] = hi[nd * a + 2];
-    }
+    store_field(hi, nd, sol);
     return sol;
   }
 
@@ -253,14 +263,7 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
                      "some part of the lattice held only by springs many orders of magnitude "
                      "softer than the rest?");
   }
-  sol.u.assign(n, 0.0);
-  sol.v.assign(n, 0.0);
-  sol.phi.assign(n, 0.0);
-  for (int a = 0; a < n; ++a) {
-    sol.u[a] = hi[nd * a];
-    sol.v[a] = hi[nd * a + 1];
-    if (nd == 3) sol.phi[a] = hi[nd * a + 2];
-  }
+  store_field(hi, nd, sol);
   return sol;
 }
 

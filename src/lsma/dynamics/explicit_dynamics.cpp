@@ -37,6 +37,8 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
   nd_ = lat.dofs_per_node;
   bound_ = stable_time_step(lat);
   LSMA_REQUIRE(!(options.dt < 0), "dynamics: dt must be > 0 (0: the default)");
+  LSMA_REQUIRE(!(options.dt > 0 && options.dt_safety > 0) && options.dt_safety <= 1.0,
+               "dynamics: give dt or dt_safety (in (0, 1]), not both");
   if (options.dt > bound_.dt_limit) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
@@ -48,7 +50,9 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
                                              : "u");
     throw InputError(buf);
   }
-  dt_ = options.dt > 0 ? options.dt : default_dt_safety * bound_.dt_limit;
+  dt_ = options.dt > 0
+            ? options.dt
+            : (options.dt_safety > 0 ? options.dt_safety : default_dt_safety) * bound_.dt_limit;
   x_ = {lat.nodes.u.data(), lat.nodes.v.data(), lat.nodes.phi.data()};
   m_ = {lat.nodes.mass.data(), lat.nodes.mass.data(), lat.nodes.inertia.data()};
   lean_ = alpha_ == 0 && !fracture_ && !options.full_beeman_state;

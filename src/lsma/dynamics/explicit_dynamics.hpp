@@ -40,7 +40,8 @@ class Fracture;  // fracture/fracture.hpp
 enum class SpringForceModel { linear, node_frame, element_corotated };
 
 struct DynamicsOptions {
-  double dt = 0.0;            // [s]; 0 = default_dt_safety * the stable limit
+  double dt = 0.0;            // [s]; 0 = dt_safety * the stable limit
+  double dt_safety = 0.0;     // fraction of the stable limit when dt = 0; 0 = default_dt_safety
   double mass_damping = 0.0;  // alpha [1/s] of f_d = -alpha m v (and -alpha J omega)
   SpringForceModel forces = SpringForceModel::linear;
   NodeFrame frame = NodeFrame::chords;  // for node_frame forces

@@ -101,9 +101,7 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
   // deck errors, reported at the deck's [analysis] (or its dt).
   std::optional<ExplicitDynamics> made;
   try {
-    // After the element blocks: the limit is that of the lattice the integrator steps.
-    if (an.dynamic.dt_safety > 0)
-      options.dt = an.dynamic.dt_safety * stable_time_step(p.lattice).dt_limit;
+    options.dt_safety = an.dynamic.dt_safety;  // the integrator forms dt from its own bound
     made.emplace(p.lattice, p.timed_loads, p.motions, options);
   } catch (const InputError& e) {
     throw InputError(an.pos, std::string(an.dynamic.dt > 0          ? "key 'analysis.dt': "

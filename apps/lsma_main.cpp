@@ -45,12 +45,19 @@ lsma::ProgressFn progress_printer() {
 int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::string& out_dir,
                     bool quiet) {
   const auto r = lsma::run_dynamic(p, out_dir, quiet ? lsma::ProgressFn{} : progress_printer());
+  // A violated invariant is a warning, even with --quiet: the run's files are written, and
+  // summary.json's energy.checks says which rule failed where.
+  if (!r.ledger_check.ok())
+    std::fprintf(stderr, "warning: %s", r.ledger_check.violations_text().c_str());
   if (!quiet) {
     std::printf(
         "%s: %d nodes, %d springs, %ld steps of %.4g s (limit %.4g s) to t = %.4g s, stopped by "
         "%s, energy balance %.2e J\n",
         deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), r.steps, r.dt, r.dt_limit,
         r.end_time, r.stopped_by.c_str(), r.energy.balance());
+    const lsma::LedgerCheck& lc = r.ledger_check;
+    if (lc.ok())
+      std::printf("energy ledger: its 4 invariants hold at all %ld output steps\n", lc.rows());
     for (const auto& pr : r.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
     std::printf("wrote %s/summary.json, timeseries.csv%s\n", out_dir.c_str(),
                 r.frames > 0        ? ", lattice.pvd and frames/"

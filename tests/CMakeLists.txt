@@ -20,9 +20,11 @@ add_executable(lsma_tests
   bc/test_time_function.cpp
   bc/test_edge_loads.cpp
   dynamics/test_explicit_dynamics.cpp
+  dynamics/test_ledger_check.cpp
   forces/test_node_frame_forces.cpp
   forces/test_linear_kernel.cpp
   fracture/test_breaking.cpp
+  fracture/test_energy_consistent_fracture.cpp
   fracture/test_crack_analytics.cpp
   verify/test_cantilever.cpp
   verify/test_elastica.cpp

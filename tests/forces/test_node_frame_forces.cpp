@@ -399,6 +399,71 @@ namespace {
 // Element co-rotation: linear limit K d (central differences), no force under a rigid
 // rotation of any angle, and each triangle's forces balance (the total force of the whole
 // lattice vanishes at any deformed state, with large rotation gradients).
+// The co-rotated triangles' energy (the ledger's elastic energy for node-frame forces):
+// 1/2 d^T K d of the independent FE assembly in the linear limit, the same after any rigid
+// rotation of the strained body, and never negative, for every model.
+TEST(ElementCorotatedEnergy, IsHalfDKdInTheLinearLimitObjectiveAndNeverNegative) {
+  for (const TriMesh& m : meshes())
+    for (auto model : {ElementModel::lsma, ElementModel::cst, ElementModel::opt}) {
+      SCOPED_TRACE(m.source + " " + to_string(model));
+      const FeModel fe = fe_for(m, model);
+      const Lattice lat = map_fe_to_springs(m, fe).lattice;
+      const ElementBlocks eb = element_blocks(m, fe, lat);
+      const int n = m.n_nodes(), nd = dofs_per_node(model);
+      std::mt19937_64 rng(11);
+      std::uniform_real_distribution<double> uni(-1, 1);
+      Eigen::VectorXd d(nd * n);
+      for (int r = 0; r < nd * n; ++r) d[r] = uni(rng);
+      const double dKd = d.dot(assemble_fe_stiffness(m, fe) * d);
+      const double eps = 1e-6;
+      std::vector<double> u(n), v(n), phi(n, 0.0);
+      auto strained = [&](double scale) {
+        for (int a = 0; a < n; ++a) {
+          u[a] = scale * d[nd * a];
+          v[a] = scale * d[nd * a + 1];
+          phi[a] = nd == 3 ? scale * d[nd * a + 2] : 0.0;
+        }
+      };
+      // The mean of +eps d and -eps d cancels the cubic terms (relative size eps |d| / h).
+      strained(-eps);
+      const double U_minus =
+          element_corotated_energy(eb, lat.nodes, u.data(), v.data(), phi.data());
+      strained(eps);
+      const double U = element_corotated_energy(eb, lat.nodes, u.data(), v.data(), phi.data());
+      EXPECT_NEAR(0.5 * (U + U_minus), 0.5 * eps * eps * dKd, 1e-9 * 0.5 * eps * eps * dKd);
+      // Turn the strained body rigidly by theta about the origin (phi turns by theta too).
+      for (double deg : {30.0, 90.0, 180.0, 300.0}) {
+        const double t = deg * M_PI / 180, c = std::cos(t), s = std::sin(t);
+        std::vector<double> ur(n), vr(n), pr(n);
+        for (int a = 0; a < n; ++a) {
+          const double x = m.x[a] + u[a], y = m.y[a] + v[a];
+          ur[a] = c * x - s * y - m.x[a];
+          vr[a] = s * x + c * y - m.y[a];
+          pr[a] = phi[a] + (nd == 3 ? t : 0.0);
+        }
+        EXPECT_NEAR(element_corotated_energy(eb, lat.nodes, ur.data(), vr.data(), pr.data()), U,
+                    1e-7 * U)
+            << deg << " deg";
+      }
+      // Large, arbitrary displacements: still a sum of 1/2 dhat^T K_e dhat >= 0 per triangle.
+      strained(0.05);
+      for (int e = 0; e < m.n_tris(); ++e)
+        EXPECT_GE(triangle_corotated_energy(eb, lat.nodes, e, u.data(), v.data(), phi.data()),
+                  -1e-12 * dKd * 0.05 * 0.05);
+      // The energy of a set of triangles is the sum over them: skipping every other one.
+      std::vector<std::uint8_t> skip(m.n_tris());
+      double kept = 0;
+      for (int e = 0; e < m.n_tris(); ++e) {
+        skip[e] = e % 2;
+        if (!skip[e])
+          kept += triangle_corotated_energy(eb, lat.nodes, e, u.data(), v.data(), phi.data());
+      }
+      EXPECT_DOUBLE_EQ(
+          element_corotated_energy(eb, lat.nodes, u.data(), v.data(), phi.data(), skip.data()),
+          kept);
+    }
+}
+
 TEST(ElementCorotatedForces, LinearLimitRigidRotationsAndBalance) {
   for (const TriMesh& m : meshes())
     for (auto model : {ElementModel::lsma, ElementModel::opt}) {

@@ -210,9 +210,9 @@ TEST(BrokenSpringContact, PushesApartInCompressionOnlyWithTheGradientOfItsEnergy
   lat.springs.state[s] = SpringState::broken;
   BrokenSpringContact c;
   const double k = spring_frame_stiffness(lat, s).k_n;
-  c.add(s, k);
-  ASSERT_GT(k, 0);
   std::vector<double> u(n, 0.0), v(n, 0.0), fu(n, 0.0), fv(n, 0.0);
+  c.add(lat, s, k, u.data(), v.data());  // released at rest: it touches again at L0
+  ASSERT_GT(k, 0);
   const double X = lat.nodes.x0[j] - lat.nodes.x0[i], Y = lat.nodes.y0[j] - lat.nodes.y0[i];
   const double L0 = std::hypot(X, Y);
   // Opening: no force.
@@ -236,13 +236,67 @@ TEST(BrokenSpringContact, PushesApartInCompressionOnlyWithTheGradientOfItsEnergy
     std::vector<double> uu = u, gx(n, 0.0), gy(n, 0.0);
     uu[j] += du;
     BrokenSpringContact cc;
-    cc.add(s, k);
+    const std::vector<double> rest(n, 0.0);
+    cc.add(lat, s, k, rest.data(), rest.data());
     cc.add_forces(lat, uu.data(), v.data(), gx.data(), gy.data());
     return cc.energy();
   };
   const double h = 1e-7 * L0;
   EXPECT_NEAR(fu[j], -(energy_at(h) - energy_at(-h)) / (2 * h), 1e-6 * std::abs(fu[j]));
   EXPECT_NEAR(c.energy(), 0.5 * k * (L0 - l) * (L0 - l), 1e-12 * c.energy());
+}
+
+// A spring released while compressed: its contact starts from the overlap it has, so the
+// contact energy is zero at that moment (no energy from nothing), and the forces are minus
+// the gradient of psi = 1/2 k (l_c - l)^2 in all four DOFs of its ends (central differences).
+TEST(BrokenSpringContact, AReleasedCompressedSpringStartsAtZeroEnergyAndPushesOnlyBeyond) {
+  auto p = steel_plate(ElementModel::lsma, 0.02, 0.01, 2, 1);
+  Lattice& lat = p.lattice;
+  const int n = lat.n_nodes();
+  const int s = 1, i = lat.springs.i[s], j = lat.springs.j[s];
+  lat.springs.state[s] = SpringState::broken;
+  const double k = spring_frame_stiffness(lat, s).k_n;
+  ASSERT_GT(k, 0);
+  const double X = lat.nodes.x0[j] - lat.nodes.x0[i], Y = lat.nodes.y0[j] - lat.nodes.y0[i];
+  const double L0 = std::hypot(X, Y);
+  std::vector<double> u(n, 0.0), v(n, 0.0), fu(n, 0.0), fv(n, 0.0);
+  u[j] = -0.02 * X;  // compressed by 2 % when it leaves the lattice
+  v[j] = -0.02 * Y;
+  BrokenSpringContact c;
+  c.add(lat, s, k, u.data(), v.data());
+  EXPECT_NEAR(c.contact_length(0), 0.98 * L0, 1e-15 * L0);
+  c.add_forces(lat, u.data(), v.data(), fu.data(), fv.data());
+  EXPECT_EQ(c.active(), 0);  // at the overlap it was released with: no force, no energy
+  EXPECT_EQ(c.energy(), 0.0);
+  EXPECT_EQ(c.energy_at(lat, u.data(), v.data()), 0.0);
+  // Opening back towards L0: still nothing.
+  u[j] = -0.01 * X;
+  v[j] = -0.01 * Y;
+  EXPECT_EQ(c.energy_at(lat, u.data(), v.data()), 0.0);
+  // Closing further, with a sideways offset and both ends moved: forces = -grad psi.
+  u[j] = -0.03 * X + 0.004 * Y;
+  v[j] = -0.03 * Y - 0.004 * X;
+  u[i] = 0.001 * X;
+  v[i] = -0.002 * Y;
+  std::fill(fu.begin(), fu.end(), 0.0);
+  std::fill(fv.begin(), fv.end(), 0.0);
+  c.add_forces(lat, u.data(), v.data(), fu.data(), fv.data());
+  ASSERT_EQ(c.active(), 1);
+  const double l = std::hypot(X + u[j] - u[i], Y + v[j] - v[i]);
+  EXPECT_NEAR(c.energy(), 0.5 * k * (0.98 * L0 - l) * (0.98 * L0 - l), 1e-9 * c.energy());
+  const double h = 1e-7 * L0;
+  for (int node : {i, j})
+    for (int dof = 0; dof < 2; ++dof) {
+      std::vector<double>& x = dof == 0 ? u : v;
+      const double keep = x[node];
+      x[node] = keep + h;
+      const double ep = c.energy_at(lat, u.data(), v.data());
+      x[node] = keep - h;
+      const double em = c.energy_at(lat, u.data(), v.data());
+      x[node] = keep;
+      const double f = (dof == 0 ? fu : fv)[node];
+      EXPECT_NEAR(f, -(ep - em) / (2 * h), 1e-6 * k * L0) << "node " << node << " dof " << dof;
+    }
 }
 
 // A bar pulled apart at high speed: springs break, the ledger's balance (now with the

@@ -33,6 +33,15 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
   LSMA_REQUIRE(force_model_ != SpringForceModel::element_corotated || !elements_->empty(),
                "dynamics: element co-rotated forces need the triangles' blocks "
                "(lat.elements: add_element_blocks)");
+  // -1/2 f . d is the energy of the linear springs only: for the objective forces the ledger
+  // takes the co-rotated triangles' energy (docs/fracture.md §3), where their blocks are there
+  // and, with fracture, the broken springs release their triangles.
+  // (cst has no phi: its node-frame option runs the linear springs, see
+  // forces_at_current_position.)
+  const bool objective = force_model_ == SpringForceModel::element_corotated ||
+                         (force_model_ == SpringForceModel::node_frame && lat.has_rotation());
+  triangle_energy_ =
+      objective && !elements_->empty() && (!fracture_ || fracture_->releases_triangles());
   const int n = lat.n_nodes();
   nd_ = lat.dofs_per_node;
   bound_ = stable_time_step(lat);
@@ -363,12 +372,17 @@ void ExplicitDynamics::step() {
   const bool broke =
       fracture_ && fracture_->break_pass(lat_, x_[0], x_[1], x_[2], t_new, steps_ + 1) > 0;
   if (broke) {
-    const double before = elastic_energy();
+    const double before = triangle_energy_ ? 0.0 : elastic_energy();
     std::swap(fint_, fint_other_);
     forces_at_current_position();
-    fracture_dissipation_ -= elastic_energy();
+    if (triangle_energy_) {  // the energies of the triangles this step released, each >= 0
+      for (int e : fracture_->last_released())
+        fracture_dissipation_ +=
+            triangle_corotated_energy(*elements_, lat_.nodes, e, x_[0], x_[1], x_[2]);
+    } else {
+      fracture_dissipation_ += before - elastic_energy();
+    }
     std::swap(fint_, fint_other_);  // fint_: before the break, as the step needs
-    fracture_dissipation_ += before;
   }
   const bool loads = !loads_.empty(), damping = alpha_ > 0;
   if (loads) external_forces(t_new, fext_new_);
@@ -454,8 +468,15 @@ void ExplicitDynamics::step() {
 }
 
 // Linear springs: U = 1/2 d^T K d = -1/2 sum f_int . d, with the contact forces of broken
-// springs taken out of f_int and their own energy added.
+// springs taken out of f_int and their own energy added. Objective forces (node frames,
+// element co-rotation): the energy of the co-rotated intact triangles, plus contact.
 double ExplicitDynamics::elastic_energy() const {
+  if (triangle_energy_) {
+    const std::uint8_t* released = fracture_ ? fracture_->released_triangles().data() : nullptr;
+    double u = element_corotated_energy(*elements_, lat_.nodes, x_[0], x_[1], x_[2], released);
+    if (fracture_) u += fracture_->contact().energy_at(lat_, x_[0], x_[1]);
+    return u;
+  }
   const int n = lat_.n_nodes();
   double u = -0.5 * deterministic_sum(n, [&](int a) {
     double s = fint_[0][a] * x_[0][a] + fint_[1][a] * x_[1][a];

@@ -36,7 +36,10 @@ class Fracture;  // fracture/fracture.hpp
 /// differences (exact small-displacement model, the paper's), or an objective construction
 /// for large rotations (docs/large_deformation.md): node frames, or element co-rotation
 /// (serial for now; needs the lattice's triangle blocks, lat.elements). The energy ledger's elastic
-/// term is -1/2 f . d, exact for the linear springs only.
+/// term is -1/2 f . d for the linear springs (exact), and the energy of the co-rotated
+/// triangles for the objective forces where lat.elements holds their blocks
+/// (element_corotated_energy: objective, >= 0; the node-frame forces derive from no potential,
+/// so their ledger closes to second order in the strain, docs/fracture.md §3).
 enum class SpringForceModel { linear, node_frame, element_corotated };
 
 struct DynamicsOptions {
@@ -57,8 +60,10 @@ struct DynamicsOptions {
 /// initial total; it stays at round-off plus the integrator's O(dt^2) error (and, after
 /// breakage, the work of the non-symmetric part of the remaining springs' blocks: the
 /// lattice is then no longer exactly conservative, docs/fracture.md).
-/// fracture_dissipation: the elastic energy released when springs break, the drop of the
-/// elastic term between the forces with and without the springs broken in a step.
+/// fracture_dissipation: the elastic energy released when springs break: the energies of the
+/// triangles a step's breaks release (co-rotated triangle energy), or for the linear springs the
+/// drop of -1/2 f . d between the forces with and without the springs broken in a step. A broken
+/// spring's contact starts at zero energy (fracture/contact.hpp), so neither ever decreases.
 struct EnergyLedger {
   double time = 0;
   double kinetic_translational = 0, kinetic_rotational = 0, elastic = 0;
@@ -130,6 +135,7 @@ class ExplicitDynamics {
   NodeFrameForceKernel frame_kernel_;
   const ElementBlocks* elements_ = nullptr;
   Fracture* fracture_ = nullptr;
+  bool triangle_energy_ = false;  // elastic energy from the co-rotated triangles (see .cpp)
   std::array<double*, 3> x_{};
   std::array<const double*, 3> m_{};
   std::vector<double> inv_mass_, inv_inertia_;  // 1/m and 1/J, set up once

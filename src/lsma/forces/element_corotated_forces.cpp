@@ -30,6 +30,53 @@ double max_corotated_edge_strain(const ElementBlocks& eb, const NodeArrays& node
   return worst;
 }
 
+double triangle_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
+                                 const double* u, const double* v, const double* phi) {
+  static constexpr int pairs[6][2] = {{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}};
+  const auto& t = eb.tri[e];
+  const CorotatedFrame<double> fr = corotated_frame(eb, nodes, e, u, v);
+  // The corners' co-rotated displacements: translation relative to corner 0 (K_e annihilates
+  // a translation), R^T (x_a - x_0) - (X_a - X_0); rotation phi_a - omega_e.
+  double dhat[3][3] = {};
+  for (int a = 1; a < 3; ++a) {
+    const double X = nodes.x0[t[a]] - nodes.x0[t[0]], Y = nodes.y0[t[a]] - nodes.y0[t[0]];
+    const double dx = u[t[a]] - u[t[0]], dy = v[t[a]] - v[t[0]];
+    dhat[a][0] = fr.c_minus_1 * X + fr.s * Y + fr.c * dx + fr.s * dy;
+    dhat[a][1] = -fr.s * X + fr.c_minus_1 * Y - fr.s * dx + fr.c * dy;
+  }
+  // (phi_0 - omega_e brought into [-pi, pi], the other corners by their differences from
+  // corner 0, which the blocks see as they are.)
+  const double o0 = frame_offset(phi[t[0]], fr.omega);
+  for (int a = 0; a < 3; ++a) dhat[a][2] = o0 + (phi[t[a]] - phi[t[0]]);
+  // The frame forces g_a = sum_b S^e_ab [D_ab; phi_b - phi_a] (+ opt's offsets), as in
+  // element_corotated_forces: g = -K_e dhat.
+  double g[3][3] = {};
+  for (int k = 0; k < 6; ++k) {
+    const int a = pairs[k][0], b = pairs[k][1];
+    const double X = nodes.x0[t[b]] - nodes.x0[t[a]], Y = nodes.y0[t[b]] - nodes.y0[t[a]];
+    double d0 = dhat[b][0] - dhat[a][0], d1 = dhat[b][1] - dhat[a][1];
+    const double d2 = phi[t[b]] - phi[t[a]];
+    if (eb.phi_offsets) {
+      d0 += dhat[a][2] * Y;
+      d1 -= dhat[a][2] * X;
+    }
+    const double* S = &eb.block[54 * e + 9 * k];
+    for (int p = 0; p < 3; ++p) g[a][p] += S[3 * p] * d0 + S[3 * p + 1] * d1 + S[3 * p + 2] * d2;
+  }
+  double w = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int p = 0; p < 3; ++p) w += g[a][p] * dhat[a][p];
+  return -0.5 * w;
+}
+
+double element_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, const double* u,
+                                const double* v, const double* phi, const std::uint8_t* skip) {
+  double sum = 0;
+  for (std::size_t e = 0; e < eb.tri.size(); ++e)
+    if (!skip || !skip[e]) sum += triangle_corotated_energy(eb, nodes, e, u, v, phi);
+  return sum;
+}
+
 void sync_broken_edges(ElementBlocks& eb, const Lattice& lat) {
   eb.broken.assign(3 * eb.tri.size(), 0);
   for (std::size_t e = 0; e < eb.tri.size(); ++e)

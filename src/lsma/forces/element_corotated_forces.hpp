@@ -33,6 +33,55 @@ double max_corotated_edge_strain(const ElementBlocks& eb, const NodeArrays& node
 /// Copies the springs' states into the triangles' edge flags (after a break pass).
 void sync_broken_edges(ElementBlocks& eb, const Lattice& lat);
 
+/// Triangle e's co-rotation: the angle omega_e of the polar decomposition of its deformation
+/// gradient, its cosine and sine, and cos - 1 formed without cancelling.
+template <class T>
+struct CorotatedFrame {
+  T omega, c, s, c_minus_1;
+};
+template <class T>
+CorotatedFrame<T> corotated_frame(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
+                                  const T* u, const T* v) {
+  using std::cos;
+  using std::sin;
+  const auto& t = eb.tri[e];
+  // Deformation gradient F = [x1 - x0, x2 - x0] [X1 - X0, X2 - X0]^-1; its rotation angle.
+  const double A11 = nodes.x0[t[1]] - nodes.x0[t[0]], A12 = nodes.x0[t[2]] - nodes.x0[t[0]];
+  const double A21 = nodes.y0[t[1]] - nodes.y0[t[0]], A22 = nodes.y0[t[2]] - nodes.y0[t[0]];
+  const double det = A11 * A22 - A12 * A21;  // A = [X1 - X0, X2 - X0]
+  const double I11 = A22 / det, I12 = -A12 / det, I21 = -A21 / det, I22 = A11 / det;
+  // F = I + H with H the displacement gradient, formed from the displacements alone: adding
+  // the reference edges and taking them off again would leave a round-off floor of the
+  // reference geometry's size in the forces (no small load could converge in Newton).
+  const T du1 = u[t[1]] - u[t[0]], du2 = u[t[2]] - u[t[0]];
+  const T dv1 = v[t[1]] - v[t[0]], dv2 = v[t[2]] - v[t[0]];
+  const T H11 = du1 * I11 + du2 * I21, H12 = du1 * I12 + du2 * I22;
+  const T H21 = dv1 * I11 + dv2 * I21, H22 = dv1 * I12 + dv2 * I22;
+  CorotatedFrame<T> f;
+  f.omega = frame_atan2(H21 - H12, 2.0 + H11 + H22);
+  f.c = cos(f.omega);
+  f.s = sin(f.omega);
+  // cos - 1 without cancelling: -sin^2 / (1 + cos) while cos > 0 (no further sin or cos)
+  f.c_minus_1 = std::real(f.c) > 0 ? T(-(f.s * f.s) / (1.0 + f.c)) : T(f.c - 1.0);
+  return f;
+}
+
+/// The elastic energy of the co-rotated triangles [J]: sum over the triangles e with
+/// skip == nullptr or !skip[e] of 1/2 dhat_e^T K_e dhat_e, dhat_e the corner displacements
+/// in the triangle's own frame (translation R(omega_e)^T (x_a - x_0) - (X_a - X_0), rotation
+/// phi_a - omega_e), read off the blocks as -1/2 sum_a g_a . dhat_a with g the frame forces of
+/// element_corotated_forces. Objective (zero under any rigid motion), >= 0 (each K_e is
+/// positive semi-definite), and 1/2 d^T K d of the intact triangles in the linear limit:
+/// the energy of the element co-rotated forces, and the ledger's elastic energy for the
+/// node-frame forces, which derive from no potential (docs/fracture.md §3). Whole triangles:
+/// the edges' broken flags are not read. Serial, in triangle order.
+double element_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, const double* u,
+                                const double* v, const double* phi,
+                                const std::uint8_t* skip = nullptr);
+/// The same for triangle e alone.
+double triangle_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
+                                 const double* u, const double* v, const double* phi);
+
 /// Co-rotated element forces, generic in the scalar (complex step). Overwrites the outputs.
 template <class T>
 void element_corotated_forces(const ElementBlocks& eb, const NodeArrays& nodes, const T* u,
@@ -45,22 +94,8 @@ void element_corotated_forces(const ElementBlocks& eb, const NodeArrays& nodes, 
   static constexpr int edge_of_pair[6] = {0, 2, 0, 1, 2, 1};  // edges (0,1), (1,2), (2,0)
   for (std::size_t e = 0; e < eb.tri.size(); ++e) {
     const auto& t = eb.tri[e];
-    // Deformation gradient F = [x1 - x0, x2 - x0] [X1 - X0, X2 - X0]^-1; its rotation angle.
-    const double A11 = nodes.x0[t[1]] - nodes.x0[t[0]], A12 = nodes.x0[t[2]] - nodes.x0[t[0]];
-    const double A21 = nodes.y0[t[1]] - nodes.y0[t[0]], A22 = nodes.y0[t[2]] - nodes.y0[t[0]];
-    const double det = A11 * A22 - A12 * A21;  // A = [X1 - X0, X2 - X0]
-    const double I11 = A22 / det, I12 = -A12 / det, I21 = -A21 / det, I22 = A11 / det;
-    // F = I + H with H the displacement gradient, formed from the displacements alone: adding
-    // the reference edges and taking them off again would leave a round-off floor of the
-    // reference geometry's size in the forces (no small load could converge in Newton).
-    const T du1 = u[t[1]] - u[t[0]], du2 = u[t[2]] - u[t[0]];
-    const T dv1 = v[t[1]] - v[t[0]], dv2 = v[t[2]] - v[t[0]];
-    const T H11 = du1 * I11 + du2 * I21, H12 = du1 * I12 + du2 * I22;
-    const T H21 = dv1 * I11 + dv2 * I21, H22 = dv1 * I12 + dv2 * I22;
-    const T omega = frame_atan2(H21 - H12, 2.0 + H11 + H22);
-    const T c = cos(omega), s = sin(omega);
-    // cos - 1 without cancelling: -sin^2 / (1 + cos) while cos > 0 (no further sin or cos)
-    const T c_minus_1 = std::real(c) > 0 ? T(-(s * s) / (1.0 + c)) : T(c - 1.0);
+    const CorotatedFrame<T> fr = corotated_frame(eb, nodes, e, u, v);
+    const T &omega = fr.omega, &c = fr.c, &s = fr.s, &c_minus_1 = fr.c_minus_1;
     T g[3][3] = {};
     for (int k = 0; k < 6; ++k) {
       const int a = pairs[k][0], b = pairs[k][1];

@@ -5,27 +5,40 @@
 
 namespace lsma {
 
-void BrokenSpringContact::add(int s, double k_n) {
+namespace {
+// The current chord of spring s, from i to j.
+struct Chord {
+  double x, y, l;
+};
+Chord chord(const Lattice& lat, int s, const double* u, const double* v) {
+  const auto& nd = lat.nodes;
+  const int i = lat.springs.i[s], j = lat.springs.j[s];
+  const double cx = nd.x0[j] + u[j] - nd.x0[i] - u[i], cy = nd.y0[j] + v[j] - nd.y0[i] - v[i];
+  return {cx, cy, std::hypot(cx, cy)};
+}
+}  // namespace
+
+void BrokenSpringContact::add(const Lattice& lat, int s, double k_n, const double* u,
+                              const double* v) {
   springs_.push_back(s);
   k_n_.push_back(std::max(0.0, k_n));
+  length_.push_back(std::min(lat.springs.length0[s], chord(lat, s, u, v).l));
   fx_.push_back(0.0);
   fy_.push_back(0.0);
 }
 
 void BrokenSpringContact::add_forces(const Lattice& lat, const double* u, const double* v,
                                      double* fu, double* fv) {
-  const auto& nd = lat.nodes;
   energy_ = 0;
   active_ = 0;
   for (std::size_t k = 0; k < springs_.size(); ++k) {
     const int s = springs_[k], i = lat.springs.i[s], j = lat.springs.j[s];
-    const double cx = nd.x0[j] + u[j] - nd.x0[i] - u[i], cy = nd.y0[j] + v[j] - nd.y0[i] - v[i];
-    const double l = std::hypot(cx, cy), L0 = lat.springs.length0[s];
+    const Chord c = chord(lat, s, u, v);
     fx_[k] = fy_[k] = 0.0;
-    if (l >= L0 || l == 0.0) continue;
-    const double overlap = L0 - l, f = k_n_[k] * overlap;
-    fx_[k] = f * cx / l;
-    fy_[k] = f * cy / l;
+    if (c.l >= length_[k] || c.l == 0.0) continue;
+    const double overlap = length_[k] - c.l, f = k_n_[k] * overlap;
+    fx_[k] = f * c.x / c.l;
+    fy_[k] = f * c.y / c.l;
     fu[j] += fx_[k];
     fv[j] += fy_[k];
     fu[i] -= fx_[k];
@@ -33,6 +46,15 @@ void BrokenSpringContact::add_forces(const Lattice& lat, const double* u, const 
     energy_ += 0.5 * k_n_[k] * overlap * overlap;
     ++active_;
   }
+}
+
+double BrokenSpringContact::energy_at(const Lattice& lat, const double* u, const double* v) const {
+  double e = 0;
+  for (std::size_t k = 0; k < springs_.size(); ++k) {
+    const double overlap = length_[k] - chord(lat, springs_[k], u, v).l;
+    if (overlap > 0) e += 0.5 * k_n_[k] * overlap * overlap;
+  }
+  return e;
 }
 
 double BrokenSpringContact::dot_displacement(const Lattice& lat, const double* u,

@@ -39,6 +39,7 @@ void Fracture::release_triangle(Lattice& lat, int e, const double* u, const doub
                                 const double* phi, double time, long step) {
   static constexpr int pair_index[3][3] = {{-1, 0, 1}, {2, -1, 3}, {4, 5, -1}};
   released_[e] = 1;
+  last_released_.push_back(e);
   const auto& t = elements_.tri[e];
   for (int k = 0; k < 3; ++k) {
     const int s = elements_.spring[e][k];
@@ -54,7 +55,8 @@ void Fracture::release_triangle(Lattice& lat, int e, const double* u, const doub
                                         pass_.strain(lat, s, u, v, phi, pass_.measure()),
                                         pass_.critical_strain()[s], BreakMode::released));
         if (contact_on_)
-          contact_.add(s, intact_k_n_[s]);  // a released spring resists interpenetration too
+          contact_.add(lat, s, intact_k_n_[s], u,
+                       v);  // a released spring resists interpenetration too
       }
     } else {
       for (int q = 0; q < 9; ++q) S[q] -= Se[q];
@@ -65,11 +67,12 @@ void Fracture::release_triangle(Lattice& lat, int e, const double* u, const doub
 int Fracture::break_pass(Lattice& lat, const double* u, const double* v, const double* phi,
                          double time, long step) {
   const std::size_t first = log_.size();
+  last_released_.clear();
   const int n = pass_.run(lat, u, v, phi, time, step, log_);
   if (n == 0) return 0;
   if (contact_on_)
     for (std::size_t k = first; k < log_.size(); ++k)
-      contact_.add(log_[k].spring, intact_k_n_[log_[k].spring]);
+      contact_.add(lat, log_[k].spring, intact_k_n_[log_[k].spring], u, v);
   if (!release_) return n;
   const std::size_t broken_end = log_.size();
   for (std::size_t k = first; k < broken_end; ++k)

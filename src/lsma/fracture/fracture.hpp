@@ -61,6 +61,10 @@ class Fracture {
   const std::vector<BreakEvent>& log() const { return log_; }
   /// Triangles that gave up their stiffness.
   const std::vector<std::uint8_t>& released_triangles() const { return released_; }
+  /// The triangles released by the last break_pass, in the order they were released.
+  const std::vector<int>& last_released() const { return last_released_; }
+  /// Whether broken springs release their triangles (FractureOptions::release_triangles).
+  bool releases_triangles() const { return release_; }
 
  private:
   void release_triangle(Lattice& lat, int e, const double* u, const double* v, const double* phi,
@@ -73,6 +77,7 @@ class Fracture {
   const ElementBlocks& elements_;  // lat.elements: each triangle's blocks and springs (read only)
   std::vector<std::array<int, 2>> spring_tris_;  // up to two triangles per spring (-1: none)
   std::vector<std::uint8_t> released_;           // per triangle
+  std::vector<int> last_released_;               // by the last break_pass
   std::vector<int> live_tris_;                   // per spring: triangles not yet released
   std::vector<double> intact_k_n_;  // per spring: normal stiffness before any release, for contact
 };

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "lsma/core/error.hpp"
+#include "lsma/dynamics/ledger_check.hpp"
 #include "lsma/fracture/break_log.hpp"
 #include "lsma/fracture/fracture.hpp"
 #include "lsma/io/atomic_file.hpp"
@@ -95,7 +96,7 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     fracture.emplace(p.lattice, p.mesh, fo);
     options.fracture = &*fracture;
     options.forces = SpringForceModel::node_frame;
-    options.frame = NodeFrame::phi;
+    options.frame = NodeFrame::chords;
   }
   // The integrator refuses a dt above the stable limit and nodes without mass: both are
   // deck errors, reported at the deck's [analysis] (or its dt).
@@ -154,7 +155,14 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     return hit;
   };
 
-  if (csv) csv->row(0, sim.energy(), evaluate_probes(p));
+  // The ledger's invariants at every output step (the rows of timeseries.csv), also for a
+  // study's run that writes no files.
+  auto output_row = [&](long step) {
+    const EnergyLedger e = sim.energy();
+    r.ledger_check.observe(e);
+    if (csv) csv->row(step, e, evaluate_probes(p));
+  };
+  output_row(0);
   if (series) write_frame(0);
   auto t_report = std::chrono::steady_clock::now();
   const auto t_loop = t_report;
@@ -166,7 +174,7 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     const StopSpec* stop = stop_rule();
     if (stop) r.stopped_by = stop->name;
     last = stop || k == total;
-    if (csv && (k % out.csv_interval == 0 || last)) csv->row(k, sim.energy(), evaluate_probes(p));
+    if (k % out.csv_interval == 0 || last) output_row(k);
     if (series && (k % out.vtu_interval == 0 || last)) write_frame(k);
     if (progress && (seconds_since(t_report) > 0.5 || last)) {
       t_report = std::chrono::steady_clock::now();
@@ -210,6 +218,22 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
                  {"fracture_dissipation", e.fracture_dissipation},
                  {"initial_total", e.initial_total},
                  {"balance", e.balance()}};
+  const LedgerCheck& lc = r.ledger_check;
+  j["energy"]["checks"] = {{"ok", lc.ok()},
+                           {"output_steps", lc.rows()},
+                           {"scale", lc.scale()},
+                           {"invariants", nlohmann::json::array()}};
+  for (const LedgerInvariant& inv : lc.invariants())
+    j["energy"]["checks"]["invariants"].push_back(
+        {{"name", inv.name},
+         {"rule", inv.rule},
+         {"limit", inv.limit},
+         {"holds", inv.violations == 0},
+         {"worst", inv.worst},
+         {"worst_time", inv.worst_time},
+         {"violations", inv.violations},
+         {"first_violation_time",
+          inv.violations > 0 ? nlohmann::json(inv.first_violation_time) : nlohmann::json()}});
   if (fracture) {
     int by_strain = 0, released = 0;
     for (const auto& ev : fracture->log())

@@ -5,7 +5,8 @@
 //                        (vtu_interval = 0: only the final state, as DIR/lattice.vtu)
 //   DIR/breaks.csv       with [fracture]: every broken spring
 //   DIR/summary.json     counts, resolved deck, time step and its limit, why the run stopped
-//                        (end_time or a [[stop]] rule), final energies, probes, timings
+//                        (end_time or a [[stop]] rule), final energies, the ledger's checks
+//                        (dynamics/ledger_check.hpp), probes, timings
 // An empty DIR writes nothing: studies run decks through the same loop and read the result.
 // Every file is written to a temporary name and renamed, so none ever looks whole when it
 // is not. The directory is created only after the run could be set up.
@@ -15,6 +16,7 @@
 #include <string>
 
 #include "lsma/dynamics/explicit_dynamics.hpp"
+#include "lsma/dynamics/ledger_check.hpp"
 #include "lsma/fracture/break_event.hpp"
 #include "lsma/run/probes.hpp"
 #include "lsma/run/problem.hpp"
@@ -37,6 +39,7 @@ struct DynamicRunResult {
   double dt = 0, dt_limit = 0, end_time = 0;
   std::string stopped_by = "end_time";  // or the name of the [[stop]] rule that ended the run
   EnergyLedger energy;
+  LedgerCheck ledger_check;  // the ledger's invariants at every output step
   std::vector<ProbeValue> probes;
   std::vector<BreakEvent> breaks;  // with [fracture]: the break log, as breaks.csv holds it
   long frames = 0;

@@ -1,0 +1,70 @@
+#include "lsma/dynamics/ledger_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace lsma {
+
+namespace {
+enum { fracture_rule, elastic_rule, kinetic_rule, balance_rule };
+}
+
+LedgerCheck::LedgerCheck() {
+  inv_ = {
+      {"fracture_never_decreases", "each increment of fracture_dissipation >= -limit * W", 1e-9},
+      {"elastic_never_negative", "elastic >= -limit * W", 1e-12},
+      {"kinetic_within_work", "kinetic <= external_work + initial_total + limit * W", 1e-9},
+      {"balance_within_1_percent", "|balance| <= limit * W", 1e-2}};
+}
+
+void LedgerCheck::observe(const EnergyLedger& e) {
+  max_work_ = std::max(max_work_, std::abs(e.external_work));
+  scale_ = std::max(max_work_, std::abs(e.initial_total));
+  const double kinetic = e.kinetic_translational + e.kinetic_rotational;
+  // Each rule's excess over zero [J]: positive where the rule's quantity runs the wrong way.
+  double excess[4];
+  excess[fracture_rule] = rows_ > 0 ? last_fracture_ - e.fracture_dissipation : 0.0;
+  excess[elastic_rule] = -e.elastic;
+  excess[kinetic_rule] = kinetic - e.external_work - e.initial_total;
+  excess[balance_rule] = std::abs(e.balance());
+  last_fracture_ = e.fracture_dissipation;
+  ++rows_;
+  for (int k = 0; k < 4; ++k) {
+    LedgerInvariant& r = inv_[k];
+    // A scale of zero (nothing has happened yet): any excess at all counts.
+    const double frac = scale_ > 0 ? excess[k] / scale_ : (excess[k] > 0 ? HUGE_VAL : 0.0);
+    if (frac > r.worst || rows_ == 1) {
+      r.worst = std::max(frac, rows_ == 1 ? frac : r.worst);
+      r.worst_time = e.time;
+    }
+    if (frac > r.limit) {
+      if (r.violations++ == 0) {
+        r.first_violation_time = e.time;
+        r.first_violation_value = frac;
+      }
+    }
+  }
+}
+
+bool LedgerCheck::ok() const {
+  return std::all_of(inv_.begin(), inv_.end(),
+                     [](const LedgerInvariant& r) { return r.violations == 0; });
+}
+
+std::string LedgerCheck::violations_text() const {
+  std::string s;
+  for (const auto& r : inv_) {
+    if (r.violations == 0) continue;
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "energy ledger: %s violated at %ld of %ld output steps (%s, limit %.0e), first "
+                  "at t = %.6g s by %.3g W, worst %.3g W (W = %.6g J)\n",
+                  r.name.c_str(), r.violations, rows_, r.rule.c_str(), r.limit,
+                  r.first_violation_time, r.first_violation_value, r.worst, scale_);
+    s += buf;
+  }
+  return s;
+}
+
+}  // namespace lsma

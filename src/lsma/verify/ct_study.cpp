@@ -162,6 +162,8 @@ CtResult run_ct(const CtCase& c, const std::string& source_dir) {
   r.steps = run.steps;
   r.end_time = run.end_time;
   r.stopped_by = run.stopped_by;
+  r.ledger_ok = run.ledger_check.ok();
+  r.ledger_violations = run.ledger_check.violations_text();
   r.sleeve_travel = travel(run.end_time);
   r.energy = run.energy;
   max_external = std::max(max_external, std::abs(r.energy.external_work));
@@ -320,6 +322,7 @@ StudyReport ct_study() {
         {"boundary", outline(ct_mesh_path(data, lattice))}};
   j["runs"] = nlohmann::json::array();
   double worst_balance = 0;
+  bool ledger_ok = true;
   bool tip_below_rayleigh = true;
   for (const auto& r : results) {
     const std::string name = ct_run_name(r.c);
@@ -350,16 +353,20 @@ StudyReport ct_study() {
                      {"elastic", r.energy.elastic},
                      {"fracture_dissipation", r.energy.fracture_dissipation},
                      {"balance", r.energy.balance()},
-                     {"worst_balance_over_external", r.worst_balance}};
+                     {"worst_balance_over_external", r.worst_balance},
+                     {"ledger_checks_hold", r.ledger_ok},
+                     {"ledger_violations", r.ledger_violations}};
     row["broken_segments"] = r.broken_segments;
     row["break_log"] = name + "_breaks.csv";
     row["seconds"] = r.seconds;
     j["runs"].push_back(row);
     rep.files.emplace_back(name + "_breaks.csv", r.break_log_csv);
     worst_balance = std::max(worst_balance, r.worst_balance);
+    ledger_ok = ledger_ok && r.ledger_ok;
     tip_below_rayleigh = tip_below_rayleigh && r.crack.max_tip_speed < r.rayleigh_speed;
   }
   j["worst_balance_over_external"] = worst_balance;
+  j["ledger_checks_hold_everywhere"] = ledger_ok;
   j["tip_below_rayleigh_everywhere"] = tip_below_rayleigh;
   rep.json = j.dump(1);
 
@@ -372,7 +379,9 @@ StudyReport ct_study() {
       "sleeves on the plates' inner faces; assumptions in docs/fracture.md). Sleeve speed ramped "
       "over " +
       fmt("%.0f", rise_time * 1e6) + " us, dt = " + fmt("%.2f", dt_safety) +
-      " x the stable limit, node-frame spring forces, normal-strain breaking. A run stops when the "
+      " x the stable limit, node-frame spring forces (frames turned by the chords), contact of "
+      "broken "
+      "springs, normal-strain breaking. A run stops when the "
       "crack is " +
       fmt("%.0f", stop_box[3] * 1e3) + " mm from the bottom edge or the sleeve has moved " +
       fmt("%.1f", cases.front().max_opening * 1e3) +
@@ -384,8 +393,8 @@ StudyReport ct_study() {
   md +=
       "| lattice | rotated | model | measure | v [m/s] | springs | broken | deviation [deg] | "
       "branches | max tip speed [m/s] | "
-      "crack | paper's finding (LSMA) | shown | balance / W_ext |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "crack | paper's finding (LSMA) | shown | balance / W_ext | ledger |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int lsma_runs = 0, lsma_shown = 0, below = 0;
   for (const auto& r : results) {
     std::string finding;
@@ -396,7 +405,7 @@ StudyReport ct_study() {
           std::to_string(r.broken) + " | " + fmt("%.1f", r.crack.deviation_deg) + " | " +
           std::to_string(r.crack.branches) + " | " + fmt("%.0f", r.crack.max_tip_speed) + " | " +
           describe_crack(r.crack) + " | " + finding + " | " + (shown ? "yes" : "no") + " | " +
-          fmt("%.1e", r.worst_balance) + " |\n";
+          fmt("%.1e", r.worst_balance) + " | " + (r.ledger_ok ? "holds" : "**fails**") + " |\n";
     below += r.crack.max_tip_speed < r.rayleigh_speed;
     if (r.c.model == ElementModel::lsma && r.c.measure == StrainMeasure::normal) {
       ++lsma_runs;
@@ -406,9 +415,11 @@ StudyReport ct_study() {
   md += "\nLSMA runs that show the paper's finding for their speed: " + std::to_string(lsma_shown) +
         " of " + std::to_string(lsma_runs) +
         ". Worst energy balance over the runs: " + fmt("%.2e", worst_balance) +
-        " of the external work. Running crack tip below the Rayleigh speed in " +
-        std::to_string(below) + " of " + std::to_string(results.size()) + " runs. " +
-        std::to_string(results.size()) + " runs in " + fmt("%.0f", seconds) +
+        " of the external work; the ledger's four invariants (docs/fracture.md §3) " +
+        (ledger_ok ? "hold in every run" : "**fail in some runs** (ct.json: ledger_violations)") +
+        ". Running crack tip below the Rayleigh speed in " + std::to_string(below) + " of " +
+        std::to_string(results.size()) + " runs. " + std::to_string(results.size()) + " runs in " +
+        fmt("%.0f", seconds) +
         " s (the three principal-strain runs are not counted among the LSMA findings). Figures: "
         "ct_cracks.png (coarse), ct_cracks_fine.png, ct_cracks_rotated.png.\n";
   rep.markdown = md;

@@ -58,9 +58,11 @@ struct CtResult {
   double rayleigh_speed = 0;     // of the concrete [m/s]
   double peak_sleeve_force = 0;  // [N], x (loading) component on the driven plate
   EnergyLedger energy;
-  double worst_balance = 0;    // max |balance| over the run / max external work
-  CrackAnalysis crack;         // in the unrotated frame
-  bool shows_finding = false;  // the paper's finding at this speed (shows_paper_finding)
+  double worst_balance = 0;       // max |balance| over the run / max external work
+  bool ledger_ok = false;         // the ledger's four invariants held (dynamics/ledger_check.hpp)
+  std::string ledger_violations;  // which did not, where
+  CrackAnalysis crack;            // in the unrotated frame
+  bool shows_finding = false;     // the paper's finding at this speed (shows_paper_finding)
   std::vector<std::array<double, 4>> broken_segments;  // reference coordinates, unrotated frame
   std::string break_log_csv;
   double seconds = 0;

@@ -1,9 +1,18 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "lsma/core/error.hpp"
+#include "lsma/io/deck.hpp"
 #include "lsma/verify/arrival_picking.hpp"
 #include "lsma/verify/waves_study.hpp"
 
@@ -85,6 +94,109 @@ TEST(WaveSpeeds, ReducedPulseRunsMeasureBothSpeedsOfEveryModelWithinHalfAPercent
           << to_string(model) << " " << to_string(w);
       EXPECT_EQ(r.x2_cells - r.x1_cells, 120);
     }
+}
+
+// The committed wave decks run on their own through the program (`lsma run`): the delay
+// between the two receiver probes of timeseries.csv gives the continuum speed of the deck's
+// material, C_P = sqrt(E (1 - nu) / (rho (1 + nu) (1 - 2 nu))) or C_S = sqrt(E / (2 rho
+// (1 + nu))), within the half percent of the reduced study runs above. The deck's drive is its
+// own table (sin^4 sampled every tau / 40), not the study's samples at the step times.
+TEST(WaveDecks, LsmaRunOfACommittedDeckMeasuresTheContinuumSpeedFromItsProbes) {
+  for (const std::string w : {"p", "s"}) {
+    const std::string path = LSMA_SOURCE_DIR "/examples/waves/wave_" + w + ".toml";
+    const Deck deck = read_deck(path);
+    ASSERT_EQ(deck.materials.size(), 1u);
+    const double E = deck.materials[0].E, nu = deck.materials[0].nu,
+                 rho = deck.materials[0].density;
+    const double c = w == "p" ? std::sqrt(E * (1 - nu) / (rho * (1 + nu) * (1 - 2 * nu)))
+                              : std::sqrt(E / (2 * rho * (1 + nu)));
+    double x1 = -1, x2 = -1;
+    for (const auto& set : deck.sets) (set.name == "x1" ? x1 : x2) = set.box[0];
+    ASSERT_GT(x2, x1);
+
+    const auto out = std::filesystem::temp_directory_path() /
+                     ("lsma_wave_" + w + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(out);
+    const std::string cmd =
+        std::string(LSMA_EXE) + " run --quiet " + path + " --out " + out.string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::ifstream summary(out / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(summary);
+    const double dt = j["dynamics"]["dt"].get<double>();
+    const long steps = j["dynamics"]["steps"].get<long>();
+
+    // The probes' columns, by name; one row per step (csv_interval = 1).
+    std::ifstream csv(out / "timeseries.csv");
+    std::string line;
+    std::getline(csv, line);
+    std::vector<std::string> names;
+    {
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) names.push_back(cell);
+    }
+    const std::string q = w == "p" ? "u" : "v";
+    int c1 = -1, c2 = -1, ct = -1;
+    for (int k = 0; k < static_cast<int>(names.size()); ++k) {
+      if (names[k] == "x1_" + q) c1 = k;
+      if (names[k] == "x2_" + q) c2 = k;
+      if (names[k] == "time") ct = k;
+    }
+    ASSERT_TRUE(c1 >= 0 && c2 >= 0 && ct >= 0) << line;
+    std::vector<double> s1, s2, t;
+    while (std::getline(csv, line)) {
+      std::stringstream ss(line);
+      std::vector<double> row;
+      for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
+      t.push_back(row[ct]);
+      s1.push_back(row[c1]);
+      s2.push_back(row[c2]);
+    }
+    std::filesystem::remove_all(out);
+    ASSERT_EQ(static_cast<long>(s1.size()), steps + 1);
+    EXPECT_NEAR(t.back(), steps * dt, 1e-9 * t.back());
+    // The pulse has passed x2 by the end, and has not reached it in the first tenth.
+    EXPECT_GT(*std::max_element(s2.begin(), s2.end()), 0.5e-6);
+    EXPECT_LT(std::abs(s2[s2.size() / 10]), 1e-9);
+
+    const double delay = dt * cross_correlation_delay(s1, s2, 1, static_cast<int>(s2.size()) - 2);
+    const double measured = (x2 - x1) / delay;
+    EXPECT_NEAR(measured, c, 0.005 * c) << w << " wave: " << measured << " m/s against " << c;
+  }
+}
+
+// The study overrides some keys of the committed decks and relies on the rest (the report says
+// plane strain, alternating diagonals, ...): a deck of another shape is refused, naming it.
+TEST(WaveDecks, TheStudyRefusesADeckOfAnotherShape) {
+  const auto data =
+      std::filesystem::temp_directory_path() / ("lsma_wave_data_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(data);
+  std::filesystem::create_directories(data / "examples" / "waves");
+  std::filesystem::create_directories(data / "scripts");
+  std::ifstream in(LSMA_SOURCE_DIR "/examples/waves/wave_p.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string deck = text.str();
+  const auto at = deck.find("plane = \"strain\"");
+  ASSERT_NE(at, std::string::npos);
+  deck.replace(at, 16, "plane = \"stress\"");
+  const auto path = data / "examples" / "waves" / "wave_p.toml";
+  std::ofstream(path) << deck;
+  const char* saved = std::getenv("LSMA_DATA_DIR");
+  const std::string restore = saved ? saved : "";
+  ::setenv("LSMA_DATA_DIR", data.c_str(), 1);
+  std::string message;
+  try {
+    run_wave_pulse(ElementModel::lsma, aluminium, WaveType::p);
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  if (saved)
+    ::setenv("LSMA_DATA_DIR", restore.c_str(), 1);
+  else
+    ::unsetenv("LSMA_DATA_DIR");
+  std::filesystem::remove_all(data);
+  EXPECT_NE(message.find(path.string() + ": the waves study needs"), std::string::npos) << message;
+  EXPECT_NE(message.find("plane strain"), std::string::npos) << message;
 }
 
 // The lattice is consistent: its Bloch phase velocity tends to the continuum speed as the

@@ -14,11 +14,14 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "lsma/dynamics/explicit_dynamics.hpp"
-#include "lsma/forces/reference_forces.hpp"
-#include "lsma/mapping/spring_mapping.hpp"
-#include "lsma/mesh/structured_mesh.hpp"
+#include "lsma/core/error.hpp"
+#include "lsma/dynamics/stable_time_step.hpp"
+#include "lsma/forces/stiffness_entries.hpp"
+#include "lsma/io/deck.hpp"
+#include "lsma/run/dynamic_run.hpp"
+#include "lsma/run/problem.hpp"
 #include "lsma/verify/arrival_picking.hpp"
+#include "lsma/verify/data_dir.hpp"
 #include "lsma/verify/paper_tables.hpp"
 #include "lsma/verify/plot_script.hpp"
 
@@ -39,38 +42,56 @@ std::string fmt(const char* f, double x) {
   return buf;
 }
 
-struct Strip {
-  int nx = 0, ny = 0;
-  TriMesh mesh;
-  Lattice lat;
-  int id(int i, int j) const { return j * (nx + 1) + i; }
-};
+// The committed scene of one wave (examples/waves/wave_p.toml, wave_s.toml): the strip, its
+// symmetry rows, the driven left column and the receiver sets x1, x2.
+Deck wave_deck(WaveType w) {
+  Deck d =
+      read_deck(data_dir() + "/examples/waves/wave_" + (w == WaveType::p ? "p" : "s") + ".toml");
+  // The overrides below and the study's report rely on the deck's shape: say so if it changes.
+  auto box_set = [&](const char* name) {
+    for (const auto& s : d.sets)
+      if (s.name == name) return s.kind == NodeSetSpec::Kind::box;
+    return false;
+  };
+  const Dof wave_dof = w == WaveType::p ? Dof::u : Dof::v;
+  if (d.mesh.kind != MeshKind::rectangle ||
+      d.mesh.rectangle.diagonal != DiagonalPattern::alternating || d.mesh.rectangle.x0 != 0 ||
+      d.mesh.rectangle.y0 != 0 || d.mesh.rotate != 0 || d.plane != PlaneState::strain ||
+      d.thickness != 1.0 || d.materials.size() != 1 || !d.materials[0].region.empty() ||
+      d.motions.size() != 1 || d.motions[0].set.name != "left" || d.motions[0].dof != wave_dof ||
+      d.motions[0].kind != MotionKind::displacement || d.motions[0].value != 1.0 ||
+      d.motions[0].time.kind != TimeFunctionKind::table || !d.loads.empty() || !box_set("x1") ||
+      !box_set("x2") || d.analysis.kind != AnalysisType::dynamic ||
+      d.analysis.dynamic.mass_damping != 0 || d.fracture)
+    throw InputError(d.path +
+                     ": the waves study needs a rectangle [mesh] from (0, 0) with "
+                     "alternating diagonals, plane strain, thickness 1, one material, "
+                     "one displacement [[motion]] of the left column in " +
+                     std::string(w == WaveType::p ? "u" : "v") +
+                     " with value = 1 and a table, box sets x1 and x2, no load, and an "
+                     "undamped dynamic analysis");
+  return d;
+}
 
-/// nx x ny square cells of side h, alternating diagonals, plane strain, thickness 1 m.
-Strip make_strip(ElementModel model, const WaveMaterial& m, double h, int nx, int ny) {
-  Strip s;
-  s.nx = nx;
-  s.ny = ny;
-  RectangleSpec r;
-  r.lx = nx * h;
-  r.ly = ny * h;
-  r.nx = nx;
-  r.ny = ny;
-  r.diagonal = DiagonalPattern::alternating;
-  s.mesh = rectangle_mesh(r);
-  FeModel fe;
-  fe.model = model;
-  fe.plane = PlaneState::strain;
-  fe.thickness = 1.0;
-  fe.region_material = {Material{"table2", m.E, m.nu, m.rho}};
-  s.lat = map_fe_to_springs(s.mesh, fe).lattice;
-  return s;
+// The scene with this model and material on nx x ny square cells of side h.
+Deck strip_deck(ElementModel model, const WaveMaterial& m, WaveType w, double h, int nx, int ny) {
+  Deck d = wave_deck(w);
+  d.model = model;
+  d.materials[0].E = m.E;
+  d.materials[0].nu = m.nu;
+  d.materials[0].density = m.rho;
+  d.mesh.rectangle.lx = nx * h;
+  d.mesh.rectangle.ly = ny * h;
+  d.mesh.rectangle.nx = nx;
+  d.mesh.rectangle.ny = ny;
+  d.mesh.count_reading = "cells";
+  return d;
 }
 
 struct Recording {
   std::vector<double> s1, s2;  // receiver signals at t = k dt, k = 0..steps
   double dt = 0;
-  int steps = 0;
+  int steps = 0, nodes = 0, springs = 0;
 };
 
 /// Runs the enclosing scope's parallel regions on one thread, and restores the thread count
@@ -89,53 +110,57 @@ class SerialScope {
   int saved_;
 };
 
-/// Drives the left column's wave DOF with drive(t) (zero from drive_end on), holds the
-/// symmetry rows, and records the mean wave DOF of columns x1 and x2 until t_end.
-Recording simulate(Strip& s, WaveType w, int x1, int x2, double dt_safety,
+/// Runs the strip deck as `lsma run` does (build_problem, run_dynamic) with the receivers at
+/// columns x1 and x2, the left column following drive(t) (zero from drive_end on), to t_end;
+/// records the mean wave DOF of each receiver column every step.
+Recording simulate(Deck d, int x1, int x2, double dt_safety,
                    const std::function<double(double)>& drive, double drive_end, double t_end) {
   const SerialScope serial;
+  const double h = d.mesh.rectangle.lx / d.mesh.rectangle.nx, ly = d.mesh.rectangle.ly;
+  for (auto& s : d.sets)
+    if (s.name == "x1" || s.name == "x2") {
+      const double x = (s.name == "x1" ? x1 : x2) * h;
+      s.box = {x, 0.0, x, ly};
+    }
+  d.analysis.dynamic.dt = 0;
+  d.analysis.dynamic.dt_safety = dt_safety;
+  d.analysis.dynamic.end_time = t_end;
+  Problem p = build_problem(d);
   Recording rec;
-  rec.dt = dt_safety * stable_time_step(s.lat).dt_limit;
-  const int dof = w == WaveType::p ? 0 : 1;
-  // The drive sampled at the step times: exact where the integrator reads it.
-  std::vector<double> tt, vv;
+  rec.nodes = p.lattice.n_nodes();
+  rec.springs = p.lattice.n_springs();
+  // The drive sampled at the step times, exact where the integrator reads it. The step is
+  // dt_safety x the lattice's stable limit, formed as the integrator forms it, so it is known
+  // once the lattice is built; the deck's motion (the last of the problem's, after the
+  // supports' holds) gets the samples.
+  rec.dt = dt_safety * stable_time_step(p.lattice).dt_limit;
+  TimeFunctionSpec& f = p.deck.motions[0].time;
+  f.times.clear();
+  f.values.clear();
   const int nk = static_cast<int>(std::ceil(drive_end / rec.dt)) + 2;
   for (int k = 0; k <= nk; ++k) {
     const double t = k * rec.dt;
-    tt.push_back(t);
-    vv.push_back(t < drive_end ? drive(t) : 0.0);
+    f.times.push_back(t);
+    f.values.push_back(t < drive_end ? drive(t) : 0.0);
   }
-  std::vector<PrescribedMotion> motions;
-  motions.push_back({PrescribedMotion::Kind::displacement, s.mesh.node_groups.at("left"), dof, 1.0,
-                     TimeFunction::table(tt, vv)});
-  std::vector<int> rows = s.mesh.node_groups.at("bottom");
-  const auto& top = s.mesh.node_groups.at("top");
-  rows.insert(rows.end(), top.begin(), top.end());
-  if (w == WaveType::p) {
-    motions.push_back({PrescribedMotion::Kind::displacement, rows, 1, 0.0, {}});
-    motions.push_back({PrescribedMotion::Kind::displacement, rows, 2, 0.0, {}});
-  } else {
-    motions.push_back({PrescribedMotion::Kind::displacement, rows, 0, 0.0, {}});
-  }
-  DynamicsOptions o;
-  o.dt = rec.dt;
-  ExplicitDynamics sim(s.lat, {}, motions, o);
-  const std::vector<double>& x = dof == 0 ? s.lat.nodes.u : s.lat.nodes.v;
-  auto mean_at = [&](int col) {
+  PrescribedMotion& motion = p.motions.back();
+  motion.fn = time_function(f);
+  // The mean over the set in node order (a column, bottom to top).
+  const std::vector<double>& x = motion.dof == 0 ? p.lattice.nodes.u : p.lattice.nodes.v;
+  const std::vector<int>&r1 = p.sets.at("x1"), &r2 = p.sets.at("x2");
+  auto mean_of = [&](const std::vector<int>& set) {
     double sum = 0;
-    for (int j = 0; j <= s.ny; ++j) sum += x[s.id(col, j)];
-    return sum / (s.ny + 1);
+    for (int a : set) sum += x[a];
+    return sum / static_cast<double>(set.size());
   };
-  rec.steps = static_cast<int>(std::ceil(t_end / rec.dt));
-  rec.s1.reserve(rec.steps + 1);
-  rec.s2.reserve(rec.steps + 1);
-  rec.s1.push_back(mean_at(x1));
-  rec.s2.push_back(mean_at(x2));
-  for (int k = 0; k < rec.steps; ++k) {
-    sim.step();
-    rec.s1.push_back(mean_at(x1));
-    rec.s2.push_back(mean_at(x2));
-  }
+  rec.s1.push_back(mean_of(r1));
+  rec.s2.push_back(mean_of(r2));
+  const DynamicRunResult run = run_dynamic(p, "", {}, [&](const ExplicitDynamics&) {
+    rec.s1.push_back(mean_of(r1));
+    rec.s2.push_back(mean_of(r2));
+  });
+  LSMA_REQUIRE(run.dt == rec.dt, "waves: the run's time step is not the one the drive samples");
+  rec.steps = static_cast<int>(run.steps);
   return rec;
 }
 
@@ -162,14 +187,14 @@ WaveRun run_wave_pulse(ElementModel model, const WaveMaterial& m, WaveType w,
   r.nx = r.x2_cells + static_cast<int>(std::lround(1.25 * lambda));
   const double t_end = (r.x2_cells + 1.5 * lambda) * h / r.theory;
   const double tau = lambda * h / r.theory;
-  Strip s = make_strip(model, m, h, r.nx, g.ny);
-  r.nodes = s.lat.n_nodes();
-  r.springs = s.lat.n_springs();
+  const Deck deck = strip_deck(model, m, w, h, r.nx, g.ny);
   auto pulse = [tau](double t) {
     const double q = std::sin(M_PI * t / tau);
     return pulse_amplitude * q * q * q * q;
   };
-  const Recording rec = simulate(s, w, r.x1_cells, r.x2_cells, g.dt_safety, pulse, tau, t_end);
+  const Recording rec = simulate(deck, r.x1_cells, r.x2_cells, g.dt_safety, pulse, tau, t_end);
+  r.nodes = rec.nodes;
+  r.springs = rec.springs;
   r.dt = rec.dt;
   r.steps = rec.steps;
   r.courant = r.theory * r.dt / h;
@@ -183,31 +208,47 @@ std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMate
                                               double spacing, int ny,
                                               const std::vector<double>& wavelengths_cells,
                                               double dt, double inertia_scale) {
-  // A strip of 4 cells: the springs of cells 1 and 2 and of the vertical edges at columns 1
-  // and 2 are complete (both neighbouring cells exist); columns 1, 2 hold the unit cell's
-  // lattice points (period 2 cells, the period of the alternating diagonals), column 3 is
-  // column 1 one period on.
-  const Strip s = make_strip(model, m, spacing, 4, ny);
+  // A strip of 4 cells of the pulse runs' scene (no drive, no receivers): the springs of cells
+  // 1 and 2 and of the vertical edges at columns 1 and 2 are complete (both neighbouring cells
+  // exist); columns 1, 2 hold the unit cell's lattice points (period 2 cells, the period of
+  // the alternating diagonals), column 3 is column 1 one period on.
+  const int nx = 4;
+  Deck d = strip_deck(model, m, w, spacing, nx, ny);
+  d.sets.clear();
+  d.probes.clear();
+  d.motions.clear();
+  const Problem p = build_problem(d);
   const double period = 2 * spacing;
-  const int nd = dofs_per_node(model);
+  const int nd = p.lattice.dofs_per_node;
   const int wave_dof = w == WaveType::p ? 0 : 1;
-  auto col = [&](int n) { return n % (s.nx + 1); };
-  auto row = [&](int n) { return n / (s.nx + 1); };
+  // rectangle_mesh numbers the points row by row.
+  auto col = [&](int n) { return n % (nx + 1); };
+  auto row = [&](int n) { return n / (nx + 1); };
   auto unit = [&](int n) { return 2 * row(n) + (col(n) == 3 ? 0 : col(n) - 1); };
-  // Active DOFs of the unit cell: the symmetry rows hold v, phi (P) or u (S).
+  // The unit cell's springs: the others are marked broken on a copy, so that
+  // for_each_stiffness_entry skips them (node_frame_phi_columns reads only its own spring).
+  Lattice cell = p.lattice;
+  for (int sp = 0; sp < cell.n_springs(); ++sp) {
+    const int ca = col(cell.springs.i[sp]), cb = col(cell.springs.j[sp]);
+    if (ca < 1 || ca > 3 || cb < 1 || cb > 3 || (ca == 3 && cb == 3))
+      cell.springs.state[sp] = SpringState::broken;
+  }
+  // Active DOFs of the unit cell: the deck's supports hold the symmetry rows (v, phi for P,
+  // u for S).
+  std::vector<char> held(3 * static_cast<std::size_t>(p.lattice.n_nodes()), 0);
+  for (const auto& pd : p.bc.prescribed) held[3 * static_cast<std::size_t>(pd.node) + pd.dof] = 1;
   std::vector<int> index(3 * 2 * (ny + 1), -1);
   std::vector<double> mass, xpos;
   std::vector<int> dof_of;
   for (int j = 0; j <= ny; ++j)
     for (int c = 1; c <= 2; ++c) {
-      const int n = s.id(c, j), r = 2 * j + c - 1;
-      const bool edge = j == 0 || j == ny;
+      const int n = j * (nx + 1) + c, r = 2 * j + c - 1;
       for (int k = 0; k < nd; ++k) {
-        const bool held = edge && (w == WaveType::p ? k != 0 : k == 0);
-        if (held) continue;
+        if (held[3 * static_cast<std::size_t>(n) + k]) continue;
         index[3 * r + k] = static_cast<int>(mass.size());
-        mass.push_back(k < 2 ? s.lat.nodes.mass[n] : inertia_scale * s.lat.nodes.inertia[n]);
-        xpos.push_back(s.mesh.x[n]);
+        mass.push_back(k < 2 ? p.lattice.nodes.mass[n]
+                             : inertia_scale * p.lattice.nodes.inertia[n]);
+        xpos.push_back(p.mesh.x[n]);
         dof_of.push_back(k);
       }
     }
@@ -216,35 +257,19 @@ std::vector<DispersionPoint> bloch_dispersion(ElementModel model, const WaveMate
   std::vector<DispersionPoint> out;
   for (double lc : wavelengths_cells) {
     const double k = 2 * M_PI / (lc * spacing);
+    // K(k): the lattice stiffness with column 3 folded onto column 1, each entry K(a, b)
+    // times the Bloch phase e^{i k P ((col b == 3) - (col a == 3))}.
+    const std::complex<double> ph = std::polar(1.0, k * period);
     Eigen::MatrixXcd D = Eigen::MatrixXcd::Zero(N, N);
-    for (int sp = 0; sp < s.lat.n_springs(); ++sp) {
-      const int a = s.lat.springs.i[sp], b = s.lat.springs.j[sp];
-      const int ca = col(a), cb = col(b);
-      if (ca < 1 || ca > 3 || cb < 1 || cb > 3 || (ca == 3 && cb == 3)) continue;
-      const int ra = unit(a), rb = unit(b);
-      const std::complex<double> ph = std::polar(1.0, k * period * ((cb == 3) - (ca == 3)));
-      const double* S = &s.lat.springs.block[9 * static_cast<std::size_t>(sp)];
-      for (int p = 0; p < 3; ++p)
-        for (int q = 0; q < 3; ++q) {
-          const int ap = index[3 * ra + p], aq = index[3 * ra + q], bp = index[3 * rb + p],
-                    bq = index[3 * rb + q];
-          const double Spq = S[3 * p + q];
-          // f_a += S (d_b - d_a), f_b -= S^T (d_b - d_a) (forces/reference_forces.hpp)
-          if (ap >= 0 && aq >= 0) D(ap, aq) += Spq;
-          if (ap >= 0 && bq >= 0) D(ap, bq) -= Spq * ph;
-          if (bq >= 0 && bp >= 0) D(bq, bp) += Spq;  // (S^T)_qp
-          if (bq >= 0 && ap >= 0) D(bq, ap) -= Spq * std::conj(ph);
-        }
-      if (s.lat.node_frame_forces) {  // opt: the phi columns of the diagonal blocks
-        const NodeFramePhiColumns c = node_frame_phi_columns(s.lat, sp);
-        for (int p = 0; p < 3; ++p) {
-          const int ap = index[3 * ra + p], a2 = index[3 * ra + 2], bp = index[3 * rb + p],
-                    b2 = index[3 * rb + 2];
-          if (ap >= 0 && a2 >= 0) D(ap, a2) += c.at_i[p];
-          if (bp >= 0 && b2 >= 0) D(bp, b2) += c.at_j[p];
-        }
-      }
-    }
+    for_each_stiffness_entry(cell, nd, [&](int a, int pa, int b, int qb, double value) {
+      const int r = index[3 * unit(a) + pa], c = index[3 * unit(b) + qb];
+      if (r < 0 || c < 0) return;
+      const int e = (col(b) == 3) - (col(a) == 3);
+      if (e == 0)
+        D(r, c) += value;
+      else
+        D(r, c) += value * (e > 0 ? ph : std::conj(ph));
+    });
     Eigen::VectorXd minv_sqrt(N);
     for (int r = 0; r < N; ++r) minv_sqrt[r] = 1.0 / std::sqrt(mass[r]);
     const Eigen::MatrixXcd A =
@@ -285,12 +310,12 @@ DispersionPoint tone_burst_point(ElementModel model, const WaveMaterial& m, Wave
   const int x2 = x1 + static_cast<int>(std::lround(2.0 * burst));
   const int nx = x2 + static_cast<int>(std::lround(1.5 * burst));
   const double t_end = (x2 + 2.0 * burst) * h / c;
-  Strip s = make_strip(model, m, h, nx, ny);
+  const Deck deck = strip_deck(model, m, w, h, nx, ny);
   auto drive = [omega, tau](double t) {
     const double wnd = std::sin(M_PI * t / tau);
     return pulse_amplitude * wnd * wnd * std::sin(omega * t);
   };
-  const Recording rec = simulate(s, w, x1, x2, 0.9, drive, tau, t_end);
+  const Recording rec = simulate(deck, x1, x2, 0.9, drive, tau, t_end);
   // The whole number of periods: the one nearest the continuum delay (x2 - x1) / c, right
   // while |c_phase / c - 1| < lambda / (2 (x2 - x1)) = 1 / (4 n_cycles) (6 % for 4 cycles).
   // The cross-correlation delay is no reference here: it follows the group velocity.

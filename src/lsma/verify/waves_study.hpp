@@ -2,6 +2,10 @@
 // plane strain, measured by time-domain simulation of a pulse in a long strip and compared
 // with the continuum speeds; plus the lattice's dispersion (Bloch analysis of the periodic
 // strip and time-domain tone bursts). Geometry, pulse, receivers and picking: docs/waves.md.
+// Every strip is the committed deck of its wave (examples/waves/wave_p.toml, wave_s.toml: the
+// mesh, the symmetry rows, the driven column, the receiver sets) with the model, material,
+// size, receivers, drive samples and end time of the run set on the parsed deck, and runs
+// through build_problem and run_dynamic as `lsma run` does.
 #pragma once
 
 #include <string>
@@ -66,7 +70,8 @@ struct DispersionPoint {
 };
 
 /// Bloch analysis of the periodic strip (period 2 cells along x, the lattice's own springs
-/// and lumped masses, the same symmetry rows as the pulse runs): for each wavelength the
+/// and lumped masses of a 4-cell strip of the same deck, the same symmetry rows as the pulse
+/// runs, K(k) from for_each_stiffness_entry with a Bloch phase per entry): for each wavelength the
 /// generalized Hermitian eigenproblem K(k) d = omega^2 M d, the branch that projects best
 /// on the plane wave u (P) or v (S), phase velocity omega / k. With dt > 0 the frequency of
 /// the Verlet/Beeman time stepping, 2/dt asin(omega dt / 2), is used instead (fully discrete).

@@ -1,6 +1,7 @@
 // The lattice stiffness K entry by entry, read off the springs: the one definition behind the
 // static assembly (statics/static_solver.cpp), the stable time step (dynamics/
-// stable_time_step.cpp) and the mapping audit (mapping/audit.cpp), so that each sees the
+// stable_time_step.cpp), the mapping audit (mapping/audit.cpp) and the Bloch analysis of the
+// wave study (verify/waves_study.cpp, with a phase per entry), so that each sees the
 // same K as the forces of forces/reference_forces.hpp (f = -K d, tested).
 //
 // For every intact spring s = (i, j) with block S (row-major, 3x3), in spring order:

@@ -391,4 +391,24 @@ TEST_F(Cli, AWrongDataFolderIsNamed) {
   }
 }
 
+// The rotation study describes its plate from its deck: a data folder whose rotation deck is
+// not one generated rectangle is refused, named, before anything is written.
+TEST_F(Cli, RotationStudyRefusesADeckThatIsNoRectangle) {
+  const fs::path data = dir_ / "data";
+  fs::create_directories(data / "examples" / "rotation");
+  fs::create_directories(data / "scripts");
+  const fs::path deck_path = data / "examples" / "rotation" / "rotation.toml";
+  std::ofstream(deck_path) << "[[material]]\nregion = \"plate\"\nE = 70e9\nnu = 0.33\n"
+                              "[mesh]\nkind = \"gmsh\"\nfile = \"" LSMA_SOURCE_DIR
+                              "/examples/plate_hole/plate_hole.msh\"\n";
+  const fs::path out = dir_ / "out_rotation";
+  const CliResult r = lsma_with_env("LSMA_DATA_DIR=" + quoted(data.string()),
+                                    "verify rotation --out " + quoted(out.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(deck_path.string() + ": the rotation study needs a rectangle [mesh]"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace

@@ -56,6 +56,19 @@ TEST(Examples, PlateWithHoleIsSofterThanTheIntactPlate) {
   EXPECT_LT(u, 2 * sigma * L / E);
 }
 
+// The rotation study's plate (examples/rotation/) run alone: uniaxial tension sigma in plane
+// strain, a uniform strain that every element reproduces exactly (the patch test), held at
+// x = -l/2 (u, phi) and at the lower-left corner (v): u(right) = sigma l (1 - nu^2) / E and
+// v(top) = -sigma h nu (1 + nu) / E.
+TEST(Examples, RotationPlateDeckIsExactInUniaxialTension) {
+  const auto j = run_example("rotation/rotation.toml", "rotation");
+  const double sigma = 1e6, E = 50e9, nu = 0.25, l = 1.0, h = 0.5;
+  const double u = sigma * l * (1 - nu * nu) / E, v = -sigma * h * nu * (1 + nu) / E;
+  EXPECT_EQ(j["nodes"], 21 * 11);
+  EXPECT_NEAR(j["probes"]["right_u_mean"].get<double>(), u, 1e-10 * u);
+  EXPECT_NEAR(j["probes"]["top_v_mean"].get<double>(), v, 1e-10 * std::abs(v));
+}
+
 // The §6.1 cantilever on the unstructured Gmsh mesh (2442 points, spacing l/400, four
 // triangles across): the refined solve reaches the residual target, and the tip deflection
 // is near Euler-Bernoulli's F l^3 / (3 E I) = 0.02 m, as the structured 400 x 4 cells lattice

@@ -4,11 +4,13 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "lsma/core/error.hpp"
 #include "lsma/forces/linear_kernel.hpp"
 #include "lsma/forces/node_frame_forces.hpp"
+#include "lsma/io/deck.hpp"
 #include "lsma/mapping/born_model.hpp"
-#include "lsma/mapping/spring_mapping.hpp"
-#include "lsma/mesh/structured_mesh.hpp"
+#include "lsma/run/problem.hpp"
+#include "lsma/verify/data_dir.hpp"
 #include "lsma/verify/format.hpp"
 #include "lsma/verify/plot_script.hpp"
 
@@ -34,39 +36,34 @@ double spurious(Kernel& kernel, const Lattice& lat, double theta, bool rotate_ph
 }  // namespace
 
 StudyReport rotation_study() {
-  RectangleSpec r;
-  r.x0 = -0.5;
-  r.y0 = -0.25;
-  r.lx = 1.0;
-  r.ly = 0.5;
-  r.nx = 20;
-  r.ny = 10;
-  r.diagonal = DiagonalPattern::alternating;
-  const TriMesh mesh = rectangle_mesh(r);
-  FeModel fe;
-  fe.plane = PlaneState::strain;
-  fe.thickness = 1.0;
-  fe.region_material = {Material{"rock", 50e9, 0.25, 2600}};
-  fe.model = ElementModel::lsma;
-  const Lattice lsma = map_fe_to_springs(mesh, fe).lattice;
-  fe.model = ElementModel::opt;
-  const Lattice opt = map_fe_to_springs(mesh, fe).lattice;
-  fe.model = ElementModel::cst;
-  const Lattice born = born_lattice(map_fe_to_springs(mesh, fe).lattice);
+  // The scene is the committed deck; the study changes only the element it maps. The report
+  // describes the plate from the deck, which must be one generated rectangle of one material.
+  const std::string path = data_dir() + "/examples/rotation/rotation.toml";
+  Deck deck = read_deck(path);
+  if (deck.mesh.kind != MeshKind::rectangle || deck.materials.size() != 1)
+    throw InputError(path + ": the rotation study needs a rectangle [mesh] and one [[material]]");
+  const auto lattice_of = [&deck](ElementModel model) {
+    deck.model = model;
+    return build_problem(deck).lattice;
+  };
+  const Lattice lsma = lattice_of(ElementModel::lsma);
+  const Lattice opt = lattice_of(ElementModel::opt);
+  const Lattice born = born_lattice(lattice_of(ElementModel::cst));
   const std::vector<double> degrees = {0.01, 0.1, 1, 5, 10, 30, 60, 90, 120, 150, 180};
+  const RectangleMeshSpec& r = deck.mesh.rectangle;
+  const MaterialSpec& m = deck.materials[0];
+  const std::string cells = std::to_string(r.nx) + " x " + std::to_string(r.ny);
 
   nlohmann::json j;
-  j["case"] = "rigid rotation of a 20 x 10 lattice (paper Fig. 1, docs/model.md §8)";
+  j["case"] = "rigid rotation of a " + cells + " lattice (paper Fig. 1, docs/model.md §8)";
   j["measure"] = "max nodal force / (|S| L0 of the stiffest spring)";
   std::string md = "## Rigid rotation: spurious forces (paper Fig. 1, docs/model.md §8)\n\n";
-  md +=
-      "A 1 m x 0.5 m lattice (20 x 10 cells, alternating diagonals, plane strain, E = 50 GPa, nu = "
-      "0.25) "
-      "turned rigidly by theta (u = (R - I) X; phi = theta where the model has phi). Entry: the "
-      "largest nodal "
-      "force over |S| L0 of the stiffest spring (the force of a unit strain). Broken: 10 % of the "
-      "springs, "
-      "at random (seed 7).\n\n";
+  md += "A " + fmt("%g", r.lx) + " m x " + fmt("%g", r.ly) + " m lattice (" + cells + " cells, " +
+        to_string(r.diagonal) + " diagonals, plane " + to_string(deck.plane) +
+        ", E = " + fmt("%g", m.E / 1e9) + " GPa, nu = " + fmt("%g", m.nu) +
+        ") turned rigidly by theta (u = (R - I) X; phi = theta where the model has phi). Entry: "
+        "the largest nodal force over |S| L0 of the stiffest spring (the force of a unit "
+        "strain). Broken: 10 % of the springs, at random (seed 7).\n\n";
   md +=
       "| theta [deg] | Born | LSMA, global differences | LSMA node frame (phi) | LSMA node frame "
       "(chords) | "

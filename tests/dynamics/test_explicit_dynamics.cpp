@@ -175,7 +175,7 @@ struct PulledBar {
   std::vector<PrescribedMotion> motions;
   TimedLoad load;
 };
-PulledBar pulled_bar(const test::SmallLattice& p, double moment) {
+PulledBar pulled_bar(const Problem& p, double moment) {
   PulledBar b;
   b.motions = clamp(p.mesh.node_groups.at("left"));
   b.motions.push_back({PrescribedMotion::Kind::velocity, p.mesh.node_groups.at("right"), 0, 0.05,

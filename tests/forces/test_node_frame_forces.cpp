@@ -6,6 +6,7 @@
 #include <random>
 
 #include "../mapping/mapping_test_util.hpp"
+#include "../support/scenes.hpp"
 #include "lsma/forces/linear_kernel.hpp"
 #include "lsma/forces/node_frame_forces.hpp"
 #include "lsma/mapping/born_model.hpp"
@@ -29,15 +30,17 @@ Forces forces(Kernel& k, const Lattice& lat, const std::vector<double>& u,
   return f;
 }
 
+// Three meshes, each mapped below with the FE model of fe_for: a crossed rectangle (the mesh
+// of a deck), an unstructured Gmsh mesh, and a distorted two-material one.
 std::vector<TriMesh> meshes() {
   std::vector<TriMesh> m;
-  RectangleSpec r;
-  r.lx = 1.0;
-  r.ly = 0.2;
-  r.nx = 10;
-  r.ny = 3;
-  r.diagonal = DiagonalPattern::crossed;
-  m.push_back(rectangle_mesh(r));
+  m.push_back(test::plate({.material = test::concrete(),
+                           .lx = 1.0,
+                           .ly = 0.2,
+                           .nx = 10,
+                           .ny = 3,
+                           .diagonal = DiagonalPattern::crossed})
+                  .mesh);
   m.push_back(read_gmsh(LSMA_TEST_DATA "/plate_hole_v41.msh"));
   m.push_back(test::distorted_two_material_mesh(9));
   return m;
@@ -241,14 +244,15 @@ TEST(NewtonSolver, DistanceTwoColouringSeparatesNeighboursOfNeighbours) {
 // A small load on a stocky plate: Newton on the node-frame forces reaches the linear
 // static solution (the geometric nonlinearity is of second order in the load).
 TEST(NewtonSolver, SmallLoadReachesTheLinearStaticSolution) {
-  RectangleSpec r;
-  r.lx = 0.2;
-  r.ly = 0.1;
-  r.nx = 10;
-  r.ny = 5;
-  const TriMesh m = rectangle_mesh(r);
-  const FeModel fe = fe_for(m);
-  Lattice lat = map_fe_to_springs(m, fe).lattice;
+  Problem p = test::plate({.plane = PlaneState::strain,
+                           .thickness = 0.02,
+                           .material = test::concrete(),
+                           .lx = 0.2,
+                           .ly = 0.1,
+                           .nx = 10,
+                           .ny = 5});
+  const TriMesh& m = p.mesh;
+  Lattice& lat = p.lattice;
   BoundaryConditions bc(m.n_nodes());
   for (int d = 0; d < 3; ++d) add_support(bc, m.node_groups.at("left"), d, 0.0);
   add_total_load(bc, m.node_groups.at("right"), 1.0, -2.0, 0.0);
@@ -283,23 +287,22 @@ namespace {
 // iterations to the lattice's linear answer (the geometric nonlinearity is ~theta^2). With
 // frames turned by Allman's phi it does not converge at all at this load.
 TEST(NewtonSolver, SlenderCantileverWithChordFramesFollowsTheLinearLatticeAtModerateLoad) {
-  RectangleSpec r;
-  r.lx = 10.0;
-  r.ly = 0.1;
-  r.nx = 100;
-  r.ny = 2;
-  const TriMesh m = rectangle_mesh(r);
-  FeModel fe;
-  fe.model = ElementModel::lsma;
-  fe.plane = PlaneState::stress;
-  fe.thickness = 1.0;
-  fe.region_material = {Material{"beam", 1.2e6, 0.0, 1.0}};
-  const Lattice base = map_fe_to_springs(m, fe).lattice;
+  const int nx = 100;
+  const Problem p = test::plate({.model = ElementModel::lsma,
+                                 .plane = PlaneState::stress,
+                                 .thickness = 1.0,
+                                 .material = {"beam", 1.2e6, 0.0, 1.0, 0},
+                                 .lx = 10.0,
+                                 .ly = 0.1,
+                                 .nx = nx,
+                                 .ny = 2});
+  const TriMesh& m = p.mesh;
+  const Lattice& base = p.lattice;
   BoundaryConditions bc(m.n_nodes());
   for (int d = 0; d < 3; ++d) add_support(bc, m.node_groups.at("left"), d, 0.0);
   const double EI = 100.0, F = 0.1 * EI / 100.0;
   add_total_load(bc, m.node_groups.at("right"), 0.0, F, 0.0);
-  const double v_linear = solve_static(base, bc).v[r.nx];
+  const double v_linear = solve_static(base, bc).v[nx];
   for (NodeFrame frame : {NodeFrame::chords, NodeFrame::phi}) {
     Lattice lat = base;
     NewtonResult nr;
@@ -315,9 +318,9 @@ TEST(NewtonSolver, SlenderCantileverWithChordFramesFollowsTheLinearLatticeAtMode
     if (frame == NodeFrame::chords) {
       ASSERT_TRUE(nr.converged) << nr.relative_residual;
       EXPECT_LE(nr.iterations, 8);
-      EXPECT_NEAR(lat.nodes.v[r.nx], v_linear, 5e-3 * v_linear);
+      EXPECT_NEAR(lat.nodes.v[nx], v_linear, 5e-3 * v_linear);
     } else {
-      EXPECT_FALSE(nr.converged && std::abs(lat.nodes.v[r.nx] - v_linear) < 5e-3 * v_linear)
+      EXPECT_FALSE(nr.converged && std::abs(lat.nodes.v[nx] - v_linear) < 5e-3 * v_linear)
           << "phi frames now work here: update docs/large_deformation.md";
     }
   }

@@ -260,7 +260,7 @@ PullResult pull_apart(ElementModel model, SpringForceModel forces, int threads, 
   omp_set_num_threads(threads);
   auto p = steel_plate(model, 0.1, 0.02, 50, 10);
   Lattice& lat = p.lattice;
-  const FeModel fe = test::steel_fe(model);
+  const FeModel& fe = p.fe;
   FractureOptions fo;
   fo.strength.critical_strain_by_region = {1e-3};
   fo.strength.weibull_modulus = weibull;
@@ -343,7 +343,7 @@ TEST(FractureDynamics, ReleasedTrianglesLeaveTheAssemblyOfTheIntactOnes) {
     SCOPED_TRACE(to_string(model));
     auto p = steel_plate(model, 0.02, 0.01, 4, 2);
     Lattice& lat = p.lattice;
-    const FeModel fe = test::steel_fe(model);
+    const FeModel& fe = p.fe;
     FractureOptions fo;
     fo.strength.critical_strain_by_region = {1e-3};
     add_element_blocks(p.mesh, fe, lat);
@@ -392,7 +392,7 @@ TEST(FractureDynamics, ReleasedTrianglesLeaveTheAssemblyOfTheIntactOnes) {
 // The Born model's springs are not sums of triangle blocks: nothing consistent to release.
 TEST(FractureDynamics, BornModelIsRefused) {
   auto p = steel_plate(ElementModel::born, 0.02, 0.01, 4, 2);
-  const FeModel fe = test::steel_fe(ElementModel::born);
+  const FeModel& fe = p.fe;
   FractureOptions fo;
   fo.strength.critical_strain_by_region = {1e-3};
   EXPECT_THROW(add_element_blocks(p.mesh, fe, p.lattice), InputError);
@@ -401,13 +401,13 @@ TEST(FractureDynamics, BornModelIsRefused) {
   auto c = steel_plate(ElementModel::cst, 0.02, 0.01, 4, 2);
   const Lattice born = born_lattice(c.lattice);
   EXPECT_FALSE(born.springs_from_triangles);
-  EXPECT_THROW(element_blocks(c.mesh, test::steel_fe(ElementModel::cst), born), InputError);
+  EXPECT_THROW(element_blocks(c.mesh, c.fe, born), InputError);
 }
 
 // A triangle's co-rotated frame would smear across a crack through it: refused.
 TEST(FractureDynamics, ElementCorotationIsRefusedWithFracture) {
   auto p = steel_plate(ElementModel::lsma, 0.02, 0.01, 4, 2);
-  const FeModel fe = test::steel_fe(ElementModel::lsma);
+  const FeModel& fe = p.fe;
   FractureOptions fo;
   fo.strength.critical_strain_by_region = {1e-3};
   add_element_blocks(p.mesh, fe, p.lattice);
@@ -431,7 +431,7 @@ TEST(FractureDynamics, ReleasingTrianglesKeepsTheInternalForcesBalanced) {
   for (bool release : {false, true}) {
     auto p = steel_plate(ElementModel::lsma, 0.02, 0.01, 4, 2);
     Lattice& lat = p.lattice;
-    const FeModel fe = test::steel_fe(ElementModel::lsma);
+    const FeModel& fe = p.fe;
     FractureOptions fo;
     fo.strength.critical_strain_by_region = {1e-3};
     fo.release_triangles = release;

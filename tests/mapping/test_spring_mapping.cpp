@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "../support/scenes.hpp"
 #include "lsma/mapping/audit.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/gmsh_reader.hpp"
@@ -15,14 +16,11 @@ using test::fe_model;
 const ElementModel models[] = {ElementModel::lsma, ElementModel::cst, ElementModel::opt};
 
 TEST(SpringMapping, OneSpringPerMeshEdge) {
-  RectangleSpec s;
-  s.nx = 6;
-  s.ny = 3;
-  const TriMesh m = rectangle_mesh(s);
-  const auto r = map_fe_to_springs(m, fe_model(ElementModel::lsma));
+  const Problem p =
+      test::plate({.thickness = 0.02, .material = test::concrete(), .nx = 6, .ny = 3});
   // Euler: horizontal nx(ny+1) + vertical ny(nx+1) + one diagonal per cell.
-  EXPECT_EQ(r.lattice.n_springs(), 6 * 4 + 3 * 7 + 18);
-  EXPECT_EQ(r.lattice.adjacency.offset.back(), 2 * r.lattice.n_springs());
+  EXPECT_EQ(p.lattice.n_springs(), 6 * 4 + 3 * 7 + 18);
+  EXPECT_EQ(p.lattice.adjacency.offset.back(), 2 * p.lattice.n_springs());
 }
 
 // Eq. 19 holds for Allman and the CST, whose uniform-phi mode is free; OPT's is not.
@@ -43,17 +41,17 @@ TEST(SpringMapping, DiagonalBlocksFollowTheRigidMotionIdentityForEveryModel) {
 TEST(SpringMapping, SpringForcesEqualFeStiffnessTimesDeltaOnStructuredMeshes) {
   for (auto d :
        {DiagonalPattern::one_way, DiagonalPattern::alternating, DiagonalPattern::crossed}) {
-    RectangleSpec s;
-    s.lx = 1.0;
-    s.ly = 0.1;
-    s.nx = 20;
-    s.ny = 3;
-    s.diagonal = d;
-    const TriMesh m = rectangle_mesh(s);
     for (auto model : models) {
-      const FeModel fe = fe_model(model, PlaneState::strain);
-      const auto r = map_fe_to_springs(m, fe);
-      EXPECT_LT(lattice_force_residual(m, fe, r.lattice, 7), 1e-12)
+      const Problem p = test::plate({.model = model,
+                                     .plane = PlaneState::strain,
+                                     .thickness = 0.02,
+                                     .material = test::concrete(),
+                                     .lx = 1.0,
+                                     .ly = 0.1,
+                                     .nx = 20,
+                                     .ny = 3,
+                                     .diagonal = d});
+      EXPECT_LT(lattice_force_residual(p.mesh, p.fe, p.lattice, 7), 1e-12)
           << to_string(d) << " " << to_string(model);
     }
   }
@@ -176,6 +174,105 @@ TEST(BornModel, DeckOptionGivesNormalAndShearSpringsThatAreNotTheFeModel) {
     FAIL() << "expected a SolveError";
   } catch (const SolveError& e) {
     EXPECT_NE(std::string(e.what()).find("not positive definite"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lsma
+
+namespace lsma {
+namespace {
+
+void expect_same_lattice(const Lattice& a, const Lattice& b) {
+  EXPECT_EQ(a.nodes.x0, b.nodes.x0);
+  EXPECT_EQ(a.nodes.y0, b.nodes.y0);
+  EXPECT_EQ(a.nodes.u, b.nodes.u);
+  EXPECT_EQ(a.nodes.v, b.nodes.v);
+  EXPECT_EQ(a.nodes.phi, b.nodes.phi);
+  EXPECT_EQ(a.nodes.mass, b.nodes.mass);
+  EXPECT_EQ(a.nodes.inertia, b.nodes.inertia);
+  EXPECT_EQ(a.nodes.fixed, b.nodes.fixed);
+  EXPECT_EQ(a.springs.i, b.springs.i);
+  EXPECT_EQ(a.springs.j, b.springs.j);
+  EXPECT_EQ(a.springs.block, b.springs.block);
+  EXPECT_EQ(a.springs.length0, b.springs.length0);
+  EXPECT_EQ(a.springs.region, b.springs.region);
+  EXPECT_EQ(a.springs.on_interface, b.springs.on_interface);
+  EXPECT_EQ(a.springs.state, b.springs.state);
+  EXPECT_EQ(a.adjacency.offset, b.adjacency.offset);
+  EXPECT_EQ(a.adjacency.slot, b.adjacency.slot);
+  EXPECT_EQ(a.adjacency.first_as_i, b.adjacency.first_as_i);
+  EXPECT_EQ(a.adjacency.max_span, b.adjacency.max_span);
+  EXPECT_EQ(a.dofs_per_node, b.dofs_per_node);
+  EXPECT_EQ(a.node_frame_forces, b.node_frame_forces);
+  EXPECT_EQ(a.edge_moment_factor, b.edge_moment_factor);
+  EXPECT_EQ(a.springs_from_triangles, b.springs_from_triangles);
+  EXPECT_TRUE(a.elements.empty() && b.elements.empty());
+}
+
+// The tests' plates are decks (tests/support/scenes.hpp): written with %.17g, read by
+// parse_deck and built by build_problem, they are the plates of the same numbers built by
+// hand (rectangle_mesh, map_fe_to_springs), bit for bit -- decimals that no double holds
+// exactly (0.1, 0.06), numbers that six digits would round (0.1 / 3, 36e9 / 7) and origins
+// off zero included.
+TEST(Scenes, DeckPlatesAreTheHandBuiltPlatesBitForBit) {
+  const test::PlateSpec plates[] = {{.model = ElementModel::lsma,
+                                     .plane = PlaneState::strain,
+                                     .thickness = 1.0,
+                                     .material = {"rock", 50e9, 0.25, 2600, 0},
+                                     .x0 = -0.5,
+                                     .y0 = -0.25,
+                                     .lx = 1.0,
+                                     .ly = 0.5,
+                                     .nx = 20,
+                                     .ny = 10},
+                                    {.model = ElementModel::cst,
+                                     .thickness = 0.01,
+                                     .material = test::steel(),
+                                     .lx = 0.3,
+                                     .ly = 0.06,
+                                     .nx = 5,
+                                     .ny = 2,
+                                     .diagonal = DiagonalPattern::one_way},
+                                    {.model = ElementModel::opt,
+                                     .plane = PlaneState::strain,
+                                     .thickness = 0.02,
+                                     .material = {"c", 36e9 / 7, 0.18, 2400, 1.16e-4},
+                                     .x0 = 0.1,
+                                     .y0 = 0.7,
+                                     .lx = 0.1,
+                                     .ly = 0.02,
+                                     .nx = 10,
+                                     .ny = 2,
+                                     .diagonal = DiagonalPattern::crossed},
+                                    {.model = ElementModel::born,
+                                     .thickness = 0.01,
+                                     .material = test::steel(),
+                                     .lx = 0.02,
+                                     .ly = 0.01,
+                                     .nx = 4,
+                                     .ny = 2}};
+  for (const auto& s : plates) {
+    SCOPED_TRACE(test::plate_deck(s));
+    const Problem p = test::plate(s);
+    const TriMesh m = rectangle_mesh({s.x0, s.y0, s.lx, s.ly, s.nx, s.ny, s.diagonal});
+    FeModel fe;
+    fe.model = s.model;
+    fe.plane = s.plane;
+    fe.thickness = s.thickness;
+    fe.region_material = {Material{s.material.name, s.material.E, s.material.nu, s.material.density,
+                                   s.material.critical_strain}};
+    EXPECT_EQ(p.mesh.x, m.x);
+    EXPECT_EQ(p.mesh.y, m.y);
+    EXPECT_EQ(p.mesh.tri, m.tri);
+    EXPECT_EQ(p.mesh.node_groups, m.node_groups);
+    EXPECT_EQ(p.fe.thickness, fe.thickness);
+    ASSERT_EQ(p.fe.region_material.size(), 1u);
+    EXPECT_EQ(p.fe.region_material[0].E, s.material.E);
+    EXPECT_EQ(p.fe.region_material[0].nu, s.material.nu);
+    EXPECT_EQ(p.fe.region_material[0].density, s.material.density);
+    EXPECT_EQ(p.fe.region_material[0].critical_strain, s.material.critical_strain);
+    expect_same_lattice(p.lattice, map_fe_to_springs(m, fe).lattice);
   }
 }
 

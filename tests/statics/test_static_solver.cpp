@@ -7,6 +7,7 @@
 #include <string>
 
 #include "../mapping/mapping_test_util.hpp"
+#include "../support/scenes.hpp"
 #include "lsma/core/error.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/gmsh_reader.hpp"
@@ -17,20 +18,17 @@ namespace {
 
 const double E = 36e9, nu = 0.18;
 
-FeModel one_material(ElementModel m) {
-  FeModel fe = test::fe_model(m, PlaneState::stress);
-  fe.region_material = {Material{"c", E, nu, 2400}};
-  return fe;
-}
-
-TriMesh bar(DiagonalPattern d) {
-  RectangleSpec s;
-  s.lx = 1.0;
-  s.ly = 0.2;
-  s.nx = 10;
-  s.ny = 4;
-  s.diagonal = d;
-  return rectangle_mesh(s);
+// A 1 m x 0.2 m bar of 10 x 4 cells, one concrete-like material, plane stress, thickness 0.02 m.
+Problem bar(ElementModel model, DiagonalPattern d) {
+  return test::plate({.model = model,
+                      .plane = PlaneState::stress,
+                      .thickness = 0.02,
+                      .material = {"c", E, nu, 2400, 0},
+                      .lx = 1.0,
+                      .ly = 0.2,
+                      .nx = 10,
+                      .ny = 4,
+                      .diagonal = d});
 }
 
 // Every DOF prescribed (a rigid rotation here): nothing is left to solve, and the answer is
@@ -38,8 +36,9 @@ TriMesh bar(DiagonalPattern d) {
 TEST(StaticSolver, EverythingPrescribedGivesThePrescribedField) {
   const double theta = 1e-3;
   for (auto model : {ElementModel::lsma, ElementModel::cst}) {
-    const TriMesh m = bar(DiagonalPattern::alternating);
-    const Lattice lat = map_fe_to_springs(m, one_material(model)).lattice;
+    const Problem p = bar(model, DiagonalPattern::alternating);
+    const TriMesh& m = p.mesh;
+    const Lattice& lat = p.lattice;
     BoundaryConditions bc(m.n_nodes());
     for (int a = 0; a < m.n_nodes(); ++a) {
       add_support(bc, {a}, 0, -theta * m.y[a]);
@@ -65,9 +64,10 @@ TEST(StaticSolver, UniaxialTensionIsExactForEveryModelAndEveryDiagonal) {
   const double sigma = 2e6;
   for (auto d : {DiagonalPattern::one_way, DiagonalPattern::alternating, DiagonalPattern::crossed})
     for (auto model : {ElementModel::lsma, ElementModel::cst, ElementModel::opt}) {
-      const TriMesh m = bar(d);
-      const FeModel fe = one_material(model);
-      const Lattice lat = map_fe_to_springs(m, fe).lattice;
+      const Problem p = bar(model, d);
+      const TriMesh& m = p.mesh;
+      const FeModel& fe = p.fe;
+      const Lattice& lat = p.lattice;
       BoundaryConditions bc(m.n_nodes());
       const int top_left = m.node_groups.at("left").back();
       add_support(bc, {0, top_left}, 0, 0.0);
@@ -93,9 +93,10 @@ TEST(StaticSolver, UniaxialTensionIsExactForEveryModelAndEveryDiagonal) {
 TEST(StaticSolver, PureShearWithPrescribedDisplacementIsExact) {
   const double tau = 1e6, G = E / (2 * (1 + nu)), gamma = tau / G;
   for (auto model : {ElementModel::lsma, ElementModel::cst, ElementModel::opt}) {
-    const TriMesh m = bar(DiagonalPattern::alternating);
-    const FeModel fe = one_material(model);
-    const Lattice lat = map_fe_to_springs(m, fe).lattice;
+    const Problem p = bar(model, DiagonalPattern::alternating);
+    const TriMesh& m = p.mesh;
+    const FeModel& fe = p.fe;
+    const Lattice& lat = p.lattice;
     BoundaryConditions bc(m.n_nodes());
     add_support(bc, {0}, 0, 0.0);
     add_support(bc, {0}, 1, 0.0);
@@ -116,8 +117,9 @@ TEST(StaticSolver, PureShearWithPrescribedDisplacementIsExact) {
 }
 
 TEST(StaticSolver, UnsupportedPhiNamesAllmansEqualRotationMode) {
-  const TriMesh m = bar(DiagonalPattern::alternating);
-  const Lattice lat = map_fe_to_springs(m, one_material(ElementModel::lsma)).lattice;
+  const Problem p = bar(ElementModel::lsma, DiagonalPattern::alternating);
+  const TriMesh& m = p.mesh;
+  const Lattice& lat = p.lattice;
   BoundaryConditions bc(m.n_nodes());
   add_support(bc, m.node_groups.at("left"), 0, 0.0);
   add_support(bc, m.node_groups.at("left"), 1, 0.0);
@@ -131,15 +133,16 @@ TEST(StaticSolver, UnsupportedPhiNamesAllmansEqualRotationMode) {
   }
   // The same supports are enough for the cst model, which has no phi, and for opt, whose
   // uniform-phi mode carries energy.
-  const Lattice cst = map_fe_to_springs(m, one_material(ElementModel::cst)).lattice;
+  const Lattice cst = bar(ElementModel::cst, DiagonalPattern::alternating).lattice;
   EXPECT_NO_THROW(solve_static(cst, bc));
-  const Lattice opt = map_fe_to_springs(m, one_material(ElementModel::opt)).lattice;
+  const Lattice opt = bar(ElementModel::opt, DiagonalPattern::alternating).lattice;
   EXPECT_NO_THROW(solve_static(opt, bc));
 }
 
 TEST(StaticSolver, MissingSupportsNameTheFreeRigidMotion) {
-  const TriMesh m = bar(DiagonalPattern::one_way);
-  const Lattice lat = map_fe_to_springs(m, one_material(ElementModel::cst)).lattice;
+  const Problem p = bar(ElementModel::cst, DiagonalPattern::one_way);
+  const TriMesh& m = p.mesh;
+  const Lattice& lat = p.lattice;
   BoundaryConditions bc(m.n_nodes());
   add_support(bc, m.node_groups.at("bottom"), 1, 0.0);  // v held: x-translation still free
   try {

@@ -1,6 +1,6 @@
 // Shared pieces of the Google Benchmark programs: the structured benchmark lattice (the
 // topology of LAMMPS's triangular network, bench/lammps_compare.py), built from a deck like
-// every other scene, wall-time measurement
+// every other scene (the deck text by tests/support/deck_text.hpp), wall-time measurement
 // and the per-spring counters.
 #pragma once
 
@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "../tests/support/deck_text.hpp"  // header only: the plate writer of the tests
 #include "lsma/io/deck.hpp"
 #include "lsma/run/problem.hpp"
 
@@ -27,18 +28,21 @@ inline int grid_side(long nodes) {
   return std::max(2, static_cast<int>(std::lround(std::sqrt(static_cast<double>(nodes)))));
 }
 
-/// The benchmark scene as a deck (the pipeline of `lsma run`): a steel plate of side x side
-/// lattice points, 1 cm cells, one-way diagonals, plane stress, thickness 0.01 m.
+/// The benchmark scene as a deck (the pipeline of `lsma run`), written by the tests' plate
+/// writer: a steel plate of side x side lattice points, 1 cm cells, one-way diagonals, plane
+/// stress, thickness 0.01 m.
 inline std::string plate_deck(ElementModel model, int side) {
-  char size[64], cells[64];
-  std::snprintf(size, sizeof size, "[%.17g, %.17g]", 0.01 * (side - 1), 0.01 * (side - 1));
-  std::snprintf(cells, sizeof cells, "[%d, %d]", side - 1, side - 1);
-  return std::string("title = \"benchmark plate\"\n[model]\nelement = \"") +
-         lsma::to_string(model) +
-         "\"\nplane = \"stress\"\nthickness = 0.01\n"
-         "[[material]]\nname = \"steel\"\nE = 210e9\nnu = 0.3\ndensity = 7800.0\n"
-         "[mesh]\nkind = \"rectangle\"\nsize = " +
-         size + "\ncells = " + cells + "\ndiagonal = \"one-way\"\n";
+  const double l = 0.01 * (side - 1);
+  return lsma::test::plate_deck({.model = model,
+                                 .plane = lsma::PlaneState::stress,
+                                 .thickness = 0.01,
+                                 .material = {"steel", 210e9, 0.3, 7800.0, 0.0},
+                                 .lx = l,
+                                 .ly = l,
+                                 .nx = side - 1,
+                                 .ny = side - 1,
+                                 .diagonal = lsma::DiagonalPattern::one_way},
+                                "benchmark plate");
 }
 
 // One lattice kept at a time: the benchmarks of one (model, size) run one after another.

@@ -57,7 +57,8 @@ int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::s
         r.end_time, r.stopped_by.c_str(), r.energy.balance());
     const lsma::LedgerCheck& lc = r.ledger_check;
     if (lc.ok())
-      std::printf("energy ledger: its 4 invariants hold at all %ld output steps\n", lc.rows());
+      std::printf("energy ledger: its %zu invariants hold at all %ld output steps\n",
+                  lc.invariants().size(), lc.rows());
     for (const auto& pr : r.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
     std::printf("wrote %s/summary.json, timeseries.csv%s\n", out_dir.c_str(),
                 r.frames > 0        ? ", lattice.pvd and frames/"

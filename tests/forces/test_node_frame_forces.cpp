@@ -454,15 +454,15 @@ TEST(ElementCorotatedEnergy, IsHalfDKdInTheLinearLimitObjectiveAndNeverNegative)
         EXPECT_GE(triangle_corotated_energy(eb, lat.nodes, e, u.data(), v.data(), phi.data()),
                   -1e-12 * dKd * 0.05 * 0.05);
       // The energy of a set of triangles is the sum over them: skipping every other one.
-      std::vector<std::uint8_t> skip(m.n_tris());
+      std::vector<double> weight(m.n_tris());
       double kept = 0;
       for (int e = 0; e < m.n_tris(); ++e) {
-        skip[e] = e % 2;
-        if (!skip[e])
+        weight[e] = e % 2 ? 0.0 : 1.0;
+        if (weight[e] == 1.0)
           kept += triangle_corotated_energy(eb, lat.nodes, e, u.data(), v.data(), phi.data());
       }
       EXPECT_DOUBLE_EQ(
-          element_corotated_energy(eb, lat.nodes, u.data(), v.data(), phi.data(), skip.data()),
+          element_corotated_energy(eb, lat.nodes, u.data(), v.data(), phi.data(), weight.data()),
           kept);
     }
 }

@@ -317,16 +317,20 @@ const std::vector<double>& ExplicitDynamics::velocity(int dof) const {
   return vel_[dof];
 }
 
-// After a break: the forces after it take over. Where they changed, Beeman's history
-// restarts as at t = 0 (a_prev = a): extrapolating a(t) and a(t - dt) across the jump would
-// put an O(dt) error into the energy with every break. Supports' reactions follow.
+// After a break: the forces after it take over. Where a spring broke and they jumped,
+// Beeman's history restarts as at t = 0 (a_prev = a): extrapolating a(t) and a(t - dt) across the
+// jump would put an O(dt) error into the energy with every break. Supports' reactions follow.
 void ExplicitDynamics::restart_after_break() {
   const int n = lat_.n_nodes();
   for (std::size_t r = 0; r < driven_.size(); ++r) {
     const Driven& d = driven_[r];
     reaction_[r] += fint_[d.dof][d.node] - fint_other_[d.dof][d.node];
   }
-  for (int k = 0; k < nd_; ++k) {
+  // Softening alone changes the forces continuously (the damage grows by small steps): the
+  // history stays valid, and restarting it at every step of a softening zone would make the
+  // velocity update first order (an energy error that grows with every step).
+  const bool jump = fracture_->last_broken() > 0;
+  for (int k = 0; k < nd_ && jump; ++k) {
     const double* f_old = fint_[k].data();
     const double* f_new = fint_other_[k].data();
     for (int a = 0; a < n; ++a) {
@@ -372,13 +376,24 @@ void ExplicitDynamics::step() {
   const bool broke =
       fracture_ && fracture_->break_pass(lat_, x_[0], x_[1], x_[2], t_new, steps_ + 1) > 0;
   if (broke) {
-    const double before = triangle_energy_ ? 0.0 : elastic_energy();
+    // With the triangles released, what a step's changes dissipate is read off the triangles
+    // themselves: a released one gives up the stiffness it had left, a softening one the part
+    // its damage took, each times its undamaged energy (>= 0). Without the release (the
+    // paper's literal reading, kept for comparison) only the drop of the elastic term is left.
+    const bool per_triangle = fracture_->releases_triangles();
+    const double before = per_triangle ? 0.0 : elastic_energy();
     std::swap(fint_, fint_other_);
     forces_at_current_position();
-    if (triangle_energy_) {  // the energies of the triangles this step released, each >= 0
-      for (int e : fracture_->last_released())
-        fracture_dissipation_ +=
-            triangle_corotated_energy(*elements_, lat_.nodes, e, x_[0], x_[1], x_[2]);
+    if (per_triangle) {
+      auto energy_of = [&](int e) {
+        return triangle_energy_
+                   ? triangle_corotated_energy(*elements_, lat_.nodes, e, x_[0], x_[1], x_[2])
+                   : triangle_linear_energy(*elements_, lat_.nodes, e, x_[0], x_[1], x_[2]);
+      };
+      for (const auto& [e, weight] : fracture_->last_released())
+        fracture_dissipation_ += weight * energy_of(e);
+      for (const DamageStep& d : fracture_->last_damaged())
+        softening_dissipation_ += (d.after - d.before) * energy_of(d.triangle);
     } else {
       fracture_dissipation_ += before - elastic_energy();
     }
@@ -472,8 +487,8 @@ void ExplicitDynamics::step() {
 // element co-rotation): the energy of the co-rotated intact triangles, plus contact.
 double ExplicitDynamics::elastic_energy() const {
   if (triangle_energy_) {
-    const std::uint8_t* released = fracture_ ? fracture_->released_triangles().data() : nullptr;
-    double u = element_corotated_energy(*elements_, lat_.nodes, x_[0], x_[1], x_[2], released);
+    const double* weight = fracture_ ? fracture_->triangle_weights().data() : nullptr;
+    double u = element_corotated_energy(*elements_, lat_.nodes, x_[0], x_[1], x_[2], weight);
     if (fracture_) u += fracture_->contact().energy_at(lat_, x_[0], x_[1]);
     return u;
   }
@@ -506,6 +521,7 @@ EnergyLedger ExplicitDynamics::energy() const {
   e.elastic = elastic_energy();
   e.external_work = external_work_;
   e.fracture_dissipation = fracture_dissipation_;
+  e.softening_dissipation = softening_dissipation_;
   e.damping_dissipation = damping_dissipation_;
   e.initial_total = initial_total_;
   return e;

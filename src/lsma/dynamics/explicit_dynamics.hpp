@@ -64,16 +64,21 @@ struct DynamicsOptions {
 /// triangles a step's breaks release (co-rotated triangle energy), or for the linear springs the
 /// drop of -1/2 f . d between the forces with and without the springs broken in a step. A broken
 /// spring's contact starts at zero energy (fracture/contact.hpp), so neither ever decreases.
+/// softening_dissipation: what the softening triangles' damage dissipated, the sum over the
+/// steps of (omega_after - omega_before) times each triangle's undamaged energy
+/// (fracture/softening.hpp); it is the fracture energy G_F times the crack area.
 struct EnergyLedger {
   double time = 0;
   double kinetic_translational = 0, kinetic_rotational = 0, elastic = 0;
   double external_work = 0;  // loads and prescribed motions (reactions)
   double damping_dissipation = 0;
   double fracture_dissipation = 0;
+  double softening_dissipation = 0;  // dissipated by the softening triangles' damage
   double initial_total = 0;
   double total() const { return kinetic_translational + kinetic_rotational + elastic; }
   double balance() const {
-    return total() + damping_dissipation + fracture_dissipation - external_work - initial_total;
+    return total() + damping_dissipation + fracture_dissipation + softening_dissipation -
+           external_work - initial_total;
   }
 };
 
@@ -154,7 +159,7 @@ class ExplicitDynamics {
   std::vector<double> reaction_;                 // per driven DOF, at the current time
   std::vector<std::pair<int, int>> loaded_;      // (node, dof) that some load acts on
   std::vector<double> old_loaded_, old_driven_;  // positions at the start of a step
-  double fracture_dissipation_ = 0;
+  double fracture_dissipation_ = 0, softening_dissipation_ = 0;
   double external_work_ = 0, damping_dissipation_ = 0, damping_power_ = 0, initial_total_ = 0;
 };
 

@@ -7,12 +7,13 @@
 namespace lsma {
 
 namespace {
-enum { fracture_rule, elastic_rule, kinetic_rule, balance_rule };
+enum { fracture_rule, softening_rule, elastic_rule, kinetic_rule, balance_rule, n_rules };
 }
 
 LedgerCheck::LedgerCheck() {
   inv_ = {
       {"fracture_never_decreases", "each increment of fracture_dissipation >= -limit * W", 1e-9},
+      {"softening_never_decreases", "each increment of softening_dissipation >= -limit * W", 1e-9},
       {"elastic_never_negative", "elastic >= -limit * W", 1e-12},
       {"kinetic_within_work", "kinetic <= external_work + initial_total + limit * W", 1e-9},
       {"balance_within_1_percent", "|balance| <= limit * W", 1e-2}};
@@ -23,14 +24,16 @@ void LedgerCheck::observe(const EnergyLedger& e) {
   scale_ = std::max(max_work_, std::abs(e.initial_total));
   const double kinetic = e.kinetic_translational + e.kinetic_rotational;
   // Each rule's excess over zero [J]: positive where the rule's quantity runs the wrong way.
-  double excess[4];
+  double excess[n_rules];
   excess[fracture_rule] = rows_ > 0 ? last_fracture_ - e.fracture_dissipation : 0.0;
+  excess[softening_rule] = rows_ > 0 ? last_softening_ - e.softening_dissipation : 0.0;
   excess[elastic_rule] = -e.elastic;
   excess[kinetic_rule] = kinetic - e.external_work - e.initial_total;
   excess[balance_rule] = std::abs(e.balance());
   last_fracture_ = e.fracture_dissipation;
+  last_softening_ = e.softening_dissipation;
   ++rows_;
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < n_rules; ++k) {
     LedgerInvariant& r = inv_[k];
     // A scale of zero (nothing has happened yet): any excess at all counts.
     const double frac = scale_ > 0 ? excess[k] / scale_ : (excess[k] > 0 ? HUGE_VAL : 0.0);

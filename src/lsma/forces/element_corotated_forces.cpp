@@ -30,11 +30,15 @@ double max_corotated_edge_strain(const ElementBlocks& eb, const NodeArrays& node
   return worst;
 }
 
-double triangle_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
-                                 const double* u, const double* v, const double* phi) {
+namespace {
+// 1/2 dhat^T K_e dhat of triangle e, in its co-rotated frame or (corotated = false) in the
+// global one, where dhat is the displacement itself: 1/2 d_e^T K_e d_e.
+double triangle_energy(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
+                       const double* u, const double* v, const double* phi, bool corotated) {
   static constexpr int pairs[6][2] = {{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}};
   const auto& t = eb.tri[e];
-  const CorotatedFrame<double> fr = corotated_frame(eb, nodes, e, u, v);
+  const CorotatedFrame<double> fr =
+      corotated ? corotated_frame(eb, nodes, e, u, v) : CorotatedFrame<double>{0.0, 1.0, 0.0, 0.0};
   // The corners' co-rotated displacements: translation relative to corner 0 (K_e annihilates
   // a translation), R^T (x_a - x_0) - (X_a - X_0); rotation phi_a - omega_e.
   double dhat[3][3] = {};
@@ -68,12 +72,25 @@ double triangle_corotated_energy(const ElementBlocks& eb, const NodeArrays& node
     for (int p = 0; p < 3; ++p) w += g[a][p] * dhat[a][p];
   return -0.5 * w;
 }
+}  // namespace
+
+double triangle_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
+                                 const double* u, const double* v, const double* phi) {
+  return triangle_energy(eb, nodes, e, u, v, phi, true);
+}
+
+double triangle_linear_energy(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
+                              const double* u, const double* v, const double* phi) {
+  return triangle_energy(eb, nodes, e, u, v, phi, false);
+}
 
 double element_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, const double* u,
-                                const double* v, const double* phi, const std::uint8_t* skip) {
+                                const double* v, const double* phi, const double* weight) {
   double sum = 0;
-  for (std::size_t e = 0; e < eb.tri.size(); ++e)
-    if (!skip || !skip[e]) sum += triangle_corotated_energy(eb, nodes, e, u, v, phi);
+  for (std::size_t e = 0; e < eb.tri.size(); ++e) {
+    const double w = weight ? weight[e] : 1.0;
+    if (w != 0.0) sum += w * triangle_corotated_energy(eb, nodes, e, u, v, phi);
+  }
   return sum;
 }
 

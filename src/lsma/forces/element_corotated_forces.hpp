@@ -66,8 +66,9 @@ CorotatedFrame<T> corotated_frame(const ElementBlocks& eb, const NodeArrays& nod
   return f;
 }
 
-/// The elastic energy of the co-rotated triangles [J]: sum over the triangles e with
-/// skip == nullptr or !skip[e] of 1/2 dhat_e^T K_e dhat_e, dhat_e the corner displacements
+/// The elastic energy of the co-rotated triangles [J]: sum over the triangles e of
+/// weight[e] (1 without weights; a damaged triangle's 1 - omega, 0 released) times
+/// 1/2 dhat_e^T K_e dhat_e, dhat_e the corner displacements
 /// in the triangle's own frame (translation R(omega_e)^T (x_a - x_0) - (X_a - X_0), rotation
 /// phi_a - omega_e), read off the blocks as -1/2 sum_a g_a . dhat_a with g the frame forces of
 /// element_corotated_forces. Objective (zero under any rigid motion), >= 0 (each K_e is
@@ -76,11 +77,14 @@ CorotatedFrame<T> corotated_frame(const ElementBlocks& eb, const NodeArrays& nod
 /// node-frame forces, which derive from no potential (docs/fracture.md §3). Whole triangles:
 /// the edges' broken flags are not read. Serial, in triangle order.
 double element_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, const double* u,
-                                const double* v, const double* phi,
-                                const std::uint8_t* skip = nullptr);
-/// The same for triangle e alone.
+                                const double* v, const double* phi, const double* weight = nullptr);
+/// The same for triangle e alone, unweighted.
 double triangle_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
                                  const double* u, const double* v, const double* phi);
+/// 1/2 d_e^T K_e d_e of triangle e with the displacements as they are (no frame): the energy
+/// the linear springs store in it.
+double triangle_linear_energy(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
+                              const double* u, const double* v, const double* phi);
 
 /// Co-rotated element forces, generic in the scalar (complex step). Overwrites the outputs.
 template <class T>

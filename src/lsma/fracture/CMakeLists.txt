@@ -5,4 +5,5 @@ target_sources(lsma_lib PRIVATE
   crack_analytics.cpp
   fracture.cpp
   strength.cpp
+  softening.cpp
 )

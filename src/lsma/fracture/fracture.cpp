@@ -25,6 +25,13 @@ Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, const FractureOption
   spring_tris_.assign(static_cast<std::size_t>(m), {-1, -1});
   live_tris_.assign(static_cast<std::size_t>(m), 0);
   released_.assign(elements_.tri.size(), 0);
+  weight_.assign(elements_.tri.size(), 1.0);
+  bool softens = false;
+  for (const SofteningLaw& l : options.softening_by_region) softens = softens || l.softens();
+  if (softens) {
+    LSMA_REQUIRE(release_, "fracture: softening needs release_triangles");
+    softening_.emplace(elements_, lat.nodes, mesh.tri_region, options.softening_by_region);
+  }
   for (std::size_t e = 0; e < elements_.tri.size(); ++e)
     for (int s : elements_.spring[e]) {
       auto& slot = spring_tris_[s];
@@ -33,19 +40,41 @@ Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, const FractureOption
     }
 }
 
-// Subtracts triangle e's blocks from its three springs. Pair k of ElementBlocks is
-// (a, b) = (0,1),(0,2),(1,0),(1,2),(2,0),(2,1); a lattice spring's block is S_ij, i < j.
-void Fracture::release_triangle(Lattice& lat, int e, const double* u, const double* v,
-                                const double* phi, double time, long step) {
+namespace {
+// The block of triangle e in lattice spring s: pair k of ElementBlocks is (a, b) = (0,1),
+// (0,2),(1,0),(1,2),(2,0),(2,1); a lattice spring's block is S_ij, i < j. k is the edge.
+const double* triangle_block(const ElementBlocks& eb, const Lattice& lat, int e, int k) {
   static constexpr int pair_index[3][3] = {{-1, 0, 1}, {2, -1, 3}, {4, 5, -1}};
+  const auto& t = eb.tri[e];
+  const int s = eb.spring[e][k];
+  int a = k, b = (k + 1) % 3;
+  if (t[a] != lat.springs.i[s]) std::swap(a, b);
+  return &eb.block[54 * static_cast<std::size_t>(e) + 9 * pair_index[a][b]];
+}
+}  // namespace
+
+// Takes triangle e's damage from omega = before to after < 1: (after - before) of its blocks
+// leave its three springs.
+void Fracture::damage_triangle(Lattice& lat, int e, double before, double after) {
+  const double d = after - before;
+  for (int k = 0; k < 3; ++k) {
+    const double* Se = triangle_block(elements_, lat, e, k);
+    double* S = &lat.springs.block[9 * static_cast<std::size_t>(elements_.spring[e][k])];
+    for (int q = 0; q < 9; ++q) S[q] -= d * Se[q];
+  }
+  weight_[e] = 1.0 - after;
+}
+
+// Subtracts what is left of triangle e's blocks (weight_[e] of them) from its three springs.
+void Fracture::release_triangle(Lattice& lat, int e, const double* u, const double* v,
+                                const double* phi, double time, long step, bool by_softening) {
   released_[e] = 1;
-  last_released_.push_back(e);
-  const auto& t = elements_.tri[e];
+  if (!by_softening) last_released_.emplace_back(e, weight_[e]);
+  const double w = weight_[e];
+  weight_[e] = 0.0;
   for (int k = 0; k < 3; ++k) {
     const int s = elements_.spring[e][k];
-    int a = k, b = (k + 1) % 3;
-    if (t[a] != lat.springs.i[s]) std::swap(a, b);
-    const double* Se = &elements_.block[54 * static_cast<std::size_t>(e) + 9 * pair_index[a][b]];
+    const double* Se = triangle_block(elements_, lat, e, k);
     double* S = &lat.springs.block[9 * static_cast<std::size_t>(s)];
     if (--live_tris_[s] == 0) {
       for (int q = 0; q < 9; ++q) S[q] = 0.0;  // exactly nothing left, not round-off
@@ -59,7 +88,7 @@ void Fracture::release_triangle(Lattice& lat, int e, const double* u, const doub
                        v);  // a released spring resists interpenetration too
       }
     } else {
-      for (int q = 0; q < 9; ++q) S[q] -= Se[q];
+      for (int q = 0; q < 9; ++q) S[q] -= w * Se[q];
     }
   }
 }
@@ -68,17 +97,29 @@ int Fracture::break_pass(Lattice& lat, const double* u, const double* v, const d
                          double time, long step) {
   const std::size_t first = log_.size();
   last_released_.clear();
+  last_damaged_.clear();
   const int n = pass_.run(lat, u, v, phi, time, step, log_);
-  if (n == 0) return 0;
-  if (contact_on_)
-    for (std::size_t k = first; k < log_.size(); ++k)
-      contact_.add(lat, log_[k].spring, intact_k_n_[log_[k].spring], u, v);
-  if (!release_) return n;
-  const std::size_t broken_end = log_.size();
-  for (std::size_t k = first; k < broken_end; ++k)
-    for (int e : spring_tris_[log_[k].spring])
-      if (e >= 0 && !released_[e]) release_triangle(lat, e, u, v, phi, time, step);
-  return n;
+  last_broken_ = n;
+  if (n > 0) {
+    if (contact_on_)
+      for (std::size_t k = first; k < log_.size(); ++k)
+        contact_.add(lat, log_[k].spring, intact_k_n_[log_[k].spring], u, v);
+    if (!release_) return n;
+    const std::size_t broken_end = log_.size();
+    for (std::size_t k = first; k < broken_end; ++k)
+      for (int e : spring_tris_[log_[k].spring])
+        if (e >= 0 && !released_[e]) release_triangle(lat, e, u, v, phi, time, step, false);
+  }
+  if (softening_) {
+    softening_->update(u, v, released_, last_damaged_);
+    for (const DamageStep& d : last_damaged_) {
+      if (d.after >= 1.0)
+        release_triangle(lat, d.triangle, u, v, phi, time, step, true);
+      else
+        damage_triangle(lat, d.triangle, d.before, d.after);
+    }
+  }
+  return n + static_cast<int>(last_damaged_.size());
 }
 
 }  // namespace lsma

@@ -17,11 +17,14 @@
 // is logged as "released". The crack is a band one triangle wide.
 #pragma once
 
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "lsma/fracture/break_event.hpp"
 #include "lsma/fracture/break_pass.hpp"
 #include "lsma/fracture/contact.hpp"
+#include "lsma/fracture/softening.hpp"
 #include "lsma/fracture/strength.hpp"
 #include "lsma/lattice/lattice.hpp"
 #include "lsma/mesh/tri_mesh.hpp"
@@ -35,6 +38,9 @@ struct FractureOptions {
   /// Release the broken springs' triangles (see above). false = drop the spring alone, the
   /// paper's literal reading: kept only to show what it costs (tests, docs/fracture.md).
   bool release_triangles = true;
+  /// Softening of the triangles of regions with a tensile strength and a fracture energy
+  /// (fracture/softening.hpp), one law per mesh region; empty: no softening.
+  std::vector<SofteningLaw> softening_by_region;
 };
 
 class Fracture {
@@ -47,8 +53,10 @@ class Fracture {
   Fracture(const Lattice& lat, const TriMesh& mesh, const FractureOptions& options);
 
   /// Breaks what passes its threshold (see BreakPass), releases the triangles on both sides
-  /// of each broken spring, and hands the broken springs to the contact. Returns the number
-  /// of springs broken by their strain (released ones are logged, not counted).
+  /// of each broken spring, and hands the broken springs to the contact; then raises the
+  /// damage of the softening triangles (their blocks scaled by 1 - omega in their springs; a
+  /// triangle at omega = 1 is released). Returns the number of changes: springs broken by
+  /// their strain plus triangles whose damage grew (released springs are logged, not counted).
   int break_pass(Lattice& lat, const double* u, const double* v, const double* phi, double time,
                  long step);
   /// Adds the contact forces of broken springs in compression (no-op without contact).
@@ -61,24 +69,39 @@ class Fracture {
   const std::vector<BreakEvent>& log() const { return log_; }
   /// Triangles that gave up their stiffness.
   const std::vector<std::uint8_t>& released_triangles() const { return released_; }
-  /// The triangles released by the last break_pass, in the order they were released.
-  const std::vector<int>& last_released() const { return last_released_; }
+  /// The triangles released by the last break_pass because a spring broke, in the order they
+  /// were released, each with the fraction 1 - omega of its stiffness it still had.
+  const std::vector<std::pair<int, double>>& last_released() const { return last_released_; }
+  /// Springs broken by their strain in the last break_pass (their release is a jump of the
+  /// forces; softening changes them continuously).
+  int last_broken() const { return last_broken_; }
+  /// The softening triangles whose damage grew in the last break_pass (to 1: released).
+  const std::vector<DamageStep>& last_damaged() const { return last_damaged_; }
+  /// Per triangle, the fraction of its stiffness left in the springs: 1 - omega, 0 released.
+  const std::vector<double>& triangle_weights() const { return weight_; }
+  /// The softening state (nullptr without softening materials).
+  const TriangleSoftening* softening() const { return softening_ ? &*softening_ : nullptr; }
   /// Whether broken springs release their triangles (FractureOptions::release_triangles).
   bool releases_triangles() const { return release_; }
 
  private:
   void release_triangle(Lattice& lat, int e, const double* u, const double* v, const double* phi,
-                        double time, long step);
+                        double time, long step, bool by_softening);
+  void damage_triangle(Lattice& lat, int e, double before, double after);
   BreakPass pass_;
   BrokenSpringContact contact_;
   bool contact_on_ = true;
   bool release_ = true;
   std::vector<BreakEvent> log_;
   const ElementBlocks& elements_;  // lat.elements: each triangle's blocks and springs (read only)
-  std::vector<std::array<int, 2>> spring_tris_;  // up to two triangles per spring (-1: none)
-  std::vector<std::uint8_t> released_;           // per triangle
-  std::vector<int> last_released_;               // by the last break_pass
-  std::vector<int> live_tris_;                   // per spring: triangles not yet released
+  std::vector<std::array<int, 2>> spring_tris_;        // up to two triangles per spring (-1: none)
+  std::vector<std::uint8_t> released_;                 // per triangle
+  std::vector<std::pair<int, double>> last_released_;  // by the last break_pass's breaks
+  std::vector<DamageStep> last_damaged_;
+  int last_broken_ = 0;         // by the last break_pass's softening
+  std::vector<double> weight_;  // per triangle: 1 - omega, 0 released
+  std::optional<TriangleSoftening> softening_;
+  std::vector<int> live_tris_;      // per spring: triangles not yet released
   std::vector<double> intact_k_n_;  // per spring: normal stiffness before any release, for contact
 };
 

@@ -60,6 +60,20 @@ const std::vector<Key<MaterialSpec>>& material_keys() {
        false,
        at_least(0),
        "0: the material never breaks"},
+      {"tensile_strength",
+       &MaterialSpec::tensile_strength,
+       "tensile strength f_t [Pa] at which its triangles start to soften",
+       {},
+       false,
+       at_least(0),
+       "0: no softening; give it with fracture_energy"},
+      {"fracture_energy",
+       &MaterialSpec::fracture_energy,
+       "fracture energy G_F [J/m^2] its triangles dissipate per unit crack area",
+       {},
+       false,
+       at_least(0),
+       "0: no softening; give it with tensile_strength"},
   };
   return k;
 }
@@ -307,6 +321,14 @@ void read_materials(const TomlTable& root, Deck& deck) {
     if (!(m.nu > -1 && (stress ? m.nu <= 0.5 : m.nu < 0.5)))
       t.fail("nu", "Poisson's ratio " + num(m.nu) + " is outside " +
                        (stress ? "(-1, 0.5] for plane stress" : "(-1, 0.5) for plane strain"));
+    // Softening (docs/fracture.md §5): both keys or neither, and not with the brittle law.
+    if ((m.tensile_strength > 0) != (m.fracture_energy > 0))
+      t.fail(m.tensile_strength > 0 ? "tensile_strength" : "fracture_energy",
+             "a softening material needs both tensile_strength and fracture_energy > 0");
+    if (m.tensile_strength > 0 && m.critical_strain > 0)
+      t.fail("critical_strain",
+             "give either critical_strain (brittle springs) or tensile_strength and "
+             "fracture_energy (softening triangles), not both");
     if (!regions.insert(m.region).second)
       t.fail(t.has("region") ? "region" : "E",
              m.region.empty()
@@ -576,10 +598,13 @@ void read_fracture(const TomlTable& root, Deck& deck) {
                      "[fracture]: element = \"born\" cannot break (its springs are not made of "
                      "triangles); use lsma, opt or cst");
   bool breakable = false;
-  for (const auto& m : deck.materials) breakable = breakable || m.critical_strain > 0;
+  for (const auto& m : deck.materials)
+    breakable = breakable || m.critical_strain > 0 || m.tensile_strength > 0;
   if (!breakable)
     throw InputError(
-        f.pos, "[fracture]: no material can break (give a [[material]] a critical_strain > 0)");
+        f.pos,
+        "[fracture]: no material can break (give a [[material]] a critical_strain > 0, "
+        "or tensile_strength and fracture_energy)");
   deck.fracture = f;
 }
 

@@ -32,15 +32,16 @@ class TimeSeriesCsv {
       : path_(path), tmp_(path + ".tmp-" + std::to_string(::getpid())), out_(tmp_) {
     if (!out_) throw InputError(path + ": cannot write output file");
     out_ << "time,step,kinetic_translational,kinetic_rotational,elastic,external_work,"
-            "damping_dissipation,fracture_dissipation,energy_balance";
+            "damping_dissipation,fracture_dissipation,softening_dissipation,energy_balance";
     for (const auto& p : probes) out_ << ',' << p.name;
     out_ << '\n';
   }
   void row(long step, const EnergyLedger& e, const std::vector<ProbeValue>& probes) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%.9e,%ld,%.9e,%.9e,%.9e,%.9e,%.9e,%.9e,%.3e", e.time, step,
+    std::snprintf(buf, sizeof buf, "%.9e,%ld,%.9e,%.9e,%.9e,%.9e,%.9e,%.9e,%.9e,%.3e", e.time, step,
                   e.kinetic_translational, e.kinetic_rotational, e.elastic, e.external_work,
-                  e.damping_dissipation, e.fracture_dissipation, e.balance());
+                  e.damping_dissipation, e.fracture_dissipation, e.softening_dissipation,
+                  e.balance());
     out_ << buf;
     for (const auto& p : probes) {
       std::snprintf(buf, sizeof buf, ",%.9e", p.value);
@@ -90,8 +91,10 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     fo.strength.bonded_interfaces = fs.bonded_interfaces;
     fo.strength.weibull_modulus = fs.weibull_modulus;
     fo.strength.weibull_seed = static_cast<std::uint64_t>(fs.weibull_seed);
-    for (const Material& m : p.fe.region_material)
+    for (const Material& m : p.fe.region_material) {
       fo.strength.critical_strain_by_region.push_back(m.critical_strain);
+      fo.softening_by_region.push_back({m.name, m.E, m.tensile_strength, m.fracture_energy});
+    }
     add_element_blocks(p.mesh, p.fe, p.lattice);
     fracture.emplace(p.lattice, p.mesh, fo);
     options.fracture = &*fracture;
@@ -216,6 +219,7 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
                  {"external_work", e.external_work},
                  {"damping_dissipation", e.damping_dissipation},
                  {"fracture_dissipation", e.fracture_dissipation},
+                 {"softening_dissipation", e.softening_dissipation},
                  {"initial_total", e.initial_total},
                  {"balance", e.balance()}};
   const LedgerCheck& lc = r.ledger_check;

@@ -77,7 +77,8 @@ RectangleSpec rectangle_of(const RectangleMeshSpec& r) {
 }
 
 Material material_of(const MaterialSpec& m) {
-  return Material{m.name, m.E, m.nu, m.density, m.critical_strain};
+  return Material{m.name,           m.E, m.nu, m.density, m.critical_strain, m.tensile_strength,
+                  m.fracture_energy};
 }
 
 }  // namespace

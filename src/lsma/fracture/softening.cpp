@@ -1,0 +1,128 @@
+#include "lsma/fracture/softening.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "lsma/core/error.hpp"
+
+namespace lsma {
+
+TriangleSoftening::TriangleSoftening(const ElementBlocks& eb, const NodeArrays& nodes,
+                                     const std::vector<int>& tri_region,
+                                     const std::vector<SofteningLaw>& law_by_region)
+    : eb_(eb), nodes_(nodes), laws_(law_by_region) {
+  const int nt = eb.n_tris();
+  LSMA_REQUIRE(static_cast<int>(tri_region.size()) == nt,
+               "softening: one region per triangle expected");
+  law_of_.assign(nt, -1);
+  kappa_.assign(nt, 0.0);
+  omega_.assign(nt, 0.0);
+  width_.assign(nt, 0.0);
+  eps_f_.assign(nt, 0.0);
+  inverse_.assign(4 * static_cast<std::size_t>(nt), 0.0);
+  for (int e = 0; e < nt; ++e) {
+    const int r = tri_region[e];
+    LSMA_REQUIRE(r >= 0 && r < static_cast<int>(laws_.size()), "softening: region without a law");
+    if (!laws_[r].softens()) continue;
+    const auto& t = eb.tri[e];
+    const double A11 = nodes.x0[t[1]] - nodes.x0[t[0]], A12 = nodes.x0[t[2]] - nodes.x0[t[0]];
+    const double A21 = nodes.y0[t[1]] - nodes.y0[t[0]], A22 = nodes.y0[t[2]] - nodes.y0[t[0]];
+    const double det = A11 * A22 - A12 * A21;
+    double* I = &inverse_[4 * static_cast<std::size_t>(e)];
+    I[0] = A22 / det;
+    I[1] = -A12 / det;
+    I[2] = -A21 / det;
+    I[3] = A11 / det;
+    double longest = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      longest = std::max(longest, std::hypot(nodes.x0[b] - nodes.x0[a], nodes.y0[b] - nodes.y0[a]));
+    }
+    const double lch = laws_[r].characteristic_length();
+    if (!(longest < 2 * lch)) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "material '%s': a triangle side of %.4g m reaches 2 l_ch = 2 E G_F / f_t^2 = "
+                    "%.4g m; its softening would snap back (docs/fracture.md §5): refine the mesh "
+                    "below %.4g m",
+                    laws_[r].material.c_str(), longest, 2 * lch, 2 * lch);
+      throw InputError(buf);
+    }
+    law_of_[e] = r;
+    softening_.push_back(e);
+  }
+  eq_.assign(softening_.size(), 0.0);
+}
+
+double TriangleSoftening::damage_of(double kappa, double eps_0, double eps_f) {
+  if (!(kappa > eps_0)) return 0.0;
+  if (kappa >= eps_f) return 1.0;
+  return 1.0 - (eps_0 / kappa) * (eps_f - kappa) / (eps_f - eps_0);
+}
+
+double TriangleSoftening::equivalent_strain(int e, const double* u, const double* v, double* nx,
+                                            double* ny) const {
+  const auto& t = eb_.tri[e];
+  const double* I = &inverse_[4 * static_cast<std::size_t>(e)];
+  const double du1 = u[t[1]] - u[t[0]], du2 = u[t[2]] - u[t[0]];
+  const double dv1 = v[t[1]] - v[t[0]], dv2 = v[t[2]] - v[t[0]];
+  // Displacement gradient H (F = I + H) and G = F^T F - I = H + H^T + H^T H, formed without
+  // adding and removing the identity.
+  const double H11 = du1 * I[0] + du2 * I[2], H12 = du1 * I[1] + du2 * I[3];
+  const double H21 = dv1 * I[0] + dv2 * I[2], H22 = dv1 * I[1] + dv2 * I[3];
+  const double G11 = 2 * H11 + H11 * H11 + H21 * H21;
+  const double G22 = 2 * H22 + H12 * H12 + H22 * H22;
+  const double G12 = H12 + H21 + H11 * H12 + H21 * H22;
+  const double mean = 0.5 * (G11 + G22), half = 0.5 * (G11 - G22);
+  const double g1 = mean + std::sqrt(half * half + G12 * G12);  // lambda_1^2 - 1
+  if (nx) {
+    // Eigenvector of G for g1: the better conditioned of its two forms.
+    double ax = g1 - G22, ay = G12, bx = G12, by = g1 - G11;
+    if (ax * ax + ay * ay < bx * bx + by * by) ax = bx, ay = by;
+    const double len = std::hypot(ax, ay);
+    *nx = len > 0 ? ax / len : 1.0;
+    *ny = len > 0 ? ay / len : 0.0;
+  }
+  return g1 / (1.0 + std::sqrt(1.0 + g1));  // lambda_1 - 1 without cancelling
+}
+
+void TriangleSoftening::update(const double* u, const double* v,
+                               const std::vector<std::uint8_t>& skip,
+                               std::vector<DamageStep>& grown) {
+  const int m = static_cast<int>(softening_.size());
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < m; ++k) {
+    const int e = softening_[k];
+    eq_[k] = omega_[e] < 1.0 && !skip[e] ? equivalent_strain(e, u, v) : 0.0;
+  }
+  for (int k = 0; k < m; ++k) {
+    const int e = softening_[k];
+    if (!(eq_[k] > kappa_[e])) continue;
+    const SofteningLaw& law = laws_[law_of_[e]];
+    const double eps_0 = law.onset_strain();
+    if (width_[e] == 0.0 && eq_[k] > eps_0) {
+      // Onset: the band width along the crack's normal, fixed from now on.
+      double nx = 1, ny = 0;
+      equivalent_strain(e, u, v, &nx, &ny);
+      const auto& t = eb_.tri[e];
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (int a : t) {
+        const double p = nodes_.x0[a] * nx + nodes_.y0[a] * ny;
+        lo = std::min(lo, p);
+        hi = std::max(hi, p);
+      }
+      width_[e] = hi - lo;
+      eps_f_[e] = 2.0 * law.fracture_energy / (law.tensile_strength * width_[e]);
+    }
+    kappa_[e] = eq_[k];
+    if (width_[e] == 0.0) continue;  // below the onset
+    const double w = damage_of(kappa_[e], eps_0, eps_f_[e]);
+    if (w > omega_[e]) {
+      grown.push_back({e, omega_[e], w});
+      omega_[e] = w;
+    }
+  }
+}
+
+}  // namespace lsma

@@ -1,0 +1,94 @@
+// Strain softening of triangles, regularised by the crack band (Bažant & Oh 1983;
+// docs/fracture.md §5). The brittle law of the paper breaks a spring at eps_t and releases
+// 1/2 kappa E eps_t^2 h per unit crack area: an energy that falls with the spacing h. Here a
+// material with a tensile strength f_t and a fracture energy G_F damages its triangles
+// instead: triangle e keeps (1 - omega_e) of its stiffness, K = sum_e (1 - omega_e) K_e, so
+// the lattice stays the assembly of (damaged) triangles -- symmetric, conservative, with
+// forces that balance triangle by triangle.
+//
+// The law, per triangle, in uniaxial terms (stress sigma, strain eps, E the material's):
+//   eps_eq  = lambda_1 - 1, the largest principal stretch of the triangle's deformation
+//             gradient minus 1 (objective, no rotation needed: lambda_1^2 is the largest
+//             eigenvalue of F^T F);
+//   kappa   = the largest eps_eq so far (irreversible: unloading follows the secant);
+//   eps_0   = f_t / E, onset;  eps_f = 2 G_F / (f_t w_e), full damage;
+//   omega   = 1 - (eps_0 / kappa) (eps_f - kappa) / (eps_f - eps_0)  for eps_0 < kappa < eps_f,
+//             0 below, 1 above:  sigma = (1 - omega) E kappa falls linearly from f_t to 0.
+// The dissipation per unit volume is 1/2 f_t eps_f = G_F / w_e, so a band of triangles of
+// width w_e crossed by a crack dissipates G_F per unit crack area whatever the spacing. w_e
+// is the triangle's extent along the principal direction n at the onset (the crack's
+// normal): for a straight crack at a random offset, the triangles it crosses have an
+// expected sum of A_e / w_e of exactly the crack length (each triangle is crossed with
+// probability w_e / H across a domain of extent H), docs/fracture.md §5.
+// Limit: eps_f > eps_0 needs w_e < 2 l_ch, l_ch = E G_F / f_t^2; a larger triangle would
+// snap back within itself. The constructor refuses such a mesh (InputError).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "lsma/lattice/element_blocks.hpp"
+#include "lsma/lattice/lattice.hpp"
+
+namespace lsma {
+
+/// The softening law of one material; f_t = 0: the material does not soften.
+struct SofteningLaw {
+  std::string material;         // its name, for messages
+  double youngs_modulus = 0;    // E [Pa]
+  double tensile_strength = 0;  // f_t [Pa]
+  double fracture_energy = 0;   // G_F [J/m^2]
+  bool softens() const { return tensile_strength > 0 && fracture_energy > 0; }
+  double onset_strain() const { return tensile_strength / youngs_modulus; }
+  /// l_ch = E G_F / f_t^2 [m].
+  double characteristic_length() const {
+    return youngs_modulus * fracture_energy / (tensile_strength * tensile_strength);
+  }
+};
+
+/// One triangle's damage growing in an update: omega from `before` to `after`.
+struct DamageStep {
+  int triangle;
+  double before, after;
+};
+
+class TriangleSoftening {
+ public:
+  /// law_by_region: one per mesh region (index = region id); tri_region: per triangle of eb.
+  /// Throws InputError if a softening triangle's longest side reaches 2 l_ch.
+  TriangleSoftening(const ElementBlocks& eb, const NodeArrays& nodes,
+                    const std::vector<int>& tri_region,
+                    const std::vector<SofteningLaw>& law_by_region);
+
+  bool any() const { return !softening_.empty(); }
+  /// Raises kappa and omega of every softening triangle whose equivalent strain at (u, v)
+  /// passes its history; appends one step per triangle whose damage grew, in increasing id.
+  /// Triangles with skip[e] set (released) are left alone. The strains are evaluated in
+  /// parallel, each triangle on its own; the outcome does not depend on the thread count.
+  void update(const double* u, const double* v, const std::vector<std::uint8_t>& skip,
+              std::vector<DamageStep>& grown);
+
+  double damage(int e) const { return omega_[e]; }
+  double history(int e) const { return kappa_[e]; }
+  /// w_e [m]: the triangle's extent along the principal direction at the onset (0 before).
+  double band_width(int e) const { return width_[e]; }
+  /// The law's omega(kappa) for onset eps_0 and full damage eps_f.
+  static double damage_of(double kappa, double eps_0, double eps_f);
+  /// The equivalent strain lambda_1 - 1 of triangle e at (u, v), with the principal direction
+  /// (nx, ny) of the stretch in the reference frame.
+  double equivalent_strain(int e, const double* u, const double* v, double* nx = nullptr,
+                           double* ny = nullptr) const;
+  const SofteningLaw& law(int e) const { return laws_[law_of_[e]]; }
+
+ private:
+  const ElementBlocks& eb_;
+  const NodeArrays& nodes_;
+  std::vector<SofteningLaw> laws_;
+  std::vector<int> law_of_;     // per triangle, index into laws_ (-1: no softening)
+  std::vector<int> softening_;  // the softening triangles, increasing id
+  std::vector<double> kappa_, omega_, width_, eps_f_;
+  std::vector<double> eq_;       // scratch: equivalent strain of softening_[k]
+  std::vector<double> inverse_;  // per triangle, 4: [X1 - X0, X2 - X0]^-1 (row-major)
+};
+
+}  // namespace lsma

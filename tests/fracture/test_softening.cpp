@@ -1,0 +1,168 @@
+// Softening triangles (fracture/softening.hpp): the linear crack-band law against its closed
+// form, the dissipated energy against G_F / w_e per unit volume, secant unloading, and the
+// stiffness left in the springs against an independent FE assembly of the damaged triangles.
+#include <gtest/gtest.h>
+
+#include <Eigen/Sparse>
+#include <cmath>
+#include <vector>
+
+#include "../support/scenes.hpp"
+#include "lsma/fem/fe_assembly.hpp"
+#include "lsma/forces/element_corotated_forces.hpp"
+#include "lsma/forces/linear_kernel.hpp"
+#include "lsma/fracture/fracture.hpp"
+#include "lsma/mapping/element_blocks.hpp"
+
+namespace lsma {
+namespace {
+
+constexpr double E = 30e9, nu = 0.2, f_t = 3e6, G_F = 100.0, thickness = 0.05;
+
+TEST(SofteningLaw, DamageIsTheLinearSofteningOfTheStressStrainCurve) {
+  const double e0 = f_t / E, ef = 40 * e0;
+  EXPECT_EQ(TriangleSoftening::damage_of(0.5 * e0, e0, ef), 0.0);
+  EXPECT_EQ(TriangleSoftening::damage_of(e0, e0, ef), 0.0);
+  EXPECT_EQ(TriangleSoftening::damage_of(ef, e0, ef), 1.0);
+  for (double k : {1.5, 5.0, 20.0, 39.0}) {
+    // sigma = (1 - omega) E kappa falls linearly from f_t at e0 to 0 at ef.
+    const double kappa = k * e0;
+    const double sigma = (1 - TriangleSoftening::damage_of(kappa, e0, ef)) * E * kappa;
+    EXPECT_NEAR(sigma, f_t * (ef - kappa) / (ef - e0), 1e-9 * f_t) << k;
+  }
+}
+
+struct Plate {
+  Problem p;
+  std::vector<double> u, v, phi;
+};
+
+// A 2 x 1 cell plate of softening concrete, lsma, plane stress; its triangles' blocks added.
+Plate softening_plate(double h) {
+  test::PlateSpec s;
+  s.model = ElementModel::lsma;
+  s.thickness = thickness;
+  s.material = test::concrete();
+  s.material.E = E;
+  s.material.nu = nu;
+  s.lx = 2 * h;
+  s.ly = h;
+  s.nx = 2;
+  s.ny = 1;
+  Plate out{test::plate(s), {}, {}, {}};
+  add_element_blocks(out.p.mesh, out.p.fe, out.p.lattice);
+  const int n = out.p.lattice.n_nodes();
+  out.u.assign(n, 0.0);
+  out.v.assign(n, 0.0);
+  out.phi.assign(n, 0.0);
+  return out;
+}
+
+FractureOptions softening_options() {
+  FractureOptions fo;
+  fo.strength.critical_strain_by_region = {0.0};  // no brittle springs
+  fo.softening_by_region = {{"concrete", E, f_t, G_F}};
+  return fo;
+}
+
+// Uniaxial stress along x at strain eps: u = eps x, v = -nu eps y (every triangle alike).
+void stretch(Plate& pl, double eps) {
+  const auto& nd = pl.p.lattice.nodes;
+  for (int a = 0; a < nd.size(); ++a) {
+    pl.u[a] = eps * nd.x0[a];
+    pl.v[a] = -nu * eps * nd.y0[a];
+  }
+}
+
+TEST(SofteningTriangles, UniaxialPullToFullDamageDissipatesGfOverTheBandWidthPerVolume) {
+  const double h = 0.01;
+  Plate pl = softening_plate(h);
+  Lattice& lat = pl.p.lattice;
+  Fracture fr(lat, pl.p.mesh, softening_options());
+  ASSERT_TRUE(fr.softening());
+  const int nt = pl.p.mesh.n_tris();
+  const double e0 = f_t / E;
+  double dissipated = 0, eps = 0;
+  std::vector<double> omega_seen(nt, 0.0);
+  for (int k = 1; k <= 100000 && eps < 1; ++k) {
+    eps = e0 * (1 + 0.005 * k);  // up past full damage in steps of e0 / 200
+    stretch(pl, eps);
+    fr.break_pass(lat, pl.u.data(), pl.v.data(), pl.phi.data(), 0.0, k);
+    for (const DamageStep& d : fr.last_damaged()) {
+      EXPECT_DOUBLE_EQ(d.before, omega_seen[d.triangle]);
+      omega_seen[d.triangle] = d.after;
+      dissipated +=
+          (d.after - d.before) * triangle_linear_energy(lat.elements, lat.nodes, d.triangle,
+                                                        pl.u.data(), pl.v.data(), pl.phi.data());
+    }
+    bool all_released = true;
+    for (int e = 0; e < nt; ++e) all_released = all_released && fr.released_triangles()[e];
+    if (all_released) break;
+  }
+  // Closed form: sum over triangles of A_e t G_F / w_e, w_e the extent along x (the
+  // principal direction of the stretch); every triangle here spans one cell, w_e = h.
+  double expected = 0;
+  for (int e = 0; e < nt; ++e) {
+    EXPECT_NEAR(fr.softening()->band_width(e), h, 1e-12 * h) << e;
+    EXPECT_EQ(fr.triangle_weights()[e], 0.0);
+    expected += 0.5 * h * h * thickness * G_F / h;
+  }
+  // The strain steps are finite: each step's damage is booked at the energy of its end, so the
+  // sum exceeds the integral of U d(omega) by O(step): 3.2e-4 relative with steps of e0 / 200
+  // (1.3e-2 with steps growing to e0 / 2).
+  EXPECT_NEAR(dissipated, expected, 1e-3 * expected);
+  EXPECT_GE(dissipated, expected);
+  // Every spring has lost all its triangles: nothing is left.
+  for (int s = 0; s < lat.n_springs(); ++s) EXPECT_EQ(lat.springs.state[s], SpringState::broken);
+}
+
+TEST(SofteningTriangles, UnloadingKeepsTheDamageAndTheSpringsAreTheDamagedAssembly) {
+  const double h = 0.01;
+  Plate pl = softening_plate(h);
+  Lattice& lat = pl.p.lattice;
+  Fracture fr(lat, pl.p.mesh, softening_options());
+  const double e0 = f_t / E, ef = 2 * G_F / (f_t * h);
+  const double peak = e0 + 0.3 * (ef - e0);
+  stretch(pl, peak);
+  fr.break_pass(lat, pl.u.data(), pl.v.data(), pl.phi.data(), 0.0, 1);
+  const int nt = pl.p.mesh.n_tris();
+  const double omega = TriangleSoftening::damage_of(peak, e0, ef);
+  ASSERT_GT(omega, 0.1);
+  for (int e = 0; e < nt; ++e) EXPECT_NEAR(fr.softening()->damage(e), omega, 1e-12);
+  // Unload to half: no change (secant unloading); reload to the old peak: none either.
+  for (double eps : {0.5 * peak, 0.0, peak}) {
+    stretch(pl, eps);
+    EXPECT_EQ(fr.break_pass(lat, pl.u.data(), pl.v.data(), pl.phi.data(), 0.0, 2), 0) << eps;
+  }
+  // The springs hold (1 - omega) K_e of every triangle: their forces at a random displacement
+  // equal those of an independent FE assembly of the triangles, scaled by 1 - omega.
+  const Eigen::SparseMatrix<double> K = (1 - omega) * assemble_fe_stiffness(pl.p.mesh, pl.p.fe);
+  const int n = lat.n_nodes();
+  Eigen::VectorXd d = Eigen::VectorXd::Random(3 * n);
+  std::vector<double> du(n), dv(n), dp(n), fu(n), fv(n), fp(n);
+  for (int a = 0; a < n; ++a) {
+    du[a] = 1e-6 * d[3 * a];
+    dv[a] = 1e-6 * d[3 * a + 1];
+    dp[a] = 1e-6 * d[3 * a + 2];
+  }
+  SpringForceKernel kernel;
+  kernel.compute(lat, du.data(), dv.data(), dp.data(), fu.data(), fv.data(), fp.data());
+  const Eigen::VectorXd Kd = K * (1e-6 * d);
+  double worst = 0;
+  for (int a = 0; a < n; ++a)
+    worst = std::max({worst, std::abs(fu[a] + Kd[3 * a]), std::abs(fv[a] + Kd[3 * a + 1]),
+                      std::abs(fp[a] + Kd[3 * a + 2])});
+  EXPECT_LT(worst, 1e-12 * Kd.lpNorm<Eigen::Infinity>());
+}
+
+TEST(SofteningTriangles, ATriangleLargerThanTwiceTheCharacteristicLengthIsRefused) {
+  // l_ch = E G_F / f_t^2 = 0.333 m: cells of 0.8 m have diagonals of 1.13 m > 2 l_ch;
+  // cells of 0.3 m, diagonals of 0.42 m, are accepted.
+  Plate pl = softening_plate(0.8);
+  EXPECT_THROW(Fracture(pl.p.lattice, pl.p.mesh, softening_options()), InputError);
+  Plate ok = softening_plate(0.3);
+  EXPECT_NO_THROW(Fracture(ok.p.lattice, ok.p.mesh, softening_options()));
+}
+
+}  // namespace
+}  // namespace lsma

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 
+#include "lsma/io/key_table.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/gmsh_reader.hpp"
 #include "lsma/mesh/node_sets.hpp"
@@ -188,6 +189,37 @@ std::vector<Material> region_materials(const Deck& deck, const TriMesh& mesh) {
   return out;
 }
 
+namespace {
+// A softening material's triangles must be smaller than 2 l_ch = 2 E G_F / f_t^2, or their
+// softening would snap back within one triangle (docs/fracture.md §5).
+void check_softening_sizes(const Deck& deck, const TriMesh& mesh) {
+  for (std::size_t k = 0; k < deck.materials.size(); ++k) {
+    const MaterialSpec& m = deck.materials[k];
+    if (!(m.tensile_strength > 0 && m.fracture_energy > 0)) continue;
+    const double limit = 2 * m.E * m.fracture_energy / (m.tensile_strength * m.tensile_strength);
+    double longest = 0;
+    for (int e = 0; e < mesh.n_tris(); ++e) {
+      const std::string& r = mesh.region_names[mesh.tri_region[e]];
+      bool named = false;
+      for (const auto& spec : deck.materials) named = named || (spec.region == r && !r.empty());
+      if (!(m.region.empty() ? !named : m.region == r)) continue;
+      const auto& t = mesh.tri[e];
+      for (int c = 0; c < 3; ++c) {
+        const int a = t[c], b = t[(c + 1) % 3];
+        longest = std::max(longest, std::hypot(mesh.x[b] - mesh.x[a], mesh.y[b] - mesh.y[a]));
+      }
+    }
+    if (longest >= limit)
+      throw InputError(m.pos, "key 'material[" + std::to_string(k + 1) +
+                                  "].fracture_energy': a triangle side of " + num(longest) +
+                                  " m reaches 2 l_ch = 2 E G_F / f_t^2 = " + num(limit) +
+                                  " m, where the softening would snap back within one triangle "
+                                  "(docs/fracture.md §5): refine the mesh below " +
+                                  num(limit) + " m");
+  }
+}
+}  // namespace
+
 Problem build_problem(const Deck& deck) {
   Problem p;
   p.deck = deck;
@@ -200,6 +232,7 @@ Problem build_problem(const Deck& deck) {
   p.fe.plane = deck.plane;
   p.fe.thickness = deck.thickness;
   p.fe.region_material = region_materials(deck, p.mesh);
+  check_softening_sizes(deck, p.mesh);
   MappingResult mapped = map_fe_to_springs(p.mesh, p.fe);
   p.lattice = std::move(mapped.lattice);
   p.max_block_row_sum = mapped.max_block_row_sum;

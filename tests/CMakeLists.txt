@@ -15,6 +15,8 @@ add_executable(lsma_tests
   mapping/test_node_frame_linear_form.cpp
   statics/test_static_solver.cpp
   run/test_nonlinear_analysis.cpp
+  run/test_force_probes.cpp
+  run/test_stop_rules.cpp
   io/test_deck_errors.cpp
   cli/test_cli.cpp
   bc/test_time_function.cpp

@@ -649,7 +649,7 @@ const std::vector<BadDeck> bad_decks = {
      14,
      12,
      {"stop[1].break_in", "xmin <= xmax"}},
-    {"StopWithoutABoxIsRefused",
+    {"StopWithoutACriterionIsRefused",
      Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
      "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
@@ -657,7 +657,119 @@ const std::vector<BadDeck> bad_decks = {
      "[fracture]\n[[stop]]\nname = \"edge\"\n",
      13,
      1,
-     {"stop[1].break_in", "missing"}},
+     {"key 'stop[1]'", "no stop criterion", "'break_in'", "'at_time'"}},
+    // Refused at the criterion that comes second in the file (not in the alphabet).
+    {"StopWithTwoCriteriaIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n"
+     "[fracture]\n[[stop]]\nbreak_in = [0.0, 0.0, 2.0, 0.1]\nat_time = 1e-4\n",
+     15,
+     11,
+     {"stop[1].at_time", "exactly one criterion", "'break_in' is given too"}},
+    {"StopCountBelowOneIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n"
+     "[fracture]\n[[stop]]\nbroken_at_least = 0\n",
+     14,
+     19,
+     {"stop[1].broken_at_least", "must be >= 1 (got 0)"}},
+    {"StopCountWithoutFractureIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n[[stop]]\nbroken_at_least = 5\n",
+     12,
+     19,
+     {"stop[1].broken_at_least", "only with a [fracture] table"}},
+    {"StopAtTimeAfterTheEndIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n[[stop]]\nat_time = 2e-3\n",
+     12,
+     11,
+     {"stop[1].at_time", "after analysis.end_time"}},
+    {"StopAtTimeNotPositiveIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\nend_time = 1e-3\n[[stop]]\nat_time = 0.0\n",
+     12,
+     11,
+     {"stop[1].at_time", "must be > 0"}},
+    {"StopOnAnUnknownProbeIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\n"
+     "[[stop]]\nprobe = \"tipp\"\nbelow_fraction_of_peak = 0.5\n",
+     16,
+     9,
+     {"stop[1].probe", "\"tipp\" is not a [[probe]]", "\"tip\""}},
+    {"StopFractionAboveOneIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\n"
+     "[[stop]]\nprobe = \"tip\"\nbelow_fraction_of_peak = 1.5\n",
+     17,
+     26,
+     {"stop[1].below_fraction_of_peak", "must lie in (0, 1) (got 1.5)"}},
+    {"StopFractionZeroIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\n"
+     "[[stop]]\nprobe = \"tip\"\nbelow_fraction_of_peak = 0\n",
+     17,
+     26,
+     {"stop[1].below_fraction_of_peak", "must lie in (0, 1) (got 0)"}},
+    {"StopProbeWithoutAFractionIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\n"
+     "[[stop]]\nprobe = \"tip\"\n",
+     15,
+     1,
+     {"stop[1].below_fraction_of_peak", "missing"}},
+    {"StopFractionWithoutAProbeIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\n"
+     "[[stop]]\nat_time = 1e-4\nbelow_fraction_of_peak = 0.5\n",
+     17,
+     26,
+     {"stop[1].below_fraction_of_peak", "modifies the 'probe' criterion only"}},
+    {"StopRowsBelowOneIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\n"
+     "[[stop]]\nprobe = \"tip\"\nbelow_fraction_of_peak = 0.5\nrows_below = 0\n",
+     18,
+     14,
+     {"stop[1].rows_below", "must be >= 1 (got 0)"}},
+    {"StopProbeRuleInAStaticAnalysisIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n"
+     "[[stop]]\nprobe = \"tip\"\nbelow_fraction_of_peak = 0.5\n",
+     13,
+     9,
+     {"stop[1].probe", "needs [analysis] type = \"dynamic\""}},
     {"MisspeltStopBoxIsNamed",
      Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\ncritical_strain = 1e-4\n"
@@ -667,6 +779,31 @@ const std::vector<BadDeck> bad_decks = {
      14,
      1,
      {"unknown key 'stop[1].brake_in'", "did you mean 'stop[1].break_in'"}},
+    // --- force probes ----------------------------------------------------------------
+    {"ForceProbeWithAStatisticIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"r\"\nset = \"left\"\nquantity = \"reaction_y\"\nstat = \"max\"\n",
+     12,
+     8,
+     {"probe[1].stat", "reaction_y is a sum over the set"}},
+    {"PointOfADisplacementProbeIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"r\"\nset = \"left\"\nquantity = \"internal_x\"\nabout = [0.0, 0.0]\n",
+     12,
+     9,
+     {"probe[1].about", "only moments", "not internal_x"}},
+    {"PointWithOneNumberIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[probe]]\nname = \"m\"\nset = \"left\"\nquantity = \"reaction_moment\"\nabout = [1.0]\n",
+     12,
+     9,
+     {"probe[1].about"}},
     {"MotionInStaticAnalysisIsRefused",
      Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"

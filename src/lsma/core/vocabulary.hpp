@@ -178,15 +178,45 @@ struct Vocabulary<StrainMeasure> {
       {{StrainMeasure::normal, "normal"}, {StrainMeasure::principal, "principal"}}};
 };
 
-enum class ProbeQuantity { u, v, phi, section_rotation };
+/// What a probe reads (run/probes.hpp): a displacement statistic, a section's rotation, or a
+/// force summed over the set: the reactions of its supports and motions, or the internal
+/// forces the rest of the lattice exerts on it.
+enum class ProbeQuantity {
+  u,
+  v,
+  phi,
+  section_rotation,
+  reaction_x,
+  reaction_y,
+  reaction_moment,
+  internal_x,
+  internal_y,
+  internal_moment
+};
 template <>
 struct Vocabulary<ProbeQuantity> {
-  static constexpr std::array<Named<ProbeQuantity>, 4> names{
+  static constexpr std::array<Named<ProbeQuantity>, 10> names{
       {{ProbeQuantity::u, "u"},
        {ProbeQuantity::v, "v"},
        {ProbeQuantity::phi, "phi"},
-       {ProbeQuantity::section_rotation, "section_rotation"}}};
+       {ProbeQuantity::section_rotation, "section_rotation"},
+       {ProbeQuantity::reaction_x, "reaction_x"},
+       {ProbeQuantity::reaction_y, "reaction_y"},
+       {ProbeQuantity::reaction_moment, "reaction_moment"},
+       {ProbeQuantity::internal_x, "internal_x"},
+       {ProbeQuantity::internal_y, "internal_y"},
+       {ProbeQuantity::internal_moment, "internal_moment"}}};
 };
+/// A force or moment summed over the set (no statistic applies).
+constexpr bool is_force_probe(ProbeQuantity q) {
+  return q == ProbeQuantity::reaction_x || q == ProbeQuantity::reaction_y ||
+         q == ProbeQuantity::reaction_moment || q == ProbeQuantity::internal_x ||
+         q == ProbeQuantity::internal_y || q == ProbeQuantity::internal_moment;
+}
+/// A moment about the probe's point (`about`).
+constexpr bool is_moment_probe(ProbeQuantity q) {
+  return q == ProbeQuantity::reaction_moment || q == ProbeQuantity::internal_moment;
+}
 
 enum class ProbeStat { mean, min, max };
 template <>

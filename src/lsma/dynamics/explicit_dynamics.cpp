@@ -312,6 +312,12 @@ void ExplicitDynamics::form_velocities() const {
   velocities_current_ = true;
 }
 
+void ExplicitDynamics::reactions(std::array<std::vector<double>, 3>& out) const {
+  for (auto& a : out) a.assign(lat_.n_nodes(), 0.0);
+  for (std::size_t r = 0; r < driven_.size(); ++r)
+    out[driven_[r].dof][driven_[r].node] = reaction_[r];
+}
+
 const std::vector<double>& ExplicitDynamics::velocity(int dof) const {
   form_velocities();
   return vel_[dof];

@@ -98,6 +98,10 @@ class ExplicitDynamics {
   /// fetch them again after each step() (the reference stays valid, its contents go stale).
   const std::vector<double>& velocity(int dof) const;
   const std::vector<double>& internal_force(int dof) const { return fint_[dof]; }
+  /// The force each driven DOF's history exerts on it at the current time,
+  /// R = m a - f_int - f_ext (the reactions the external work integrates), written into
+  /// out[dof][node] (resized to n, zero at the DOFs no history drives).
+  void reactions(std::array<std::vector<double>, 3>& out) const;
 
  private:
   struct Driven {

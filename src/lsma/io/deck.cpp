@@ -1,5 +1,6 @@
 #include "lsma/io/deck.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -142,6 +143,26 @@ const std::vector<Key<StopSpec>>& stop_keys() {
       {"break_in",
        {},
        "stop when a spring breaks with its midpoint in [xmin, ymin, xmax, ymax] [m]"},
+      {"broken_at_least",
+       &StopSpec::broken_at_least,
+       "stop when this many springs have broken by their strain",
+       {},
+       false,
+       at_least(1)},
+      {"probe", &StopSpec::probe, "stop when this probe falls below a fraction of its peak"},
+      {"below_fraction_of_peak",
+       &StopSpec::below_fraction_of_peak,
+       "with probe: the fraction f of the peak |value|",
+       {},
+       false,
+       {0, 1, true, true}},
+      {"rows_below",
+       &StopSpec::rows_below,
+       "with probe: consecutive rows of timeseries.csv below f x peak",
+       {},
+       false,
+       at_least(1)},
+      {"at_time", &StopSpec::at_time, "stop once the time reaches this [s]", {}, false, above(0)},
   };
   return k;
 }
@@ -152,10 +173,11 @@ const std::vector<Key<ProbeSpec>>& probe_keys() {
       {"set", {}, "points evaluated"},
       {"quantity",
        &ProbeSpec::quantity,
-       "u, v [m], phi [rad] or the section rotation [rad]",
+       "a displacement, the section rotation, or a reaction or internal force summed over the set",
        {},
        true},
       {"stat", &ProbeSpec::stat, "statistic over the set"},
+      {"about", {}, "moments: the point [x, y] [m] (default: the set's reference centroid)"},
   };
   return k;
 }
@@ -482,8 +504,16 @@ void read_probes(const TomlTable& root, Deck& deck) {
     if (p.name.empty()) t.fail("name", "must not be empty");
     if (!names.insert(p.name).second) t.fail("name", "probe \"" + p.name + "\" is defined twice");
     p.set = read_set_ref(t);
+    const std::string quantity = to_string(p.quantity);
     if (p.quantity == ProbeQuantity::section_rotation && p.stat != ProbeStat::mean)
       t.fail("stat", "section_rotation is one value per set: use stat = \"mean\"");
+    if (is_force_probe(p.quantity) && p.stat != ProbeStat::mean)
+      t.fail("stat", quantity + " is a sum over the set, not a statistic: leave 'stat' out");
+    p.about = t.numbers<2>("about");
+    if (p.about && !is_moment_probe(p.quantity))
+      t.fail("about",
+             "only moments (reaction_moment, internal_moment) are taken about a point, not " +
+                 quantity);
     finish_section(t, key_infos(probe_keys()), "", "");
     deck.probes.push_back(p);
   }
@@ -502,7 +532,14 @@ void read_motions(const TomlTable& root, Deck& deck) {
   }
 }
 
+// One criterion per [[stop]] table; its modifiers (below_fraction_of_peak, rows_below) only
+// with the criterion they modify.
 void read_stops(const TomlTable& root, Deck& deck) {
+  static const std::vector<std::pair<std::string, StopCriterion>> criteria = {
+      {"break_in", StopCriterion::break_in},
+      {"broken_at_least", StopCriterion::broken_at_least},
+      {"probe", StopCriterion::probe_peak},
+      {"at_time", StopCriterion::at_time}};
   const auto list = root.table_array("stop");
   for (std::size_t k = 0; k < list.size(); ++k) {
     const TomlTable& t = list[k];
@@ -510,15 +547,66 @@ void read_stops(const TomlTable& root, Deck& deck) {
     read_keys(t, stop_keys(), "", s);
     if (!t.has("name")) s.name = "stop" + std::to_string(k + 1);
     const auto box = t.numbers<4>("break_in");
-    finish_section(t, key_infos(stop_keys()), "", "");  // first: a misspelt break_in is named
-    if (!box) t.fail("break_in", "missing ([xmin, ymin, xmax, ymax] in m)");
-    s.box = *box;
-    s.pos = t.pos("break_in");
-    if (s.box[0] > s.box[2] || s.box[1] > s.box[3])
-      t.fail("break_in", "expected [xmin, ymin, xmax, ymax] with xmin <= xmax and ymin <= ymax");
+    finish_section(t, key_infos(stop_keys()), "", "");  // first: a misspelt criterion is named
+    // The criteria given, in file order (a second one is refused where it stands).
+    std::vector<std::pair<SourcePos, std::pair<std::string, StopCriterion>>> present;
+    for (const auto& c : criteria)
+      if (t.has(c.first)) present.push_back({t.pos(c.first), c});
+    std::sort(present.begin(), present.end(), [](const auto& a, const auto& b) {
+      return std::pair(a.first.line, a.first.column) < std::pair(b.first.line, b.first.column);
+    });
+    std::string given;  // the criterion's key
+    for (const auto& [pos, c] : present) {
+      if (!given.empty())
+        t.fail(c.first, "a [[stop]] table gives exactly one criterion, and '" + given +
+                            "' is given too: write one [[stop]] table per rule");
+      given = c.first;
+      s.criterion = c.second;
+    }
+    if (given.empty())
+      throw InputError(t.table_pos(), "key '" + t.path() +
+                                          "': no stop criterion: give one of 'break_in', "
+                                          "'broken_at_least', 'probe' (with "
+                                          "'below_fraction_of_peak') or 'at_time'");
+    s.pos = t.pos(given);
+    for (const std::string key : {"below_fraction_of_peak", "rows_below"})
+      if (t.has(key) && s.criterion != StopCriterion::probe_peak)
+        t.fail(key, "modifies the 'probe' criterion only (this rule is '" + given + "')");
     if (deck.analysis.kind != AnalysisType::dynamic)
-      t.fail("break_in", "a stop rule needs [analysis] type = \"dynamic\"");
-    if (!deck.fracture) t.fail("break_in", "springs break only with a [fracture] table");
+      t.fail(given, "a stop rule needs [analysis] type = \"dynamic\"");
+    switch (s.criterion) {
+      case StopCriterion::break_in:
+        s.box = *box;
+        if (s.box[0] > s.box[2] || s.box[1] > s.box[3])
+          t.fail("break_in",
+                 "expected [xmin, ymin, xmax, ymax] with xmin <= xmax and ymin <= ymax");
+        break;
+      case StopCriterion::probe_peak: {
+        std::string known;
+        for (std::size_t i = 0; i < deck.probes.size(); ++i) {
+          if (deck.probes[i].name == s.probe) s.probe_index = i;
+          known += (known.empty() ? "\"" : ", \"") + deck.probes[i].name + "\"";
+        }
+        if (deck.probes.empty() || deck.probes[s.probe_index].name != s.probe)
+          t.fail("probe", "\"" + s.probe + "\" is not a [[probe]] of this deck" +
+                              (known.empty() ? std::string(" (it has none)")
+                                             : " (its probes: " + known + ")"));
+        if (!t.has("below_fraction_of_peak"))
+          t.fail("below_fraction_of_peak",
+                 "missing (the fraction f in (0, 1) of the probe's peak |value|)");
+        break;
+      }
+      case StopCriterion::at_time:
+        if (s.at_time > deck.analysis.dynamic.end_time)
+          t.fail("at_time", "is after analysis.end_time = " + num(deck.analysis.dynamic.end_time) +
+                                ": the run ends before the rule could stop it");
+        break;
+      case StopCriterion::broken_at_least:
+        break;
+    }
+    if ((s.criterion == StopCriterion::break_in || s.criterion == StopCriterion::broken_at_least) &&
+        !deck.fracture)
+      t.fail(given, "springs break only with a [fracture] table");
     deck.stops.push_back(s);
   }
 }
@@ -602,6 +690,27 @@ nlohmann::json to_json(const TimeFunctionSpec& f) {
 }
 
 }  // namespace
+
+nlohmann::json stop_json(const StopSpec& s) {
+  nlohmann::json j = {{"name", s.name}};
+  switch (s.criterion) {
+    case StopCriterion::break_in:
+      j["break_in"] = s.box;
+      break;
+    case StopCriterion::broken_at_least:
+      j["broken_at_least"] = s.broken_at_least;
+      break;
+    case StopCriterion::probe_peak:
+      j["probe"] = s.probe;
+      j["below_fraction_of_peak"] = s.below_fraction_of_peak;
+      j["rows_below"] = s.rows_below;
+      break;
+    case StopCriterion::at_time:
+      j["at_time"] = s.at_time;
+      break;
+  }
+  return j;
+}
 
 std::vector<DeckSection> deck_sections() {
   return {
@@ -707,6 +816,7 @@ nlohmann::json Deck::resolved() const {
   for (const auto& p : probes) {
     json e = {{"set", p.set.name}};
     echo_keys(probe_keys(), "", p, e);
+    if (p.about) e["about"] = *p.about;
     j["probe"].push_back(e);
   }
   j["motion"] = json::array();
@@ -716,7 +826,7 @@ nlohmann::json Deck::resolved() const {
     j["motion"].push_back(e);
   }
   j["stop"] = json::array();
-  for (const auto& s : stops) j["stop"].push_back({{"name", s.name}, {"break_in", s.box}});
+  for (const auto& s : stops) j["stop"].push_back(stop_json(s));
   echo_keys(analysis_keys(), "", analysis, j["analysis"]);
   const std::string type = to_string(analysis.kind);
   echo_keys(dynamic_keys(), type, analysis.dynamic, j["analysis"]);

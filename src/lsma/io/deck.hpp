@@ -148,12 +148,28 @@ struct AnalysisSpec {
   SourcePos pos;  // the [analysis] table (or the dt value), for run-time refusals
 };
 
-/// [[stop]]: a dynamic run ends before end_time when a spring breaks with its reference
-/// midpoint in the box (closed), e.g. a crack reaching an edge.
+/// Which criterion a [[stop]] table gives (exactly one per table).
+enum class StopCriterion { break_in, broken_at_least, probe_peak, at_time };
+
+/// [[stop]]: a rule that ends a dynamic run before end_time (docs/deck.md):
+///   break_in         a spring breaks with its reference midpoint in the box (closed);
+///   broken_at_least  the springs broken by their strain (breaks.csv mode normal or principal,
+///                    not the released ones) number at least N;
+///   probe_peak       at a row of timeseries.csv, |probe| < f max|probe| over the rows so far,
+///                    at rows_below consecutive rows;
+///   at_time          the time has reached at_time.
 struct StopSpec {
-  std::string name;             // label in summary.json (default "stop<k>")
-  std::array<double, 4> box{};  // break_in: xmin, ymin, xmax, ymax [m]
-  SourcePos pos;                // the 'break_in' value
+  using Criterion = StopCriterion;
+  Criterion criterion = Criterion::break_in;
+  std::string name;                     // label in summary.json (default "stop<k>")
+  std::array<double, 4> box{};          // break_in: xmin, ymin, xmax, ymax [m]
+  long broken_at_least = 1;             // broken_at_least: N >= 1
+  std::string probe;                    // probe_peak: the [[probe]] it reads ...
+  std::size_t probe_index = 0;          // ... its index in Deck::probes
+  double below_fraction_of_peak = 0.0;  // probe_peak: f in (0, 1), required
+  long rows_below = 1;                  // probe_peak: consecutive rows below f x peak
+  double at_time = 0.0;                 // at_time [s]
+  SourcePos pos;                        // the criterion's value
 };
 
 struct ProbeSpec {
@@ -163,6 +179,9 @@ struct ProbeSpec {
   Stat stat = Stat::mean;
   std::string name;
   SetRef set;
+  // Moments (reaction_moment, internal_moment): the point [m] they are taken about, in the
+  // deck's frame (turned with the scene); absent: the set's reference centroid.
+  std::optional<std::array<double, 2>> about;
 };
 
 struct OutputSpec {
@@ -200,6 +219,9 @@ Deck read_deck(const std::string& path);
 
 /// Same, from TOML text (path is used in messages and to resolve relative mesh files).
 Deck parse_deck(const std::string& toml_text, const std::string& path);
+
+/// A [[stop]] rule as the resolved deck echoes it: its name and its criterion's keys.
+nlohmann::json stop_json(const StopSpec& s);
 
 /// The key tables of every section, for the check that docs/deck.md documents each key.
 std::vector<DeckSection> deck_sections();

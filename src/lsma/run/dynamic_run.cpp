@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -140,19 +142,64 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
                           pvd_index(frames));
   };
 
-  // [[stop]]: the first rule with a new break in its box ends the run after this step.
-  std::size_t checked = 0;
-  auto stop_rule = [&]() -> const StopSpec* {
-    if (!fracture) return nullptr;
-    const auto& log = fracture->log();
-    const StopSpec* hit = nullptr;
-    for (; checked < log.size(); ++checked)
-      for (std::size_t s = 0; s < p.stop_boxes.size() && !hit; ++s) {
-        const auto& b = p.stop_boxes[s];
-        const BreakEvent& ev = log[checked];
-        if (ev.x >= b[0] && ev.x <= b[2] && ev.y >= b[1] && ev.y <= b[3]) hit = &p.deck.stops[s];
+  // Force probes read the integrator's forces: f_int and the driven DOFs' reactions.
+  const bool read_forces = probes_read_forces(p.deck);
+  std::array<std::vector<double>, 3> reactions;
+  auto probes_now = [&]() {
+    if (!read_forces) return evaluate_probes(p);
+    sim.reactions(reactions);
+    const ProbeForces f{
+        {sim.internal_force(0).data(), sim.internal_force(1).data(), sim.internal_force(2).data()},
+        {reactions[0].data(), reactions[1].data(), reactions[2].data()}};
+    return evaluate_probes(p, &f);
+  };
+
+  // [[stop]] (docs/deck.md): after every step each rule is checked, in deck order; a probe
+  // rule reads its probe at the rows of timeseries.csv (every csv_interval steps, the row of
+  // step 0 included). The first rule that holds ends the run after the step.
+  const auto& stops = p.deck.stops;
+  std::vector<char> holds(stops.size(), 0);
+  std::vector<double> peak(stops.size(), 0.0);    // probe rules: max |value| over the rows
+  std::vector<long> rows_below(stops.size(), 0);  // probe rules: consecutive rows below
+  const bool probe_stops = std::any_of(stops.begin(), stops.end(), [](const StopSpec& s) {
+    return s.criterion == StopCriterion::probe_peak;
+  });
+  std::size_t logged = 0;  // break log entries seen
+  long broken = 0;         // springs broken by their strain
+  // The rules that hold after step k, except the probe rules; true if any does.
+  auto step_rules = [&](long k) {
+    std::fill(holds.begin(), holds.end(), 0);
+    if (fracture)
+      for (const auto& log = fracture->log(); logged < log.size(); ++logged) {
+        const BreakEvent& ev = log[logged];
+        if (ev.mode != BreakMode::released) ++broken;
+        for (std::size_t s = 0; s < stops.size(); ++s) {
+          const auto& b = p.stop_boxes[s];
+          if (stops[s].criterion == StopCriterion::break_in && ev.x >= b[0] && ev.x <= b[2] &&
+              ev.y >= b[1] && ev.y <= b[3])
+            holds[s] = 1;
+        }
       }
-    return hit;
+    bool any = false;
+    for (std::size_t s = 0; s < stops.size(); ++s) {
+      if (stops[s].criterion == StopCriterion::broken_at_least)
+        holds[s] = broken >= stops[s].broken_at_least;
+      // The step at_time falls in, counted as end_time's: ceil(at_time / dt).
+      if (stops[s].criterion == StopCriterion::at_time)
+        holds[s] = k >= static_cast<long>(std::ceil(stops[s].at_time / r.dt - 1e-9));
+      any = any || holds[s];
+    }
+    return any;
+  };
+  // The probe rules at a row.
+  auto probe_rules = [&](const std::vector<ProbeValue>& values) {
+    for (std::size_t s = 0; s < stops.size(); ++s) {
+      if (stops[s].criterion != StopCriterion::probe_peak) continue;
+      const double x = std::abs(values[stops[s].probe_index].value);
+      peak[s] = std::max(peak[s], x);
+      rows_below[s] = x < stops[s].below_fraction_of_peak * peak[s] ? rows_below[s] + 1 : 0;
+      holds[s] = rows_below[s] >= stops[s].rows_below;
+    }
   };
 
   // The ledger's invariants at every output step (the rows of timeseries.csv), also for a
@@ -160,7 +207,10 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
   auto output_row = [&](long step) {
     const EnergyLedger e = sim.energy();
     r.ledger_check.observe(e);
-    if (csv) csv->row(step, e, evaluate_probes(p));
+    if (!csv && !probe_stops) return;
+    const std::vector<ProbeValue> values = probes_now();
+    if (csv) csv->row(step, e, values);
+    probe_rules(values);
   };
   output_row(0);
   if (series) write_frame(0);
@@ -171,10 +221,14 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     sim.step();
     ++k;
     if (observer) observer(sim);
-    const StopSpec* stop = stop_rule();
-    if (stop) r.stopped_by = stop->name;
-    last = stop || k == total;
-    if (k % out.csv_interval == 0 || last) output_row(k);
+    const bool stop_now = step_rules(k);
+    if (k % out.csv_interval == 0 || stop_now || k == total) output_row(k);
+    const auto rule = std::find(holds.begin(), holds.end(), 1);
+    if (rule != holds.end()) {
+      r.stop_rule = static_cast<int>(rule - holds.begin());
+      r.stopped_by = stops[r.stop_rule].name;
+    }
+    last = r.stop_rule >= 0 || k == total;
     if (series && (k % out.vtu_interval == 0 || last)) write_frame(k);
     if (progress && (seconds_since(t_report) > 0.5 || last)) {
       t_report = std::chrono::steady_clock::now();
@@ -186,7 +240,7 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
   r.steps = k;
   r.end_time = sim.time();
   r.energy = sim.energy();
-  r.probes = evaluate_probes(p);
+  r.probes = probes_now();
   r.frames = static_cast<long>(frames.size());
   p.times.solve = seconds_since(t_loop);
   if (fracture) r.breaks = fracture->log();
@@ -209,6 +263,8 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
                    {"frames", r.frames},
                    {"steps_per_second", r.steps / std::max(1e-9, p.times.solve)}};
   j["dynamics"]["stopped_by"] = r.stopped_by;  // "end_time" or a [[stop]] rule
+  j["dynamics"]["stop_rule"] =
+      r.stop_rule >= 0 ? stop_json(stops[r.stop_rule]) : nlohmann::json();  // its criterion
   const EnergyLedger& e = r.energy;
   j["energy"] = {{"kinetic_translational", e.kinetic_translational},
                  {"kinetic_rotational", e.kinetic_rotational},

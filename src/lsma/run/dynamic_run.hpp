@@ -38,6 +38,7 @@ struct DynamicRunResult {
   long steps = 0;
   double dt = 0, dt_limit = 0, end_time = 0;
   std::string stopped_by = "end_time";  // or the name of the [[stop]] rule that ended the run
+  int stop_rule = -1;                   // its index in deck.stops (-1: end_time)
   EnergyLedger energy;
   LedgerCheck ledger_check;  // the ledger's invariants at every output step
   std::vector<ProbeValue> probes;

@@ -67,13 +67,59 @@ double finite_section_rotation(const std::vector<int>& nodes, const TriMesh& mes
   return std::atan2(cross, dot);
 }
 
-std::vector<ProbeValue> evaluate_probes(const Problem& p) {
+bool probes_read_forces(const Deck& deck) {
+  for (const auto& probe : deck.probes)
+    if (is_force_probe(probe.quantity)) return true;
+  return false;
+}
+
+double evaluate_force_probe(const ProbeSpec& probe, const std::vector<int>& nodes,
+                            const TriMesh& mesh, const SceneTurn& turn, const double* u,
+                            const double* v, const ProbeForces& forces, bool current_positions) {
+  using Q = ProbeSpec::Quantity;
+  const bool internal = probe.quantity == Q::internal_x || probe.quantity == Q::internal_y ||
+                        probe.quantity == Q::internal_moment;
+  const std::array<const double*, 3>& f = internal ? forces.internal : forces.reaction;
+  LSMA_REQUIRE(f[0] && f[1], "probes: a force probe without the forces");
+  auto at = [](const double* a, int i) { return a ? a[i] : 0.0; };
+  if (probe.quantity == Q::reaction_x || probe.quantity == Q::internal_x ||
+      probe.quantity == Q::reaction_y || probe.quantity == Q::internal_y) {
+    const int k = probe.quantity == Q::reaction_x || probe.quantity == Q::internal_x ? 0 : 1;
+    double sum = 0;
+    for (int a : nodes) sum += f[k][a];
+    return sum;
+  }
+  double cx = 0, cy = 0;
+  if (probe.about) {
+    const auto c = turn.point((*probe.about)[0], (*probe.about)[1]);
+    cx = c[0], cy = c[1];
+  } else {
+    for (int a : nodes) cx += mesh.x[a], cy += mesh.y[a];
+    cx /= nodes.size(), cy /= nodes.size();
+  }
+  double m = 0;
+  for (int a : nodes) {
+    const double x = mesh.x[a] + (current_positions ? u[a] : 0.0) - cx;
+    const double y = mesh.y[a] + (current_positions ? v[a] : 0.0) - cy;
+    m += x * f[1][a] - y * f[0][a] + at(f[2], a);
+  }
+  return m;
+}
+
+std::vector<ProbeValue> evaluate_probes(const Problem& p, const ProbeForces* forces) {
   std::vector<ProbeValue> out;
   const auto& nd = p.lattice.nodes;
   const bool finite = p.deck.analysis.kind == AnalysisSpec::Kind::nonlinear;
+  const bool objective = finite || (p.deck.analysis.kind == AnalysisSpec::Kind::dynamic &&
+                                    p.deck.fracture.has_value());
+  const SceneTurn turn = scene_turn(p.deck.mesh);
   for (const auto& probe : p.deck.probes) {
     const auto& nodes = p.sets.at(probe.set.name);
-    if (finite && probe.quantity == ProbeSpec::Quantity::section_rotation)
+    if (is_force_probe(probe.quantity)) {
+      LSMA_REQUIRE(forces != nullptr, "probes: force probes need the run's forces");
+      out.push_back({probe.name, evaluate_force_probe(probe, nodes, p.mesh, turn, nd.u.data(),
+                                                      nd.v.data(), *forces, objective)});
+    } else if (finite && probe.quantity == ProbeSpec::Quantity::section_rotation)
       out.push_back({probe.name, finite_section_rotation(nodes, p.mesh, nd.u.data(), nd.v.data())});
     else
       out.push_back({probe.name, evaluate_probe(probe, nodes, p.mesh, nd.u.data(), nd.v.data(),

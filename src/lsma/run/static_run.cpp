@@ -1,6 +1,7 @@
 #include "lsma/run/static_run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,8 @@
 
 #include "lsma/core/error.hpp"
 #include "lsma/forces/element_corotated_forces.hpp"
+#include "lsma/forces/node_frame_forces.hpp"
+#include "lsma/forces/reference_forces.hpp"
 #include "lsma/io/atomic_file.hpp"
 #include "lsma/mapping/element_blocks.hpp"
 #include "lsma/output/vtu_writer.hpp"
@@ -17,6 +20,70 @@
 namespace lsma {
 
 namespace {
+
+// The forces of an equilibrium reached, for the force probes: f_int of the analysis's own
+// spring forces at the lattice's state, f_ext at load factor lambda (dead loads scaled, follower
+// loads on the current boundary) and the reactions R = -(f_int + f_ext) at the prescribed DOFs
+// (f_int + f_ext + R = 0; zero elsewhere). The linear analyses take the linear springs (the
+// static solve's K and dynamic relaxation's forces), the nonlinear one the objective forces
+// Newton balanced.
+struct EquilibriumForces {
+  std::array<std::vector<double>, 3> internal, reaction;
+  ProbeForces view() const {
+    return {{internal[0].data(), internal[1].data(), internal[2].data()},
+            {reaction[0].data(), reaction[1].data(), reaction[2].data()}};
+  }
+};
+
+EquilibriumForces equilibrium_forces(const Problem& p, double lambda) {
+  const Lattice& lat = p.lattice;
+  const auto& nd = lat.nodes;
+  const int n = lat.n_nodes();
+  EquilibriumForces f;
+  for (auto* a : {&f.internal, &f.reaction})
+    for (auto& x : *a) x.assign(n, 0.0);
+  auto& fi = f.internal;
+  const AnalysisSpec& a = p.deck.analysis;
+  if (a.kind != AnalysisSpec::Kind::nonlinear)
+    linear_spring_forces(lat, nd.u.data(), nd.v.data(), nd.phi.data(), fi[0].data(), fi[1].data(),
+                         fi[2].data());
+  else if (a.nonlinear.forces == AnalysisSpec::Forces::element)
+    element_corotated_forces(lat.elements, nd, nd.u.data(), nd.v.data(), nd.phi.data(),
+                             fi[0].data(), fi[1].data(), fi[2].data());
+  else if (lat.has_rotation())
+    NodeFrameForceKernel(NewtonOptions{}.frame)
+        .compute(lat, nd.u.data(), nd.v.data(), nd.phi.data(), fi[0].data(), fi[1].data(),
+                 fi[2].data());
+  else
+    linear_spring_forces(lat, nd.u.data(), nd.v.data(), nd.phi.data(), fi[0].data(), fi[1].data(),
+                         fi[2].data());
+  std::array<std::vector<double>, 3> fe;
+  for (auto& x : fe) x.assign(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    fe[0][i] = lambda * p.bc.fx[i];
+    fe[1][i] = lambda * p.bc.fy[i];
+    fe[2][i] = lambda * p.bc.moment[i];
+  }
+  for (const auto& l : p.follower_loads)
+    add_follower_forces(l, nd, nd.u.data(), nd.v.data(), lambda, fe[0].data(), fe[1].data(),
+                        fe[2].data());
+  // cst: phi is no unknown of its solve (its prescriptions and moments are ignored).
+  std::vector<char> held(3 * static_cast<std::size_t>(n), 0);
+  for (const auto& pd : p.bc.prescribed) {
+    if (pd.dof >= lat.dofs_per_node) continue;
+    const std::size_t g = 3 * static_cast<std::size_t>(pd.node) + pd.dof;
+    if (held[g]++) continue;
+    f.reaction[pd.dof][pd.node] = -(fi[pd.dof][pd.node] + fe[pd.dof][pd.node]);
+  }
+  return f;
+}
+
+std::vector<ProbeValue> probes_at(const Problem& p, double lambda) {
+  if (!probes_read_forces(p.deck)) return evaluate_probes(p);
+  const EquilibriumForces f = equilibrium_forces(p, lambda);
+  const ProbeForces view = f.view();
+  return evaluate_probes(p, &view);
+}
 
 // Newton over the deck's load levels: dead loads and follower loads scaled by the load
 // factor k / load_steps, each level from the previous equilibrium (step_load_factor halves a
@@ -54,7 +121,7 @@ void run_nonlinear(Problem& p, StaticRun& run, const LevelCallback& on_level) {
     level.newton_iterations = step.iterations;
     level.step_cuts = step.cuts;
     level.relative_residual = step.last.relative_residual;
-    level.probes = evaluate_probes(p);
+    level.probes = probes_at(p, lambda);
     for (std::size_t r = 0; r < level.probes.size(); ++r) {  // continuous from the level before
       if (p.deck.probes[r].quantity != ProbeSpec::Quantity::section_rotation) continue;
       double& theta = level.probes[r].value;
@@ -97,7 +164,7 @@ StaticRun run_static(Problem& p, const LevelCallback& on_level) {
     p.lattice.nodes.phi = run.solution.phi;
   }
   p.times.solve = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  run.probes = run.levels.empty() ? evaluate_probes(p) : run.levels.back().probes;
+  run.probes = run.levels.empty() ? probes_at(p, 1.0) : run.levels.back().probes;
   return run;
 }
 

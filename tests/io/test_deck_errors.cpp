@@ -1093,6 +1093,25 @@ TEST(DeckDefaults, LoadIsTotalAndProbeStatIsMeanByDefault) {
   EXPECT_EQ(d.probes[0].stat, lsma::ProbeSpec::Stat::mean);
 }
 
+// A stop rule is echoed with its criterion's keys only; a moment probe with its point.
+TEST(DeckDefaults, ResolvedDeckEchoesStopRulesAndMomentPoints) {
+  const nlohmann::json j =
+      lsma::parse_deck(std::string(minimal_deck) +
+                           "[[probe]]\nname = \"m\"\nset = \"left\"\nquantity = "
+                           "\"reaction_moment\"\nabout = [0.5, 0.25]\n"
+                           "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\n"
+                           "[[stop]]\nprobe = \"m\"\nbelow_fraction_of_peak = 0.3\n"
+                           "[[stop]]\nname = \"late\"\nat_time = 5e-4\n",
+                       "good.toml")
+          .resolved();
+  EXPECT_EQ(j["probe"][0]["about"], nlohmann::json({0.5, 0.25}));
+  EXPECT_EQ(
+      j["stop"][0],
+      nlohmann::json(
+          {{"name", "stop1"}, {"probe", "m"}, {"below_fraction_of_peak", 0.3}, {"rows_below", 1}}));
+  EXPECT_EQ(j["stop"][1], nlohmann::json({{"name", "late"}, {"at_time", 5e-4}}));
+}
+
 TEST(DeckDefaults, NuAtHalfIsAcceptedInPlaneStress) {
   EXPECT_NO_THROW(
       lsma::parse_deck("[[material]]\nE = 1e9\nnu = 0.5\n[mesh]\nkind = \"rectangle\"\nsize = "

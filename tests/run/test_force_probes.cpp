@@ -79,6 +79,23 @@ TEST(ForceProbes, StaticCantileverReactionsBalanceTheTipLoad) {
   }
 }
 
+// The same scene turned a quarter turn ([mesh] rotate = 90 about the origin): the load fy = P
+// becomes fx = -P, so the clamp's reaction in the global axes is (P, 0); moments do not change,
+// and the deck's `about` point turns with the scene.
+TEST(ForceProbes, TurnedSceneTurnsTheReactionsAndKeepsTheMoments) {
+  std::string deck = cantilever_deck("lsma", "type = \"static\"\n", P);
+  const std::string cells = "cells = [20, 4]\n";
+  deck.insert(deck.find(cells) + cells.size(), "rotate = 90\n");
+  Problem p = build_problem(parse_deck(deck, "c.toml"));
+  auto m = probes_of(run_static(p).probes);
+  const double tol = 1e-10 * std::abs(P), mtol = 1e-10 * std::abs(P) * L;
+  EXPECT_NEAR(m["clamp_x"], P, tol);
+  EXPECT_NEAR(m["clamp_y"], 0.0, tol);
+  EXPECT_NEAR(m["clamp_m"], -P * L, mtol);
+  EXPECT_NEAR(m["clamp_m_off"], -P * (L - 0.05), mtol);
+  EXPECT_NEAR(m["part_m"], -P * (L - 0.1), mtol);
+}
+
 // Dynamic relaxation reaches the same equilibrium to its tolerance (1e-10 of the load; a
 // stubby 0.2 x 0.1 m beam, which relaxes in a few thousand iterations).
 TEST(ForceProbes, RelaxedCantileverReactionsBalanceTheTipLoad) {

@@ -2,7 +2,9 @@
 // fires on the wrong-way term it names, and only on it.
 #include <gtest/gtest.h>
 
+#include "../support/scenes.hpp"
 #include "lsma/dynamics/ledger_check.hpp"
+#include "lsma/run/dynamic_run.hpp"
 
 namespace lsma {
 namespace {
@@ -85,6 +87,34 @@ TEST(LedgerCheck, InitialEnergyCountsAsWorkForTheKineticBound) {
   e.elastic = 0;
   c.observe(e);
   EXPECT_EQ(rule(c, "kinetic_within_work").violations, 1);
+}
+
+}  // namespace
+}  // namespace lsma
+
+namespace lsma {
+namespace {
+
+// A plate pulled by a velocity that ramps up from rest, checked at every step: the reaction
+// at t = 0 must carry the ramp's acceleration, or after the first step the driven points'
+// kinetic energy is twice the work the trapezoid books (kinetic_within_work fails by 0.585 W
+// and the balance by 0.8 W at step 1 without it).
+TEST(LedgerCheck, ARampedVelocityDriveKeepsTheLedgerFromTheFirstStep) {
+  const std::string deck =
+      "[model]\nelement = \"lsma\"\nthickness = 0.01\n"
+      "[[material]]\nE = 70e9\nnu = 0.3\ndensity = 2700\n"
+      "[mesh]\nkind = \"rectangle\"\nsize = [0.1, 0.05]\ncells = [10, 5]\n"
+      "[sets.corner]\nnearest = [0.0, 0.0]\n"
+      "[[support]]\nset = \"left\"\nfix = [\"u\"]\n"
+      "[[support]]\nset = \"corner\"\nfix = [\"v\"]\n"
+      "[[motion]]\nset = \"right\"\ndof = \"u\"\nvalue = 1.0\n"
+      "time = { kind = \"ramp\", t0 = 0.0, t1 = 2e-5 }\n"
+      "[analysis]\ntype = \"dynamic\"\nend_time = 2e-5\n"
+      "[output]\ncsv_interval = 1\nvtu = false\n";
+  Problem p = test::scene(deck);
+  const DynamicRunResult r = run_dynamic(p, "", {});
+  EXPECT_GT(r.ledger_check.rows(), 20);
+  EXPECT_TRUE(r.ledger_check.ok()) << r.ledger_check.violations_text();
 }
 
 }  // namespace

@@ -173,7 +173,18 @@ void ExplicitDynamics::start() {
       acc_[k][a] = (fint_[k][a] + fext_[k][a] - alpha_ * m_[k][a] * vel_[k][a]) / m_[k][a];
       acc_prev_[k][a] = acc_[k][a];  // Beeman start: a(-dt) = a(0)
     }
-  for (std::size_t r = 0; r < driven_.size(); ++r) reaction_[r] = reaction(driven_[r], 0.0);
+  // The reactions at t = 0 with the acceleration the history prescribes over the first step
+  // (as step() forms it at the end of each step): a velocity history that ramps up from rest
+  // needs a force from the start, and the first step's trapezoid of the work would otherwise
+  // miss half of what the driven points' kinetic energy takes (K = 2 W after step 1).
+  for (std::size_t r = 0; r < driven_.size(); ++r) {
+    const Driven& d = driven_[r];
+    const PrescribedMotion& p = motions_[d.motion];
+    const double a0 = p.kind == PrescribedMotion::Kind::velocity
+                          ? p.amplitude * (p.fn(dt_) - p.fn(0.0)) / dt_
+                          : 0.0;
+    reaction_[r] = reaction(d, a0);
+  }
   damping_power_ = 0;
   for (int k = 0; k < nd_; ++k)
     damping_power_ += deterministic_sum(n, [&](int a) {

@@ -91,6 +91,32 @@ TEST(NodeFrameForces, SmallDisplacementLimitEqualsFeStiffnessTimesDelta) {
 
 // (ii) Rigid rotations of any angle (phi = theta) and a translation, intact and with 10 %
 // of the springs broken: no force and no strain anywhere.
+// A softening lattice weighs each chord in the chord frame by the stiffness its spring has
+// left (SpringArrays::frame_weight): a dead spring's chord, however it turns, no longer turns
+// the frame, and a full weight is the unweighted frame.
+TEST(NodeFrameForces, ChordFramesWeighTheSpringsByTheStiffnessTheyHaveLeft) {
+  const Problem p = test::steel_plate(ElementModel::lsma, 0.02, 0.01, 2, 1);
+  Lattice lat = p.lattice;
+  const int n = lat.n_nodes();
+  // A rigid turn of 0.1 rad of every point ...
+  std::vector<double> u(n), v(n);
+  const double t = 0.1;
+  for (int a = 0; a < n; ++a) {
+    u[a] = std::cos(t) * lat.nodes.x0[a] - std::sin(t) * lat.nodes.y0[a] - lat.nodes.x0[a];
+    v[a] = std::sin(t) * lat.nodes.x0[a] + std::cos(t) * lat.nodes.y0[a] - lat.nodes.y0[a];
+  }
+  // ... but one neighbour of point 0 moved far off: its chord would turn point 0's frame.
+  const int s0 = lat.adjacency.slot[lat.adjacency.offset[0]] / 2;
+  const int b = lat.springs.i[s0] == 0 ? lat.springs.j[s0] : lat.springs.i[s0];
+  u[b] += 0.3 * lat.springs.length0[s0];
+  const double unweighted = chord_frame_angle(lat, 0, u.data(), v.data(), 0.0);
+  EXPECT_GT(std::abs(unweighted - t), 1e-3);
+  lat.springs.frame_weight.assign(lat.n_springs(), 1.0);
+  EXPECT_EQ(chord_frame_angle(lat, 0, u.data(), v.data(), 0.0), unweighted);
+  lat.springs.frame_weight[s0] = 0.0;  // that spring has nothing left
+  EXPECT_NEAR(chord_frame_angle(lat, 0, u.data(), v.data(), 0.0), t, 1e-12);
+}
+
 TEST(NodeFrameForces, RigidRotationOfAnyAngleGivesNoForceIntactOrBroken) {
   for (const TriMesh& m : meshes())
     for (auto model : {ElementModel::lsma, ElementModel::opt})

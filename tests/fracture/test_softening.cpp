@@ -12,7 +12,9 @@
 #include "lsma/forces/element_corotated_forces.hpp"
 #include "lsma/forces/linear_kernel.hpp"
 #include "lsma/fracture/fracture.hpp"
+#include "lsma/io/deck.hpp"
 #include "lsma/mapping/element_blocks.hpp"
+#include "lsma/run/dynamic_run.hpp"
 
 namespace lsma {
 namespace {
@@ -162,6 +164,32 @@ TEST(SofteningTriangles, ATriangleLargerThanTwiceTheCharacteristicLengthIsRefuse
   EXPECT_THROW(Fracture(pl.p.lattice, pl.p.mesh, softening_options()), InputError);
   Plate ok = softening_plate(0.3);
   EXPECT_NO_THROW(Fracture(ok.p.lattice, ok.p.mesh, softening_options()));
+}
+
+}  // namespace
+}  // namespace lsma
+
+namespace lsma {
+namespace {
+
+// The notched strip of examples/notched_strip pulled to full separation: the softening
+// triangles dissipate the fracture energy of the ligament, G_F x 0.04 m x 0.05 m, within the
+// band's spread over more than one row of triangles (measured: lsma +5.9 %, cst +6.2 % on the
+// 4 mm mesh; lsma +8.2 % on the 2 mm one, docs/fracture.md §5), and the ledger holds. With
+// the brittle critical strain the same strip dissipates about 1 J/m^2.
+TEST(SofteningTriangles, NotchedStripDissipatesTheFractureEnergyOfItsLigament) {
+  for (const char* model : {"lsma", "cst"}) {
+    SCOPED_TRACE(model);
+    Deck d = read_deck(LSMA_SOURCE_DIR "/examples/notched_strip/notched_strip.toml");
+    d.model = std::string(model) == "cst" ? ElementModel::cst : ElementModel::lsma;
+    Problem p = build_problem(d);
+    const DynamicRunResult r = run_dynamic(p, "", {});
+    EXPECT_TRUE(r.ledger_check.ok()) << r.ledger_check.violations_text();
+    const double per_area = r.energy.softening_dissipation / (0.04 * 0.05);
+    EXPECT_GT(per_area, 0.95 * G_F);
+    EXPECT_LT(per_area, 1.10 * G_F);
+    EXPECT_LT(r.energy.elastic, 1e-2 * r.energy.external_work);  // fully separated
+  }
 }
 
 }  // namespace

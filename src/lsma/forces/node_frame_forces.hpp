@@ -91,11 +91,23 @@ T chord_frame_angle(const Lattice& lat, int a, const T* u, const T* v, T fallbac
   T f11(0.0), f12(0.0), f21(0.0), f22(0.0);
   double w = 0;
   const auto& adj = lat.adjacency;
+  const double* weight =
+      lat.springs.frame_weight.empty() ? nullptr : lat.springs.frame_weight.data();
   for (int k = adj.offset[a]; k < adj.offset[a + 1]; ++k) {
     const int s = adj.slot[k] / 2;
     if (lat.springs.state[s] != SpringState::intact) continue;
     const int b = lat.springs.i[s] == a ? lat.springs.j[s] : lat.springs.i[s];
     const double X = lat.nodes.x0[b] - lat.nodes.x0[a], Y = lat.nodes.y0[b] - lat.nodes.y0[a];
+    if (weight) {  // a softening lattice: each chord weighs what its spring has left
+      const double inv = weight[s] / (X * X + Y * Y);
+      const T dx = u[b] - u[a], dy = v[b] - v[a];
+      f11 += dx * (X * inv);
+      f12 += dx * (Y * inv);
+      f21 += dy * (X * inv);
+      f22 += dy * (Y * inv);
+      w += weight[s];
+      continue;
+    }
     const double inv = 1.0 / (X * X + Y * Y);
     const T dx = u[b] - u[a], dy = v[b] - v[a];
     f11 += dx * (X * inv);

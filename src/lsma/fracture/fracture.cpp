@@ -118,6 +118,20 @@ int Fracture::break_pass(Lattice& lat, const double* u, const double* v, const d
       else
         damage_triangle(lat, d.triangle, d.before, d.after);
     }
+    // The springs' share of stiffness left, for the chord frames: the mean weight of their
+    // triangles (1 - omega, 0 released; a spring on the boundary has one).
+    if (lat.springs.frame_weight.empty()) lat.springs.frame_weight.assign(lat.n_springs(), 1.0);
+    auto reweigh = [&](int tri) {
+      for (int s : elements_.spring[tri]) {
+        double sum = 0;
+        int count = 0;
+        for (int e : spring_tris_[s])
+          if (e >= 0) sum += weight_[e], ++count;
+        lat.springs.frame_weight[s] = count > 0 ? sum / count : 0.0;
+      }
+    };
+    for (const DamageStep& d : last_damaged_) reweigh(d.triangle);
+    for (const auto& r : last_released_) reweigh(r.first);
   }
   return n + static_cast<int>(last_damaged_.size());
 }

@@ -39,6 +39,11 @@ struct SpringArrays {
   std::vector<int> region;      // lowest mesh region of the triangles on the edge, length m
   std::vector<std::uint8_t> on_interface;  // 1 if the edge separates two regions, length m
   std::vector<SpringState> state;          // length m
+  // The fraction of its stiffness a spring has left when its triangles soften (the mean
+  // 1 - omega of its triangles, fracture/softening.hpp); it weighs the spring's chord in its
+  // ends' chord frames (forces/node_frame_forces.hpp), so that a crack band's dead springs do
+  // not turn the frames of the live ones. Empty: every spring counts fully. Length m or 0.
+  std::vector<double> frame_weight;
 
   int size() const { return static_cast<int>(i.size()); }
   void resize(int m);

@@ -14,6 +14,7 @@
 #include "lsma/fracture/fracture.hpp"
 #include "lsma/io/deck.hpp"
 #include "lsma/mapping/element_blocks.hpp"
+#include "lsma/output/vtu_writer.hpp"
 #include "lsma/run/dynamic_run.hpp"
 
 namespace lsma {
@@ -131,6 +132,13 @@ TEST(SofteningTriangles, UnloadingKeepsTheDamageAndTheSpringsAreTheDamagedAssemb
   const double omega = TriangleSoftening::damage_of(peak, e0, ef);
   ASSERT_GT(omega, 0.1);
   for (int e = 0; e < nt; ++e) EXPECT_NEAR(fr.softening()->damage(e), omega, 1e-12);
+  // Every spring's triangles have lost omega: the VTU's damage field says so.
+  for (int s = 0; s < lat.n_springs(); ++s)
+    EXPECT_NEAR(lat.springs.frame_weight[s], 1 - omega, 1e-12);
+  const std::string vtu = lattice_vtu(lat, pl.u.data(), pl.v.data(), pl.phi.data());
+  const std::size_t at = vtu.find("Name=\"damage\"");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_NEAR(std::stod(vtu.substr(vtu.find('>', at) + 1)), omega, 1e-8);
   // Unload to half: no change (secant unloading); reload to the old peak: none either.
   for (double eps : {0.5 * peak, 0.0, peak}) {
     stretch(pl, eps);

@@ -73,6 +73,13 @@ std::string lattice_vtu(const Lattice& lat, const double* u, const double* v, co
   std::vector<double> broken(m);
   for (int s = 0; s < m; ++s) broken[s] = sp.state[s] == SpringState::broken ? 1.0 : 0.0;
   data_array(out, "broken", broken);
+  // The share of its stiffness a spring has lost: 1 broken, 1 - (mean 1 - omega of its
+  // triangles) where they soften (fracture/softening.hpp), else 0.
+  std::vector<double> damage(broken);
+  if (!sp.frame_weight.empty())
+    for (int s = 0; s < m; ++s)
+      if (!broken[s]) damage[s] = 1.0 - sp.frame_weight[s];
+  data_array(out, "damage", damage);
   out += "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
   return out;
 }

@@ -205,6 +205,70 @@ TEST(NodeFrameForces, KernelEqualsTheReferenceUnderFiniteRotationAndStrain) {
     }
 }
 
+// The spring sweep (AVX2, springs sorted by i: the default) against the node loop (SSE2, each
+// spring from both ends) and the sweep's own per-node form (compute_at): under a finite
+// rotation with strain, broken springs and softening weights, for both frames and for lsma
+// and opt (whose chord frames add offsets), on a structured, an unstructured Gmsh and a
+// two-material mesh. The sweep equals the node loop to round-off, gives the same bits on 1, 2
+// and 3 threads (the threads' ranges split the lattice where springs reach across), and its
+// per-node form gives its bits at every node.
+TEST(NodeFrameForces, SpringSweepEqualsTheNodeLoopAndItsPerNodeFormOnAnyThreadCount) {
+  if (!SpringForceKernel::avx2_available()) GTEST_SKIP() << "no AVX2 + FMA: the sweep never runs";
+  const int threads_before = omp_get_max_threads();
+  for (const TriMesh& m : meshes())
+    for (auto model : {ElementModel::lsma, ElementModel::opt})
+      for (auto frame : {NodeFrame::phi, NodeFrame::chords}) {
+        Lattice lat = map_fe_to_springs(m, fe_for(m, model)).lattice;
+        ASSERT_TRUE(detail::node_frame_sweep_applies(lat)) << m.source;
+        const int n = lat.n_nodes();
+        std::mt19937_64 rng(29);
+        std::uniform_real_distribution<double> uni(-1, 1);
+        lat.springs.frame_weight.resize(lat.n_springs());
+        for (int s = 0; s < lat.n_springs(); ++s) {
+          lat.springs.state[s] = uni(rng) < -0.8 ? SpringState::broken : SpringState::intact;
+          lat.springs.frame_weight[s] = 0.5 * (1 + uni(rng));
+        }
+        const double theta = 2.5;  // past 90 degrees: cos < 0 in the frames
+        std::vector<double> u(n), v(n), phi(n);
+        for (int a = 0; a < n; ++a) {
+          const double x = lat.nodes.x0[a], y = lat.nodes.y0[a];
+          u[a] = (std::cos(theta) - 1) * x - std::sin(theta) * y + 1e-3 * uni(rng);
+          v[a] = std::sin(theta) * x + (std::cos(theta) - 1) * y + 1e-3 * uni(rng);
+          phi[a] = theta + 1e-2 * uni(rng);
+        }
+        NodeFrameForceKernel sweep(frame), node_loop(frame, KernelInstructions::sse2),
+            per_node(frame, KernelInstructions::avx2_node_loop);
+        omp_set_num_threads(1);
+        const Forces one = forces(sweep, lat, u, v, phi);
+        const Forces loop = forces(node_loop, lat, u, v, phi);
+        const Forces each = forces(per_node, lat, u, v, phi);
+        omp_set_num_threads(2);
+        const Forces two = forces(sweep, lat, u, v, phi);
+        omp_set_num_threads(3);
+        const Forces three = forces(sweep, lat, u, v, phi);
+        omp_set_num_threads(threads_before);
+        const std::string what =
+            m.source + " " + to_string(model) + (frame == NodeFrame::phi ? " phi" : " chords");
+        double diff = 0, scale = 0;
+        for (int a = 0; a < n; ++a) {
+          diff = std::max({diff, std::abs(one.u[a] - loop.u[a]), std::abs(one.v[a] - loop.v[a]),
+                           std::abs(one.phi[a] - loop.phi[a])});
+          scale =
+              std::max({scale, std::abs(loop.u[a]), std::abs(loop.v[a]), std::abs(loop.phi[a])});
+        }
+        ASSERT_GT(scale, 0) << what;
+        EXPECT_LT(diff / scale, 1e-12) << what;
+        EXPECT_EQ(one.u, two.u) << what;
+        EXPECT_EQ(one.v, two.v) << what;
+        EXPECT_EQ(one.phi, two.phi) << what;
+        EXPECT_EQ(one.u, three.u) << what;
+        EXPECT_EQ(one.phi, three.phi) << what;
+        EXPECT_EQ(one.u, each.u) << what;
+        EXPECT_EQ(one.v, each.v) << what;
+        EXPECT_EQ(one.phi, each.phi) << what;
+      }
+}
+
 TEST(NodeFrameForces, GlobalDifferenceSpringsAndTheBornModelAreNotRotationInvariant) {
   const TriMesh m = meshes()[0];
   const Lattice lsma = map_fe_to_springs(m, fe_for(m)).lattice;

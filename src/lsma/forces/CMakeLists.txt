@@ -3,6 +3,7 @@ target_sources(lsma_lib PRIVATE
   reference_forces.cpp
   linear_kernel.cpp
   node_frame_forces.cpp
+  node_frame_sweep.cpp
   element_corotated_forces.cpp
   stiffness_entries.cpp
 )

@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "lsma/forces/avx2_block_sums.hpp"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -132,21 +134,14 @@ __attribute__((target("avx2,fma"))) inline __m256d j_side_term_avx2(__m256d s0, 
   return _mm256_fmadd_pd(s2, _mm256_set1_pd(d2), t);
 }
 
-// Node a's force from its i-side row sums r0, r1, r2 (lanes summed here; their fourth lanes
-// are 0, D has no fourth component) and its j-side sum fj. The node loop and the sweep both
-// end with it, so they combine the lanes in one order.
+// Node a's force from its i-side row sums and its j-side sum (detail::node_sum).
 __attribute__((target("avx2,fma"))) inline void store_node_force_avx2(
     __m256d r0, __m256d r1, __m256d r2, __m256d fj, double* __restrict fu, double* __restrict fv,
     double* __restrict fphi, int a) {
-  const __m256d h01 = _mm256_hadd_pd(r0, r1);  // (r0_0+r0_1, r1_0+r1_1, r0_2+r0_3, r1_2+r1_3)
-  const __m256d h2 = _mm256_hadd_pd(r2, r2);   // (r2_0+r2_1, -, r2_2+r2_3, -)
-  const __m128d xy = _mm_add_pd(_mm256_castpd256_pd128(h01), _mm256_extractf128_pd(h01, 1));
-  const double z =
-      _mm_cvtsd_f64(_mm256_castpd256_pd128(h2)) + _mm_cvtsd_f64(_mm256_extractf128_pd(h2, 1));
-  const __m128d f = _mm_add_pd(xy, _mm256_castpd256_pd128(fj));
-  _mm_store_sd(fu + a, f);
-  _mm_storeh_pd(fv + a, f);
-  fphi[a] = z + _mm_cvtsd_f64(_mm256_extractf128_pd(fj, 1));
+  const detail::NodeSum f = detail::node_sum(r0, r1, r2, fj);
+  _mm_store_sd(fu + a, f.xy);
+  _mm_storeh_pd(fv + a, f.xy);
+  fphi[a] = f.z;
 }
 
 __attribute__((target("avx2,fma"))) inline void node_spring_forces_avx2(

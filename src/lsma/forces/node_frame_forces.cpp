@@ -24,23 +24,7 @@ void node_frame_relative_displacement(const Lattice& lat, int s, const double* u
 
 namespace {
 
-// What a node's force reads, gathered once per call.
-struct Arrays {
-  const double* __restrict u;
-  const double* __restrict v;
-  const double* __restrict phi;
-  const double* __restrict x0;
-  const double* __restrict y0;
-  const int* __restrict si;
-  const int* __restrict sj;
-  const double* __restrict block;
-  const SpringState* __restrict state;
-  const int* __restrict offset;
-  const int* __restrict slot;
-  const double* __restrict weight;  // the springs' frame weights, or null (all 1)
-  bool chords;                      // NodeFrame::chords
-  bool offsets;  // opt with chord frames: the offset phi - angle per node (the header)
-};
+using Arrays = detail::NodeFrameArrays;
 
 // chord_frame_arguments (node_frame_forces.hpp) for doubles, in the kernel's arrays: the same
 // operations in the same order (an unweighted chord weighs 1.0), inlined into the node's
@@ -98,30 +82,17 @@ inline void node_force(const Arrays& A, int a, double& fx, double& fy, double& f
   double cm1, sn, c, offset_a = 0.0;
   double fy_arg = 0, fx_arg = 0;
   if (A.chords && chord_arguments(A, a, fy_arg, fx_arg)) {
-    // The rotation straight from the arguments of its angle, atan2(y, x): cos = x / r,
-    // sin = y / r, and for x > 0 cos - 1 = (x - r) / r = -y^2 / (r (r + x)) without
-    // cancellation (for x <= 0, x / r - 1 has none). No atan2 and no sine; the angle itself
-    // only for opt's offsets.
-    const double r = std::sqrt(fx_arg * fx_arg + fy_arg * fy_arg);
-    if (r > 0) {
-      // one division: 1 / r = (r + x) / (r (r + x)) where r + x > 0
-      const double q = fx_arg > 0 ? 1.0 / (r * (r + fx_arg)) : 0.0;
-      const double inv = fx_arg > 0 ? (r + fx_arg) * q : 1.0 / r;
-      sn = fy_arg * inv;
-      c = fx_arg * inv;
-      cm1 = fx_arg > 0 ? -(fy_arg * fy_arg) * q : c - 1.0;
-    } else {  // atan2(0, 0) = 0
-      sn = 0.0;
-      c = 1.0;
-      cm1 = 0.0;
-    }
+    const FrameRotation R = rotation_of_arguments(fy_arg, fx_arg);
+    cm1 = R.cm1;
+    sn = R.sn;
+    c = R.c;
     if (offsets) offset_a = frame_offset(phi[a], std::atan2(fy_arg, fx_arg));
   } else {
     const double angle = phi[a];
-    const double h = std::sin(0.5 * angle);
-    cm1 = -2.0 * h * h;
-    sn = std::sin(angle);
-    c = 1.0 + cm1;
+    const FrameRotation R = rotation_of_angle(angle);
+    cm1 = R.cm1;
+    sn = R.sn;
+    c = R.c;
     if (offsets) offset_a = frame_offset(phi[a], angle);
   }
 #if defined(__SSE2__)
@@ -220,33 +191,25 @@ inline void node_force(const Arrays& A, int a, double& fx, double& fy, double& f
   fz = z;
 }
 
-Arrays arrays(const Lattice& lat, NodeFrame frame, const double* u, const double* v,
-              const double* phi) {
-  return {u,
-          v,
-          phi,
-          lat.nodes.x0.data(),
-          lat.nodes.y0.data(),
-          lat.springs.i.data(),
-          lat.springs.j.data(),
-          lat.springs.block.data(),
-          lat.springs.state.data(),
-          lat.adjacency.offset.data(),
-          lat.adjacency.slot.data(),
-          lat.springs.frame_weight.empty() ? nullptr : lat.springs.frame_weight.data(),
-          frame == NodeFrame::chords,
-          frame == NodeFrame::chords && lat.node_frame_forces};
-}
-
 }  // namespace
 
-// One pass over the nodes, as SpringForceKernel: race-free, each node on its own, the same
-// bits for any thread count.
+// The node loop: one pass over the nodes, as SpringForceKernel's: race-free, each node on its own,
+// the same bits for any thread count.
 void NodeFrameForceKernel::compute(const Lattice& lat, const double* u, const double* v,
                                    const double* phi, double* __restrict fu, double* __restrict fv,
                                    double* __restrict fphi) {
   const int n = lat.n_nodes();
-  const Arrays A = arrays(lat, frame_, u, v, phi);
+  if (sweep_applies(lat)) {
+    if (instructions_ == KernelInstructions::best) {
+      detail::node_frame_sweep(lat, frame_, u, v, phi, fu, fv, fphi, sweep_);
+    } else {  // the sweep's per-node form at every node
+#pragma omp parallel for schedule(static)
+      for (int a = 0; a < n; ++a)
+        detail::node_frame_force_at(lat, frame_, &a, 1, u, v, phi, fu, fv, fphi);
+    }
+    return;
+  }
+  const Arrays A = detail::node_frame_arrays(lat, frame_, u, v, phi);
 #pragma omp parallel for schedule(static)
   for (int a = 0; a < n; ++a) node_force(A, a, fu[a], fv[a], fphi[a]);
 }
@@ -254,7 +217,11 @@ void NodeFrameForceKernel::compute(const Lattice& lat, const double* u, const do
 void NodeFrameForceKernel::compute_at(const Lattice& lat, const std::vector<int>& nodes,
                                       const double* u, const double* v, const double* phi,
                                       double* fu, double* fv, double* fphi) {
-  const Arrays A = arrays(lat, frame_, u, v, phi);
+  if (sweep_applies(lat)) {
+    detail::node_frame_force_at(lat, frame_, nodes.data(), nodes.size(), u, v, phi, fu, fv, fphi);
+    return;
+  }
+  const Arrays A = detail::node_frame_arrays(lat, frame_, u, v, phi);
   for (int a : nodes) node_force(A, a, fu[a], fv[a], fphi[a]);
 }
 

@@ -14,13 +14,21 @@
 //    lsma or cst, not of opt).
 //  - it derives from no potential: energy and angular momentum are conserved up to terms of
 //    second order in the strain (docs/large_deformation.md).
-// One pass over the nodes like SpringForceKernel (each node turns its own frame and sums its
-// springs in CSR order): race-free, no buffer, bit-identical for any thread count. The chord
-// frame's rotation is taken as (cos, sin) = (x, y) / r straight from its angle's arguments.
+// Two loops, each bit-identical for any thread count, agreeing with each other to round-off
+// (docs/performance.md):
+//  - spring sweep (AVX2 + FMA, springs sorted by i: the default where possible;
+//    forces/node_frame_sweep.hpp): one pass over the springs for the frames, one for the forces,
+//    each spring read once per pass, the rotation applied once per node;
+//  - node loop (SSE2; other lattices, LSMA_KERNEL=sse2): each node turns its own frame and sums
+//    its springs in CSR order, reading each spring from both ends.
+// The chord frame's rotation is taken as (cos, sin) = (x, y) / r straight from its angle's
+// arguments.
 #pragma once
 
 #include <vector>
 
+#include "lsma/forces/linear_kernel.hpp"
+#include "lsma/forces/node_frame_sweep.hpp"
 #include "lsma/forces/reference_forces.hpp"
 #include "lsma/lattice/lattice.hpp"
 
@@ -41,7 +49,12 @@ enum class NodeFrame { phi, chords };
 
 class NodeFrameForceKernel {
  public:
-  explicit NodeFrameForceKernel(NodeFrame frame = NodeFrame::phi) : frame_(frame) {}
+  /// `instructions`: `best` runs the spring sweep where it applies, else the node loop;
+  /// `avx2_node_loop` evaluates the sweep's per-node form at every node (the same bits as the
+  /// sweep; for tests); `sse2` always runs the node loop.
+  explicit NodeFrameForceKernel(NodeFrame frame = NodeFrame::phi,
+                                KernelInstructions instructions = KernelInstructions::best)
+      : frame_(frame), instructions_(instructions) {}
   /// Overwrites fu, fv, fphi (length n) with the internal forces at displacement (u, v, phi).
   void compute(const Lattice& lat, const double* u, const double* v, const double* phi, double* fu,
                double* fv, double* fphi);
@@ -51,7 +64,12 @@ class NodeFrameForceKernel {
                   const double* v, const double* phi, double* fu, double* fv, double* fphi);
 
  private:
+  bool sweep_applies(const Lattice& lat) const {
+    return instructions_ != KernelInstructions::sse2 && detail::node_frame_sweep_applies(lat);
+  }
   NodeFrame frame_;
+  KernelInstructions instructions_;
+  detail::NodeFrameSweepScratch sweep_;
 };
 
 /// The relative displacement D_i of spring s measured at its node i (translation part in
@@ -88,6 +106,29 @@ inline double frame_offset(double phi, double angle) {
 inline std::complex<double> frame_offset(std::complex<double> phi, std::complex<double> angle) {
   const std::complex<double> d = phi - angle;
   return d - 2.0 * M_PI * std::round(d.real() / (2.0 * M_PI));
+}
+
+/// A frame's rotation as (cos - 1, sin, cos). cos - 1 = -2 sin^2(angle / 2) keeps
+/// R^T e - X = d + (cos - 1) e + ... free of the cancellation of the reference chord X against
+/// the (small) relative displacement d.
+struct FrameRotation {
+  double cm1, sn, c;
+};
+inline FrameRotation rotation_of_angle(double angle) {
+  const double h = std::sin(0.5 * angle);
+  const double cm1 = -2.0 * h * h;
+  return {cm1, std::sin(angle), 1.0 + cm1};
+}
+/// The rotation of angle atan2(y, x) straight from its arguments, without atan2 and sines:
+/// cos = x / r, sin = y / r, and for x > 0 cos - 1 = (x - r) / r = -y^2 / (r (r + x)) without
+/// cancellation (for x <= 0, x / r - 1 has none); one division gives both that and 1 / r.
+inline FrameRotation rotation_of_arguments(double y, double x) {
+  const double r = std::sqrt(x * x + y * y);
+  if (!(r > 0)) return {0.0, 0.0, 1.0};  // atan2(0, 0) = 0
+  const double q = x > 0 ? 1.0 / (r * (r + x)) : 0.0;
+  const double inv = x > 0 ? (r + x) * q : 1.0 / r;  // 1 / r = (r + x) / (r (r + x))
+  const double c = x * inv;
+  return {x > 0 ? -(y * y) * q : c - 1.0, y * inv, c};
 }
 
 /// The arguments of node a's chord-frame angle (NodeFrame::chords), generic in the scalar:

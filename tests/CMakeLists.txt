@@ -27,6 +27,7 @@ add_executable(lsma_tests
   dynamics/test_ledger_check.cpp
   dynamics/test_rigid_walls.cpp
   forces/test_node_frame_forces.cpp
+  forces/test_element_corotated_energy.cpp
   forces/test_linear_kernel.cpp
   fracture/test_breaking.cpp
   fracture/test_energy_consistent_fracture.cpp

@@ -33,36 +33,64 @@ double max_corotated_edge_strain(const ElementBlocks& eb, const NodeArrays& node
 /// Copies the springs' states into the triangles' edge flags (after a break pass).
 void sync_broken_edges(ElementBlocks& eb, const Lattice& lat);
 
-/// Triangle e's co-rotation: the angle omega_e of the polar decomposition of its deformation
-/// gradient, its cosine and sine, and cos - 1 formed without cancelling.
+/// Triangle e's co-rotation: the rotation of the polar decomposition of its deformation
+/// gradient F, atan2(F21 - F12, F11 + F22), as its cosine c and sine s, cos - 1 formed without
+/// cancelling, and the angle omega itself only where the blocks need it (opt's offsets,
+/// eb.phi_offsets; 0 otherwise: the other models' K_e annihilate a uniform phi, so nothing
+/// reads it).
 template <class T>
 struct CorotatedFrame {
   T omega, c, s, c_minus_1;
 };
+/// The arguments (y, x) of triangle e's rotation angle, (F21 - F12, F11 + F22) times det A > 0,
+/// from its reference edges A = [X1 - X0, X2 - X0] = [A11 A12; A21 A22] and its displacement
+/// differences (du_k, dv_k) = (u_k - u_0, v_k - v_0).
+template <class T>
+inline void corotation_arguments(double A11, double A12, double A21, double A22, const T& du1,
+                                 const T& du2, const T& dv1, const T& dv2, T& y, T& x) {
+  // F = I + H, H the displacement gradient [du1 du2; dv1 dv2] A^-1, A^-1 = adj(A) / det.
+  // Times det > 0 (counter-clockwise corners), which turns nothing and leaves no division:
+  // y = det (H21 - H12), x = 2 det + det (H11 + H22). Both are formed from the displacements
+  // alone: adding the reference edges and taking them off again would leave a round-off floor
+  // of the reference geometry's size in the forces (no small load could converge in Newton).
+  const double det = A11 * A22 - A12 * A21;
+  y = (dv1 * A22 - dv2 * A21) + (du1 * A12 - du2 * A11);
+  x = 2.0 * det + ((du1 * A22 - du2 * A21) + (dv2 * A11 - dv1 * A12));
+}
+
+/// The rotation by atan2(y, x) straight from the arguments of its angle: cos = x / r,
+/// sin = y / r, and for x > 0 cos - 1 = (x - r) / r = -y^2 / (r (r + x)) without cancelling
+/// (for x <= 0, x / r - 1 has none); one division: 1 / r = (r + x) / (r (r + x)) where
+/// r + x > 0. No atan2, cosine or sine (as the chord frames of forces/node_frame_forces.cpp).
+template <class T>
+inline void rotation_of_arguments(const T& y, const T& x, T& c, T& s, T& c_minus_1) {
+  using std::sqrt;
+  const T r = sqrt(x * x + y * y);
+  if (std::real(r) > 0) {
+    const bool right = std::real(x) > 0;
+    const T q = right ? T(1.0) / (r * (r + x)) : T(0.0);
+    const T inv = right ? T((r + x) * q) : T(1.0 / r);
+    c = x * inv;
+    s = y * inv;
+    c_minus_1 = right ? T(-(y * y) * q) : T(c - 1.0);
+  } else {  // atan2(0, 0) = 0
+    c = T(1.0);
+    s = c_minus_1 = T(0.0);
+  }
+}
+
 template <class T>
 CorotatedFrame<T> corotated_frame(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
                                   const T* u, const T* v) {
-  using std::cos;
-  using std::sin;
   const auto& t = eb.tri[e];
-  // Deformation gradient F = [x1 - x0, x2 - x0] [X1 - X0, X2 - X0]^-1; its rotation angle.
   const double A11 = nodes.x0[t[1]] - nodes.x0[t[0]], A12 = nodes.x0[t[2]] - nodes.x0[t[0]];
   const double A21 = nodes.y0[t[1]] - nodes.y0[t[0]], A22 = nodes.y0[t[2]] - nodes.y0[t[0]];
-  const double det = A11 * A22 - A12 * A21;  // A = [X1 - X0, X2 - X0]
-  const double I11 = A22 / det, I12 = -A12 / det, I21 = -A21 / det, I22 = A11 / det;
-  // F = I + H with H the displacement gradient, formed from the displacements alone: adding
-  // the reference edges and taking them off again would leave a round-off floor of the
-  // reference geometry's size in the forces (no small load could converge in Newton).
-  const T du1 = u[t[1]] - u[t[0]], du2 = u[t[2]] - u[t[0]];
-  const T dv1 = v[t[1]] - v[t[0]], dv2 = v[t[2]] - v[t[0]];
-  const T H11 = du1 * I11 + du2 * I21, H12 = du1 * I12 + du2 * I22;
-  const T H21 = dv1 * I11 + dv2 * I21, H22 = dv1 * I12 + dv2 * I22;
+  T y, x;
+  corotation_arguments(A11, A12, A21, A22, T(u[t[1]] - u[t[0]]), T(u[t[2]] - u[t[0]]),
+                       T(v[t[1]] - v[t[0]]), T(v[t[2]] - v[t[0]]), y, x);
   CorotatedFrame<T> f;
-  f.omega = frame_atan2(H21 - H12, 2.0 + H11 + H22);
-  f.c = cos(f.omega);
-  f.s = sin(f.omega);
-  // cos - 1 without cancelling: -sin^2 / (1 + cos) while cos > 0 (no further sin or cos)
-  f.c_minus_1 = std::real(f.c) > 0 ? T(-(f.s * f.s) / (1.0 + f.c)) : T(f.c - 1.0);
+  rotation_of_arguments(y, x, f.c, f.s, f.c_minus_1);
+  f.omega = eb.phi_offsets ? frame_atan2(y, x) : T(0.0);
   return f;
 }
 
@@ -91,8 +119,6 @@ double triangle_linear_energy(const ElementBlocks& eb, const NodeArrays& nodes, 
 template <class T>
 void element_corotated_forces(const ElementBlocks& eb, const NodeArrays& nodes, const T* u,
                               const T* v, const T* phi, T* fu, T* fv, T* fphi) {
-  using std::cos;
-  using std::sin;
   const int n = nodes.size();
   for (int a = 0; a < n; ++a) fu[a] = fv[a] = fphi[a] = T(0.0);
   static constexpr int pairs[6][2] = {{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}};

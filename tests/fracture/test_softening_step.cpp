@@ -48,23 +48,31 @@ std::string concrete_deck(int nx, int ny, bool softening, const std::string& mor
 
 // Histories set by one field, then updated at others: some triangles below their history by
 // far, some by a hair (1e-13 relative, and exactly at it), some above, some compressed hard
-// with a tiny history. The update's histories and damage must be the plain rule's, evaluated
-// here with the public eps_eq and omega(kappa).
-TEST(SofteningStep, TheUpdatesFilterLeavesEveryHistoryWhereThePlainRulePutsIt) {
+// with a tiny history, a quarter of the plate at rest (no displacement: G = 0 exactly), and
+// every seventh triangle skipped (released). The update's histories and damage must be the
+// plain rule's, evaluated here with the public eps_eq and omega(kappa), for both measures
+// (each with its own filters, fracture/softening.cpp), in a field with shear and in a pure
+// stretch (G12 = 0: the filters' bound max(G11, G22) + |G12| is then g1 itself, and the hair's
+// breadth cases test their margins).
+void filter_decides_nothing(SofteningMeasure measure, double shear) {
   Problem p = test::scene(concrete_deck(30, 10, false));
   add_element_blocks(p.mesh, p.fe, p.lattice);
   const auto& nd = p.lattice.nodes;
   const int n = nd.size(), nt = p.mesh.n_tris();
-  const std::vector<SofteningLaw> laws = {{"concrete", E, f_t, G_F}};
+  SofteningLaw law{"concrete", E, f_t, G_F};
+  law.measure = measure;
+  law.poisson_ratio = nu;
+  const std::vector<SofteningLaw> laws = {law};
   TriangleSoftening soft(p.lattice.elements, nd, p.mesh.tri_region, laws);
-  const std::vector<std::uint8_t> skip(nt, 0);
+  std::vector<std::uint8_t> skip(nt, 0);
+  for (int e = 0; e < nt; e += 7) skip[e] = 1;
   std::vector<double> u(n), v(n);
   auto field = [&](double scale, double wobble) {
     for (int a = 0; a < n; ++a) {
       const double x = nd.x0[a], y = nd.y0[a];
-      const double s = scale * (1 + wobble * std::sin(97 * x + 61 * y));
-      u[a] = s * (eps_0 * x + 0.3 * eps_0 * y * std::cos(40 * x));
-      v[a] = -nu * s * eps_0 * y + 0.2 * s * eps_0 * x * std::sin(30 * y);
+      const double s = x < 0.075 ? 0.0 : scale * (1 + wobble * std::sin(97 * x + 61 * y));
+      u[a] = s * (eps_0 * x + shear * 0.3 * eps_0 * y * std::cos(40 * x));
+      v[a] = -nu * s * eps_0 * y + shear * 0.2 * s * eps_0 * x * std::sin(30 * y);
     }
   };
   field(0.9, 0.0);
@@ -84,11 +92,12 @@ TEST(SofteningStep, TheUpdatesFilterLeavesEveryHistoryWhereThePlainRulePutsIt) {
     field(c.scale, c.wobble);
     grown.clear();
     soft.update(u.data(), v.data(), skip, grown);
-    int raised = 0, kept = 0;
+    int raised = 0, kept = 0, resting = 0;
     std::size_t next = 0;
     for (int e = 0; e < nt; ++e) {
       const double eq = soft.equivalent_strain(e, u.data(), v.data());
-      const bool raise = omega[e] < 1.0 && eq > kappa[e];
+      const bool raise = !skip[e] && omega[e] < 1.0 && eq > kappa[e];
+      if (eq == 0.0 && kappa[e] == 0.0) ++resting;
       if (kappa[e] > 0) raise ? ++raised : ++kept;  // (a history of 0: never stretched)
       ASSERT_TRUE(same_bits(soft.history(e), raise ? eq : kappa[e])) << e;
       // damage: the law's omega(kappa) once past the onset, and a step listed where it grew
@@ -111,11 +120,27 @@ TEST(SofteningStep, TheUpdatesFilterLeavesEveryHistoryWhereThePlainRulePutsIt) {
       EXPECT_EQ(raised, 0);
     }
     if (c.scale > 0.9 && c.wobble == 0.0) {
-      EXPECT_EQ(kept, 0);
+      // (Rankine: a history whose a tr G + b g1 nearly cancels may not move by a hair)
+      EXPECT_LE(kept, measure == SofteningMeasure::rankine ? nt / 100 : 0);
     }
     if (c.wobble >= 0.2) {
       EXPECT_GT(raised * kept, 0);
     }
+    EXPECT_GT(resting, nt / 5);  // the quarter at rest (and, for Rankine, compressed ones)
+  }
+}
+
+TEST(SofteningStep, TheUpdatesFilterLeavesEveryHistoryWhereThePlainRulePutsIt) {
+  for (double shear : {1.0, 0.0}) {
+    SCOPED_TRACE(shear);
+    filter_decides_nothing(SofteningMeasure::principal_strain, shear);
+  }
+}
+
+TEST(SofteningStep, TheUpdatesRankineFilterLeavesEveryHistoryWhereThePlainRulePutsIt) {
+  for (double shear : {1.0, 0.0}) {
+    SCOPED_TRACE(shear);
+    filter_decides_nothing(SofteningMeasure::rankine, shear);
   }
 }
 

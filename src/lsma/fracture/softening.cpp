@@ -9,7 +9,49 @@
 
 #include "lsma/core/error.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace lsma {
+
+namespace {
+
+// G = F^T F - I of a triangle (symmetric: G11, G22, G12), from its nodes' displacements and
+// the inverse I of its reference edge matrix. The displacement gradient H (F = I + H) and
+// G = H + H^T + H^T H are formed without adding and removing the identity.
+struct Green {
+  double G11, G22, G12;
+};
+inline Green green(const std::array<int, 3>& t, const double* I, const double* u, const double* v) {
+  const double du1 = u[t[1]] - u[t[0]], du2 = u[t[2]] - u[t[0]];
+  const double dv1 = v[t[1]] - v[t[0]], dv2 = v[t[2]] - v[t[0]];
+  const double H11 = du1 * I[0] + du2 * I[2], H12 = du1 * I[1] + du2 * I[3];
+  const double H21 = dv1 * I[0] + dv2 * I[2], H22 = dv1 * I[1] + dv2 * I[3];
+  return {2 * H11 + H11 * H11 + H21 * H21, 2 * H22 + H12 * H12 + H22 * H22,
+          H12 + H21 + H11 * H12 + H21 * H22};
+}
+
+// g1 = lambda_1^2 - 1, the larger eigenvalue of G.
+inline double largest(const Green& g) {
+  const double mean = 0.5 * (g.G11 + g.G22), half = 0.5 * (g.G11 - g.G22);
+  return mean + std::sqrt(half * half + g.G12 * g.G12);
+}
+
+// lambda_1 - 1 without cancelling.
+inline double stretch_minus_one(double g1) { return g1 / (1.0 + std::sqrt(1.0 + g1)); }
+
+inline RankineCoefficients rankine_coefficients(const SofteningLaw& law) {
+  const double nu = law.poisson_ratio;
+  return {law.plane_strain ? nu / ((1 + nu) * (1 - 2 * nu)) : nu / (1 - nu * nu), 1 / (1 + nu)};
+}
+
+// max(0, sigma_1 / E) from G = 2 E_G and its largest eigenvalue g1.
+inline double rankine_strain(const Green& g, double g1, const RankineCoefficients& c) {
+  return std::max(0.0, 0.5 * (c.a * (g.G11 + g.G22) + c.b * g1));
+}
+
+}  // namespace
 
 TriangleSoftening::TriangleSoftening(const ElementBlocks& eb, const NodeArrays& nodes,
                                      const std::vector<int>& tri_region,
@@ -25,6 +67,10 @@ TriangleSoftening::TriangleSoftening(const ElementBlocks& eb, const NodeArrays& 
   eps_f_.assign(nt, 0.0);
   onset_.assign(nt, 0.0);
   inverse_.assign(4 * static_cast<std::size_t>(nt), 0.0);
+  for (const SofteningLaw& law : laws_) {
+    const RankineCoefficients c = rankine_coefficients(law);
+    measure_.push_back({law.measure == SofteningMeasure::rankine, c});
+  }
   for (int e = 0; e < nt; ++e) {
     const int r = tri_region[e];
     LSMA_REQUIRE(r >= 0 && r < static_cast<int>(laws_.size()), "softening: region without a law");
@@ -63,48 +109,6 @@ double TriangleSoftening::damage_of(double kappa, double eps_0, double eps_f) {
   if (kappa >= eps_f) return 1.0;
   return 1.0 - (eps_0 / kappa) * (eps_f - kappa) / (eps_f - eps_0);
 }
-
-namespace {
-
-// G = F^T F - I of a triangle (symmetric: G11, G22, G12), from its nodes' displacements and
-// the inverse I of its reference edge matrix. The displacement gradient H (F = I + H) and
-// G = H + H^T + H^T H are formed without adding and removing the identity.
-struct Green {
-  double G11, G22, G12;
-};
-inline Green green(const std::array<int, 3>& t, const double* I, const double* u, const double* v) {
-  const double du1 = u[t[1]] - u[t[0]], du2 = u[t[2]] - u[t[0]];
-  const double dv1 = v[t[1]] - v[t[0]], dv2 = v[t[2]] - v[t[0]];
-  const double H11 = du1 * I[0] + du2 * I[2], H12 = du1 * I[1] + du2 * I[3];
-  const double H21 = dv1 * I[0] + dv2 * I[2], H22 = dv1 * I[1] + dv2 * I[3];
-  return {2 * H11 + H11 * H11 + H21 * H21, 2 * H22 + H12 * H12 + H22 * H22,
-          H12 + H21 + H11 * H12 + H21 * H22};
-}
-
-// g1 = lambda_1^2 - 1, the larger eigenvalue of G.
-inline double largest(const Green& g) {
-  const double mean = 0.5 * (g.G11 + g.G22), half = 0.5 * (g.G11 - g.G22);
-  return mean + std::sqrt(half * half + g.G12 * g.G12);
-}
-
-// lambda_1 - 1 without cancelling.
-inline double stretch_minus_one(double g1) { return g1 / (1.0 + std::sqrt(1.0 + g1)); }
-
-// The Rankine measure's coefficients (a, b): sigma_1 / E = a tr E_G + b e_1 (softening.hpp).
-struct RankineCoefficients {
-  double a, b;
-};
-inline RankineCoefficients rankine_coefficients(const SofteningLaw& law) {
-  const double nu = law.poisson_ratio;
-  return {law.plane_strain ? nu / ((1 + nu) * (1 - 2 * nu)) : nu / (1 - nu * nu), 1 / (1 + nu)};
-}
-
-// max(0, sigma_1 / E) from G = 2 E_G and its largest eigenvalue g1.
-inline double rankine_strain(const Green& g, double g1, const RankineCoefficients& c) {
-  return std::max(0.0, 0.5 * (c.a * (g.G11 + g.G22) + c.b * g1));
-}
-
-}  // namespace
 
 double TriangleSoftening::equivalent_strain(int e, const double* u, const double* v, double* nx,
                                             double* ny) const {
@@ -154,6 +158,31 @@ double TriangleSoftening::equivalent_strain_rate(int e, const double* u, const d
   return along / (2 * (1 + eq));
 }
 
+namespace {
+// g1 = lambda_1^2 - 1 (largest) and the principal strain's eps_eq = stretch_minus_one(g1) of n
+// triangles' G, two at a time in SSE2: each lane does the scalar code's operations in its
+// order, so the bits are those of largest and stretch_minus_one.
+void principal_strains(int n, const double* G11, const double* G22, const double* G12, double* g1,
+                       double* eq) {
+  int k = 0;
+#if defined(__SSE2__)
+  const __m128d half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0);
+  for (; k + 2 <= n; k += 2) {
+    const __m128d a = _mm_loadu_pd(G11 + k), b = _mm_loadu_pd(G22 + k), c = _mm_loadu_pd(G12 + k);
+    const __m128d mean = _mm_mul_pd(half, _mm_add_pd(a, b));
+    const __m128d h = _mm_mul_pd(half, _mm_sub_pd(a, b));
+    const __m128d g = _mm_add_pd(mean, _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(h, h), _mm_mul_pd(c, c))));
+    _mm_storeu_pd(g1 + k, g);
+    _mm_storeu_pd(eq + k, _mm_div_pd(g, _mm_add_pd(one, _mm_sqrt_pd(_mm_add_pd(one, g)))));
+  }
+#endif
+  for (; k < n; ++k) {
+    g1[k] = largest({G11[k], G22[k], G12[k]});
+    eq[k] = stretch_minus_one(g1[k]);
+  }
+}
+}  // namespace
+
 // Everything a triangle's update changes (kappa, the band width at the onset, omega) depends
 // on that triangle alone, so the whole update runs in the parallel pass. Thread t takes the
 // t-th contiguous share of the softening triangles (increasing id) and collects the steps of
@@ -161,6 +190,11 @@ double TriangleSoftening::equivalent_strain_rate(int e, const double* u, const d
 // id and, like every value, the same for any thread count. (A serial pass over all softening
 // triangles after the strains, as before, cost as much as the strains while loading: every
 // history grows then, 2e6 triangles at 1e6 nodes, docs/performance.md.)
+// The pass is bound by its square roots and divisions (two and one per triangle whose strain
+// is taken; as fast in cache as out of it), not by its loads. So each share goes in batches:
+// the strain tensors G of a batch, with the filters below, then the square roots and the
+// divisions of the triangles that passed them, two triangles per SSE2 instruction, then their
+// decisions in order.
 void TriangleSoftening::update(const double* u, const double* v,
                                const std::vector<std::uint8_t>& skip,
                                std::vector<DamageStep>& grown, const double* vu, const double* vv) {
@@ -176,69 +210,58 @@ void TriangleSoftening::update(const double* u, const double* v,
     teams = nt;
     std::vector<DamageStep>& mine = parts_[static_cast<std::size_t>(t)];
     mine.clear();
-    for (long k = m * t / nt; k < m * (t + 1) / nt; ++k) {
-      const int e = softening_[k];
-      if (!(omega_[e] < 1.0) || skip[e]) continue;
-      // A filter that decides nothing: eps_eq > kappa needs g1 > gk = kappa (kappa + 2) in
-      // exact arithmetic, and g1 <= max(G11, G22) + |G12|. Below gk by 1e-12 of gk and of G's
-      // entries -- thousands of the round-offs of g1, of that bound and of eps_eq(g1) -- the
-      // computed eps_eq cannot pass kappa either, so the triangle is left as the full test
-      // would leave it, without its two square roots.
-      const Green g = green(eb_.tri[e], &inverse_[4 * static_cast<std::size_t>(e)], u, v);
-      const SofteningLaw& law = laws_[law_of_[e]];
-      const double kappa = kappa_[e];
-      double eq;
-      if (law.measure == SofteningMeasure::rankine) {
-        eq = rankine_strain(g, largest(g), rankine_coefficients(law));
-      } else {
-        const double gk = kappa * (kappa + 2.0);
-        const double below =
-            gk - 1e-12 * (gk + std::abs(g.G11) + std::abs(g.G22) + std::abs(g.G12));
-        if (std::max(g.G11, g.G22) + std::abs(g.G12) < below) continue;
-        const double g1 = largest(g);
-        if (g1 < below) continue;
-        eq = stretch_minus_one(g1);
+    constexpr int batch = 32;
+    int candidate[batch];
+    double G11[batch], G22[batch], G12[batch], g1[batch], eq_principal[batch];
+    const long end = m * (t + 1) / nt;
+    for (long k0 = m * t / nt; k0 < end; k0 += batch) {
+      const long k1 = std::min(end, k0 + batch);
+      int n = 0;
+      for (long k = k0; k < k1; ++k) {
+        const int e = softening_[k];
+        if (!(omega_[e] < 1.0) || skip[e]) continue;
+        const Green g = green(eb_.tri[e], &inverse_[4 * static_cast<std::size_t>(e)], u, v);
+        // At rest (G = 0) both measures give eps_eq = 0 exactly, and kappa >= 0.
+        if (g.G11 == 0.0 && g.G22 == 0.0 && g.G12 == 0.0) continue;
+        // Filters that decide nothing: they leave a triangle only where, in exact arithmetic,
+        // eps_eq stays below kappa by 1e-12 of kappa and of G's entries -- thousands of the
+        // round-offs of g1, of the bounds below and of eps_eq(g1) -- so that the computed
+        // eps_eq cannot pass kappa either: the triangle is left as the full test would leave
+        // it, without its two square roots. Both use g1 <= max(G11, G22) + |G12|.
+        const Measure& measure = measure_[law_of_[e]];
+        const double kappa = kappa_[e];
+        const double bound = std::max(g.G11, g.G22) + std::abs(g.G12);
+        const double size = std::abs(g.G11) + std::abs(g.G22) + std::abs(g.G12);
+        if (measure.rankine) {
+          // eps_eq = max(0, (a tr G + b g1) / 2) with b > 0: at most (a tr G + b bound) / 2.
+          const RankineCoefficients& c = measure.c;
+          const double top = 0.5 * (c.a * (g.G11 + g.G22) + c.b * bound);
+          if (top < kappa - 1e-12 * (kappa + (std::abs(c.a) + c.b) * size)) continue;
+        } else {
+          // eps_eq > kappa needs g1 > gk = kappa (kappa + 2); g1 = mean + sqrt(half^2 + G12^2)
+          // < below is tested without the root as half^2 + G12^2 < (below - mean)^2.
+          const double gk = kappa * (kappa + 2.0);
+          const double below = gk - 1e-12 * (gk + size);
+          if (bound < below) continue;
+          const double mean = 0.5 * (g.G11 + g.G22), half = 0.5 * (g.G11 - g.G22);
+          const double room = below - mean;
+          if (room > 0 && half * half + g.G12 * g.G12 < room * room) continue;
+        }
+        candidate[n] = e;
+        G11[n] = g.G11;
+        G22[n] = g.G22;
+        G12[n] = g.G12;
+        ++n;
       }
-      if (!(eq > kappa)) continue;
-      const double eps_0 = law.onset_strain();
-      if (width_[e] == 0.0 && eq > eps_0) {
-        // The rate law's strength: the onset waits for DIF eps_0 (without a law DIF = 1).
-        const double dif =
-            law.rate_law == RateLaw::none || !vu
-                ? 1.0
-                : dynamic_increase_factor(law.rate_law, equivalent_strain_rate(e, u, v, vu, vv));
-        // The band width along the crack's normal (the principal direction now).
-        double nx = 1, ny = 0;
-        equivalent_strain(e, u, v, &nx, &ny);
-        double lo = HUGE_VAL, hi = -HUGE_VAL;
-        for (int a : eb_.tri[e]) {
-          const double p = nodes_.x0[a] * nx + nodes_.y0[a] * ny;
-          lo = std::min(lo, p);
-          hi = std::max(hi, p);
-        }
-        const double width = hi - lo;
-        double factor = dif;
-        bool cap = false;
-        if (dif > 1.0) {
-          // eps_f > DIF eps_0 needs DIF^2 < 2 l_ch / w_e: above, a brittle drop.
-          const double most = std::sqrt(2.0 * law.characteristic_length() / width);
-          if (factor > most) factor = most, cap = true;
-        }
-        if (eq > factor * eps_0) {
-          // Onset: the band width and the strength, fixed from now on.
-          width_[e] = width;
-          onset_[e] = factor == 1.0 ? eps_0 : factor * eps_0;
-          eps_f_[e] = std::max(onset_[e],
-                               2.0 * law.fracture_energy / (factor * law.tensile_strength * width));
-          if (cap) ++capped;
-        }
-      }
-      kappa_[e] = eq;
-      if (width_[e] == 0.0) continue;  // below the onset
-      const double w = damage_of(eq, onset_[e], eps_f_[e]);
-      if (w > omega_[e]) {
-        mine.push_back({e, omega_[e], w});
-        omega_[e] = w;
+      principal_strains(n, G11, G22, G12, g1, eq_principal);
+      for (int q = 0; q < n; ++q) {
+        const int e = candidate[q];
+        const Measure& measure = measure_[law_of_[e]];
+        // the plain rule: kappa = max(kappa, eps_eq), eps_eq as equivalent_strain gives it
+        const double eq = measure.rankine
+                              ? rankine_strain({G11[q], G22[q], G12[q]}, g1[q], measure.c)
+                              : eq_principal[q];
+        if (eq > kappa_[e]) raise(e, eq, u, v, vu, vv, mine, capped);
       }
     }
   }
@@ -246,6 +269,51 @@ void TriangleSoftening::update(const double* u, const double* v,
   for (int t = 0; t < teams; ++t)
     grown.insert(grown.end(), parts_[static_cast<std::size_t>(t)].begin(),
                  parts_[static_cast<std::size_t>(t)].end());
+}
+
+void TriangleSoftening::raise(int e, double eq, const double* u, const double* v, const double* vu,
+                              const double* vv, std::vector<DamageStep>& mine, long& capped) {
+  const SofteningLaw& law = laws_[law_of_[e]];
+  const double eps_0 = law.onset_strain();
+  if (width_[e] == 0.0 && eq > eps_0) {
+    // The rate law's strength: the onset waits for DIF eps_0 (without a law DIF = 1).
+    const double dif =
+        law.rate_law == RateLaw::none || !vu
+            ? 1.0
+            : dynamic_increase_factor(law.rate_law, equivalent_strain_rate(e, u, v, vu, vv));
+    // The band width along the crack's normal (the principal direction now).
+    double nx = 1, ny = 0;
+    equivalent_strain(e, u, v, &nx, &ny);
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int a : eb_.tri[e]) {
+      const double p = nodes_.x0[a] * nx + nodes_.y0[a] * ny;
+      lo = std::min(lo, p);
+      hi = std::max(hi, p);
+    }
+    const double width = hi - lo;
+    double factor = dif;
+    bool cap = false;
+    if (dif > 1.0) {
+      // eps_f > DIF eps_0 needs DIF^2 < 2 l_ch / w_e: above, a brittle drop.
+      const double most = std::sqrt(2.0 * law.characteristic_length() / width);
+      if (factor > most) factor = most, cap = true;
+    }
+    if (eq > factor * eps_0) {
+      // Onset: the band width and the strength, fixed from now on.
+      width_[e] = width;
+      onset_[e] = factor == 1.0 ? eps_0 : factor * eps_0;
+      eps_f_[e] =
+          std::max(onset_[e], 2.0 * law.fracture_energy / (factor * law.tensile_strength * width));
+      if (cap) ++capped;
+    }
+  }
+  kappa_[e] = eq;
+  if (width_[e] == 0.0) return;  // below the onset
+  const double w = damage_of(eq, onset_[e], eps_f_[e]);
+  if (w > omega_[e]) {
+    mine.push_back({e, omega_[e], w});
+    omega_[e] = w;
+  }
 }
 
 }  // namespace lsma

@@ -66,6 +66,12 @@ struct SofteningLaw {
   }
 };
 
+/// The Rankine measure's coefficients (a, b) of a law: sigma_1 / E = a tr E_G + b e_1 (see the
+/// top).
+struct RankineCoefficients {
+  double a, b;
+};
+
 /// One triangle's damage growing in an update: omega from `before` to `after`.
 struct DamageStep {
   int triangle;
@@ -113,11 +119,20 @@ class TriangleSoftening {
   const SofteningLaw& law(int e) const { return laws_[law_of_[e]]; }
 
  private:
+  // What the update's strain needs of a law: its measure and the Rankine coefficients.
+  struct Measure {
+    bool rankine;
+    RankineCoefficients c;
+  };
+  // The onset, band width and damage of triangle e at the equivalent strain eq > kappa_e.
+  void raise(int e, double eq, const double* u, const double* v, const double* vu, const double* vv,
+             std::vector<DamageStep>& mine, long& capped);
   const ElementBlocks& eb_;
   const NodeArrays& nodes_;
   std::vector<SofteningLaw> laws_;
-  std::vector<int> law_of_;     // per triangle, index into laws_ (-1: no softening)
-  std::vector<int> softening_;  // the softening triangles, increasing id
+  std::vector<Measure> measure_;  // per law
+  std::vector<int> law_of_;       // per triangle, index into laws_ (-1: no softening)
+  std::vector<int> softening_;    // the softening triangles, increasing id
   std::vector<double> kappa_, omega_, width_, eps_f_;
   std::vector<double> onset_;  // per triangle: the onset strain DIF eps_0, fixed at the onset
   long capped_ = 0;

@@ -20,6 +20,8 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # CHOLMOD (SuiteSparse): the sequentially linear analysis updates its factor after each event.
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(CHOLMOD REQUIRED)
+# zlib (Debian zlib1g-dev): the VTU files' binary arrays are zlib-compressed (output/vtk_xml.hpp).
+find_package(ZLIB REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No floating-point contraction: g++ fuses a * b + c into one FMA wherever the target has FMA
@@ -39,7 +41,7 @@ set_target_properties(lsma_lib PROPERTIES OUTPUT_NAME lsma)
 target_include_directories(lsma_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(lsma_lib PUBLIC LSMA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(lsma_lib PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
-  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX CHOLMOD::CHOLMOD)
+  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX CHOLMOD::CHOLMOD ZLIB::ZLIB)
 add_subdirectory(src/lsma)
 
 # The paper's verification studies: their own library on top of the core one. They find

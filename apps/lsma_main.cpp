@@ -66,8 +66,8 @@ int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::s
                   lc.invariants().size(), lc.rows());
     for (const auto& pr : r.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
     std::printf("wrote %s/summary.json, timeseries.csv%s\n", out_dir.c_str(),
-                r.frames > 0        ? ", lattice.pvd and frames/"
-                : p.deck.output.vtu ? " and lattice.vtu"
+                r.frames > 0        ? ", lattice.pvd, springs.pvd and frames/"
+                : p.deck.output.vtu ? ", lattice.vtu and springs.vtu"
                                     : "");
   }
   return 0;
@@ -120,7 +120,7 @@ int cmd_run(const std::string& deck_path, const std::string& out_dir, bool quiet
     for (const auto& pr : run.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
     std::printf("wrote %s/summary.json%s%s\n", out_dir.c_str(),
                 run.levels.empty() && run.events.empty() ? "" : ", levels.csv",
-                p.deck.output.vtu ? " and lattice.vtu" : "");
+                p.deck.output.vtu ? ", lattice.vtu and springs.vtu" : "");
   }
   return 0;
 }
@@ -248,9 +248,10 @@ int main(int argc, char** argv) {
   std::string deck, out_dir;
   bool quiet = false;
   unsigned seed = 1;
-  auto* run = app.add_subcommand("run",
-                                 "run a deck's analysis; writes DIR/summary.json, DIR/lattice.vtu "
-                                 "(and, dynamic, DIR/timeseries.csv, DIR/lattice.pvd)");
+  auto* run = app.add_subcommand(
+      "run",
+      "run a deck's analysis; writes DIR/summary.json, DIR/lattice.vtu, DIR/springs.vtu "
+      "(and, dynamic, DIR/timeseries.csv, DIR/lattice.pvd)");
   run->add_option("deck", deck, "TOML input deck (see docs/deck.md)")->required();
   run->add_option("--out", out_dir, "output directory (created; files are replaced atomically)")
       ->required();

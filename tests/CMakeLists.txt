@@ -45,6 +45,8 @@ add_executable(lsma_tests
   verify/test_ct.cpp
   verify/test_ct_findings.cpp
   verify/test_fracture_study.cpp
+  output/test_vtu_writer.cpp
+  output/test_vtu_readback.cpp
   examples/test_examples.cpp
 )
 target_link_libraries(lsma_tests PRIVATE lsma_studies GTest::gtest GTest::gtest_main)
@@ -53,6 +55,18 @@ target_compile_definitions(lsma_tests PRIVATE
   LSMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LSMA_EXE="$<TARGET_FILE:lsma>")
 add_dependencies(lsma_tests lsma)
+# The VTU read-back test (output/test_vtu_readback.cpp) reads the files with VTK's own reader
+# through python3-vtk9 (and numpy); without them it is skipped, saying so.
+find_program(LSMA_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(LSMA_PYTHON3)
+  execute_process(COMMAND ${LSMA_PYTHON3} -c "import vtkmodules.vtkIOXML, numpy"
+                  RESULT_VARIABLE lsma_python_vtk OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(LSMA_PYTHON3 AND lsma_python_vtk EQUAL 0)
+  target_compile_definitions(lsma_tests PRIVATE LSMA_PYTHON_VTK="${LSMA_PYTHON3}")
+else()
+  message(STATUS "python3-vtk9 not found: the VTU read-back test will be skipped")
+endif()
 # ctest -j N runs N test processes at once: with OpenMP's default team of one thread per
 # core each, the threads outnumber the cores and every barrier of a step can wait a time
 # slice (a 1e5-step test went from 3 s to 136 s). One thread per test process; the tests of

@@ -158,40 +158,55 @@ TEST_F(Cli, GoodDeckWritesSummaryAndVtu) {
   ASSERT_TRUE(s["probes"].contains("tip_rotation"));
   EXPECT_LT(s["probes"]["tip_rotation"].get<double>(), 0.0);
 
-  ASSERT_TRUE(fs::is_regular_file(out / "lattice.vtu"));
-  const std::string vtu = read_text(out / "lattice.vtu");
-  EXPECT_EQ(vtu.rfind("<?xml", 0), 0u);
-  EXPECT_NE(vtu.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos);
-  EXPECT_EQ(xml_attribute(vtu, "NumberOfPoints"), s["nodes"].get<long long>());
-  EXPECT_EQ(xml_attribute(vtu, "NumberOfCells"), s["springs"].get<long long>());
-  EXPECT_NE(vtu.find("</VTKFile>"), std::string::npos);
+  // The triangles and the springs, binary by default (zlib-compressed appended arrays).
+  for (const char* file : {"lattice.vtu", "springs.vtu"}) {
+    SCOPED_TRACE(file);
+    ASSERT_TRUE(fs::is_regular_file(out / file));
+    const std::string vtu = read_text(out / file);
+    EXPECT_EQ(vtu.rfind("<?xml", 0), 0u);
+    EXPECT_NE(vtu.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos);
+    EXPECT_NE(vtu.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
+    EXPECT_NE(vtu.find("<AppendedData encoding=\"raw\">"), std::string::npos);
+    EXPECT_EQ(xml_attribute(vtu, "NumberOfPoints"), s["nodes"].get<long long>());
+    EXPECT_EQ(xml_attribute(vtu, "NumberOfCells"),
+              s[file == std::string("lattice.vtu") ? "triangles" : "springs"].get<long long>());
+    EXPECT_NE(vtu.find("</VTKFile>"), std::string::npos);
+  }
 
-  // Only the two outputs: no staging files left behind by the atomic writes.
+  // Only the three outputs: no staging files left behind by the atomic writes.
   int files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++files;
-  EXPECT_EQ(files, 2);
+  EXPECT_EQ(files, 3);
 
-  // A real XML parser and a count of the numbers, when python3 is there (stdlib only).
+  // ASCII on request: a real XML parser and a count of the numbers, when python3 is there
+  // (stdlib only).
+  const fs::path ascii = dir_ / "ascii";
+  const CliResult ra =
+      run(deck("ascii.toml", std::string(good_deck) + "[output]\nvtu_format = \"ascii\"\n"), ascii);
+  ASSERT_EQ(ra.exit_code, 0) << ra.err;
   if (python3_available()) {
     const fs::path script = dir_ / "check_vtu.py";
     write_text(script,
                "import sys, xml.etree.ElementTree as ET\n"
                "root = ET.parse(sys.argv[1]).getroot()\n"
+               "corners = int(sys.argv[2])\n"
                "piece = root.find('UnstructuredGrid/Piece')\n"
                "n, m = int(piece.get('NumberOfPoints')), int(piece.get('NumberOfCells'))\n"
                "def count(a): return len(a.text.split())\n"
                "assert count(piece.find('Points/DataArray')) == 3 * n\n"
                "cells = {a.get('Name'): a for a in piece.find('Cells')}\n"
-               "assert count(cells['connectivity']) == 2 * m\n"
+               "assert count(cells['connectivity']) == corners * m\n"
                "assert count(cells['offsets']) == m and count(cells['types']) == m\n"
                "for a in piece.find('PointData'):\n"
                "    assert count(a) == n * int(a.get('NumberOfComponents', '1')), a.get('Name')\n"
                "for a in piece.find('CellData'):\n"
-               "    assert count(a) == m, a.get('Name')\n");
-    EXPECT_EQ(exit_status(std::system(("python3 " + quoted(script.string()) + " " +
-                                       quoted((out / "lattice.vtu").string()))
-                                          .c_str())),
-              0);
+               "    assert count(a) == m * int(a.get('NumberOfComponents', '1')), a.get('Name')\n");
+    for (const auto& [file, corners] : {std::pair{"lattice.vtu", "3"}, {"springs.vtu", "2"}})
+      EXPECT_EQ(exit_status(std::system(("python3 " + quoted(script.string()) + " " +
+                                         quoted((ascii / file).string()) + " " + corners)
+                                            .c_str())),
+                0)
+          << file;
   }
 }
 
@@ -202,6 +217,7 @@ TEST_F(Cli, VtuIsSkippedWhenSwitchedOff) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::is_regular_file(out / "summary.json"));
   EXPECT_FALSE(fs::exists(out / "lattice.vtu"));
+  EXPECT_FALSE(fs::exists(out / "springs.vtu"));
 }
 
 struct BadCliDeck {

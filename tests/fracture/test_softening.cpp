@@ -180,7 +180,8 @@ TEST(SofteningTriangles, UnloadingKeepsTheDamageAndTheSpringsAreTheDamagedAssemb
   // Every spring's triangles have lost omega: the VTU's damage field says so.
   for (int s = 0; s < lat.n_springs(); ++s)
     EXPECT_NEAR(lat.springs.frame_weight[s], 1 - omega, 1e-12);
-  const std::string vtu = lattice_vtu(lat, pl.u.data(), pl.v.data(), pl.phi.data());
+  const std::string vtu =
+      springs_vtu(lat, pl.u.data(), pl.v.data(), pl.phi.data(), VtuFormat::ascii);
   const std::size_t at = vtu.find("Name=\"damage\"");
   ASSERT_NE(at, std::string::npos);
   EXPECT_NEAR(std::stod(vtu.substr(vtu.find('>', at) + 1)), omega, 1e-8);

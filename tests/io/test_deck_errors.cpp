@@ -117,6 +117,14 @@ const std::vector<BadDeck> bad_decks = {
      9,
      7,
      {"output.vtu", "expected true or false"}},
+    {"UnknownVtuFormatIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[output]\n"
+     "vtu_format = \"hdf5\"\n",
+     9,
+     14,
+     {"output.vtu_format", "\"hdf5\" is not one of \"binary\", \"ascii\""}},
     {"FloatCellCountsAreRefused",
      Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"

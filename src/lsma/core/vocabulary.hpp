@@ -171,6 +171,15 @@ struct Vocabulary<NonlinearForces> {
       {{NonlinearForces::element, "element"}, {NonlinearForces::node_frame, "node_frame"}}};
 };
 
+/// How the VTU files store their arrays (output/vtk_xml.hpp): inline ASCII text, or raw binary
+/// appended after the XML, zlib-compressed (VTK's vtkZLibDataCompressor).
+enum class VtuFormat { binary, ascii };
+template <>
+struct Vocabulary<VtuFormat> {
+  static constexpr std::array<Named<VtuFormat>, 2> names{
+      {{VtuFormat::binary, "binary"}, {VtuFormat::ascii, "ascii"}}};
+};
+
 /// The strain a spring's critical strain is compared with (fracture/break_pass.hpp).
 enum class StrainMeasure { normal, principal };
 template <>

@@ -362,6 +362,8 @@ const std::vector<Key<OutputSpec>>& output_keys() {
        {},
        false,
        at_least(1)},
+      {"vtu_format", &OutputSpec::vtu_format,
+       "the VTU files' arrays: binary (appended, zlib-compressed) or ascii"},
   };
   return k;
 }

@@ -223,6 +223,7 @@ struct OutputSpec {
   bool vtu = true;
   long vtu_interval = 0;   // dynamic: steps between VTU frames (0: the final state only)
   long csv_interval = 10;  // dynamic: steps between rows of timeseries.csv
+  VtuFormat vtu_format = VtuFormat::binary;  // the VTU files' arrays: zlib binary or ASCII
 };
 
 struct Deck {

@@ -1,87 +1,126 @@
 #include "lsma/output/vtu_writer.hpp"
 
-#include <cstdio>
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "lsma/core/error.hpp"
 #include "lsma/lattice/spring_measures.hpp"
+#include "lsma/output/vtk_xml.hpp"
 
 namespace lsma {
 
 namespace {
 
-void append_number(std::string& out, double x) {
-  char buf[32];
-  const int n = std::snprintf(buf, sizeof buf, "%.9g ", x);
-  out.append(buf, static_cast<std::size_t>(n));
+constexpr std::uint8_t vtk_line = 3, vtk_triangle = 5;
+
+// The piece's opening, the points at their reference positions, and the cells: `corners`
+// nodes per cell, of VTK type `type`.
+void points_and_cells(VtkXmlFile& f, const NodeArrays& nd, const std::vector<std::int32_t>& conn,
+                      int corners, std::uint8_t type) {
+  const int n = nd.size();
+  const std::size_t m = conn.size() / corners;
+  f.xml() += "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" + std::to_string(n) +
+             "\" NumberOfCells=\"" + std::to_string(m) + "\">\n<Points>\n";
+  std::vector<double> xyz(3 * static_cast<std::size_t>(n), 0.0);
+  for (int a = 0; a < n; ++a) {
+    xyz[3 * a] = nd.x0[a];
+    xyz[3 * a + 1] = nd.y0[a];
+  }
+  f.array("", 3, xyz.data(), xyz.size());
+  f.xml() += "</Points>\n<Cells>\n";
+  f.array("connectivity", 0, conn.data(), conn.size());
+  std::vector<std::int32_t> offsets(m);
+  for (std::size_t c = 0; c < m; ++c) offsets[c] = static_cast<std::int32_t>(corners * (c + 1));
+  f.array("offsets", 0, offsets.data(), m);
+  const std::vector<std::uint8_t> types(m, type);
+  f.array("types", 0, types.data(), m);
+  f.xml() += "</Cells>\n";
 }
 
-void data_array(std::string& out, const char* name, const std::vector<double>& values) {
-  out += "<DataArray type=\"Float64\" Name=\"";
-  out += name;
-  out += "\" format=\"ascii\">\n";
-  for (double x : values) append_number(out, x);
-  out += "\n</DataArray>\n";
+// (a, b, 0) per point.
+std::vector<double> planar_vector(const double* a, const double* b, int n) {
+  std::vector<double> out(3 * static_cast<std::size_t>(n), 0.0);
+  for (int k = 0; k < n; ++k) {
+    out[3 * k] = a[k];
+    out[3 * k + 1] = b[k];
+  }
+  return out;
 }
+
+void close_piece(VtkXmlFile& f) { f.xml() += "</Piece>\n</UnstructuredGrid>\n"; }
 
 }  // namespace
 
-std::string lattice_vtu(const Lattice& lat, const double* u, const double* v, const double* phi) {
-  const int n = lat.n_nodes(), m = lat.n_springs();
-  const auto& nd = lat.nodes;
-  const auto& sp = lat.springs;
-  std::string out;
-  out.reserve(static_cast<std::size_t>(n + m) * 80);
-  out +=
-      "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-      "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\"" +
-      std::to_string(n) + "\" NumberOfCells=\"" + std::to_string(m) + "\">\n";
-  out += "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (int a = 0; a < n; ++a) {
-    append_number(out, nd.x0[a]);
-    append_number(out, nd.y0[a]);
-    out += "0\n";
-  }
-  out += "</DataArray>\n</Points>\n<Cells>\n";
-  out += "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (int s = 0; s < m; ++s) out += std::to_string(sp.i[s]) + " " + std::to_string(sp.j[s]) + "\n";
-  out += "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
-  for (int s = 0; s < m; ++s) out += std::to_string(2 * (s + 1)) + " ";
-  out += "\n</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (int s = 0; s < m; ++s) out += "3 ";  // VTK_LINE
-  out += "\n</DataArray>\n</Cells>\n";
+std::string lattice_vtu(const LatticeFrame& fr, VtuFormat format) {
+  LSMA_REQUIRE(fr.lattice && fr.triangles && fr.u && fr.v && fr.phi, "lattice_vtu: no state");
+  const Lattice& lat = *fr.lattice;
+  const NodeArrays& nd = lat.nodes;
+  const int n = lat.n_nodes(), nt = fr.triangles->size();
+  VtkXmlFile f(format, "UnstructuredGrid");
+  std::vector<std::int32_t> conn(3 * static_cast<std::size_t>(nt));
+  for (int e = 0; e < nt; ++e)
+    for (int k = 0; k < 3; ++k) conn[3 * e + k] = fr.triangles->corners.tri[e][k];
+  points_and_cells(f, nd, conn, 3, vtk_triangle);
 
-  out += "<PointData Vectors=\"displacement\" Scalars=\"rotation\">\n";
-  out +=
-      "<DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" "
-      "format=\"ascii\">\n";
-  for (int a = 0; a < n; ++a) {
-    append_number(out, u[a]);
-    append_number(out, v[a]);
-    out += "0\n";
+  const TriangleFields tf =
+      triangle_fields(*fr.triangles, nd, fr.u, fr.v, fr.corotated, fr.triangle_weight);
+  const bool velocity = fr.vu && fr.vv && fr.vphi;
+  f.xml() += "<PointData Vectors=\"displacement\" Scalars=\"damage_fraction\">\n";
+  const std::vector<double> d = planar_vector(fr.u, fr.v, n);
+  f.array("displacement", 3, d.data(), d.size());
+  f.array("rotation", 1, fr.phi, n);
+  if (velocity) {
+    const std::vector<double> vel = planar_vector(fr.vu, fr.vv, n);
+    f.array("velocity", 3, vel.data(), vel.size());
+    f.array("angular_velocity", 1, fr.vphi, n);
   }
-  out += "</DataArray>\n";
-  data_array(out, "rotation", std::vector<double>(phi, phi + n));
-  data_array(out, "mass", nd.mass);
-  out += "</PointData>\n<CellData Scalars=\"normal_strain\">\n";
+  f.array("damage_fraction", 1, tf.point_damage.data(), n);
+  f.array("mass", 1, nd.mass.data(), n);
+  f.xml() += "</PointData>\n<CellData Tensors=\"stress\" Scalars=\"damage\">\n";
+  f.array("strain", 9, tf.strain.data(), tf.strain.size());
+  f.array("stress", 9, tf.stress.data(), tf.stress.size());
+  f.array("damage", 1, tf.damage.data(), tf.damage.size());
+  f.xml() += "</CellData>\n";
+  close_piece(f);
+  return f.finish();
+}
+
+std::string springs_vtu(const Lattice& lat, const double* u, const double* v, const double* phi,
+                        VtuFormat format) {
+  const int n = lat.n_nodes(), m = lat.n_springs();
+  const auto& sp = lat.springs;
+  VtkXmlFile f(format, "UnstructuredGrid");
+  std::vector<std::int32_t> conn(2 * static_cast<std::size_t>(m));
+  for (int s = 0; s < m; ++s) {
+    conn[2 * s] = sp.i[s];
+    conn[2 * s + 1] = sp.j[s];
+  }
+  points_and_cells(f, lat.nodes, conn, 2, vtk_line);
+  f.xml() += "<PointData Vectors=\"displacement\" Scalars=\"rotation\">\n";
+  const std::vector<double> d = planar_vector(u, v, n);
+  f.array("displacement", 3, d.data(), d.size());
+  f.array("rotation", 1, phi, n);
+  f.xml() += "</PointData>\n<CellData Scalars=\"normal_strain\">\n";
   const SpringMeasures sm = spring_measures(lat, u, v, phi);
-  data_array(out, "normal_strain", sm.normal_strain);
-  data_array(out, "shear_strain", sm.shear_strain);
-  data_array(out, "normal_force", sm.normal_force);
-  data_array(out, "shear_force", sm.shear_force);
-  data_array(out, "moment_i", sm.moment_i);
+  f.array("normal_strain", 1, sm.normal_strain.data(), m);
+  f.array("shear_strain", 1, sm.shear_strain.data(), m);
+  f.array("normal_force", 1, sm.normal_force.data(), m);
+  f.array("shear_force", 1, sm.shear_force.data(), m);
+  f.array("moment_i", 1, sm.moment_i.data(), m);
   std::vector<double> broken(m);
   for (int s = 0; s < m; ++s) broken[s] = sp.state[s] == SpringState::broken ? 1.0 : 0.0;
-  data_array(out, "broken", broken);
+  f.array("broken", 1, broken.data(), m);
   // The share of its stiffness a spring has lost: 1 broken, 1 - (mean 1 - omega of its
   // triangles) where they soften (fracture/softening.hpp), else 0.
   std::vector<double> damage(broken);
   if (!sp.frame_weight.empty())
     for (int s = 0; s < m; ++s)
       if (!broken[s]) damage[s] = 1.0 - sp.frame_weight[s];
-  data_array(out, "damage", damage);
-  out += "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
-  return out;
+  f.array("damage", 1, damage.data(), m);
+  f.xml() += "</CellData>\n";
+  close_piece(f);
+  return f.finish();
 }
 
 }  // namespace lsma

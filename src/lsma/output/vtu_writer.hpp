@@ -1,14 +1,37 @@
-// VTK XML UnstructuredGrid (.vtu, ASCII) of the lattice: one point per lattice point with
-// displacement (u, v, 0) and rotation phi, one line cell per spring with its strains,
-// forces and state. ParaView opens it; "Warp By Vector" on displacement shows the shape.
+// The VTU files of a lattice state (VTK XML UnstructuredGrid; docs/deck.md, "Outputs"), both
+// with one point per lattice point at its reference position (z = 0) and the point data
+// displacement (u, v, 0) and rotation phi, so that ParaView's "Warp By Vector" on
+// displacement shows either deformed:
+//  - lattice_vtu: the triangles (VTK_TRIANGLE) with their strain and stress tensors and
+//    damage (output/triangle_fields.hpp), and per point also the velocity (dynamic runs),
+//    the damage fraction and the mass;
+//  - springs_vtu: one line cell (VTK_LINE) per spring with its strains, forces and state.
+// The arrays are ASCII or zlib-compressed appended binary (output/vtk_xml.hpp).
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "lsma/core/vocabulary.hpp"
 #include "lsma/lattice/lattice.hpp"
+#include "lsma/output/triangle_fields.hpp"
 
 namespace lsma {
 
-std::string lattice_vtu(const Lattice& lat, const double* u, const double* v, const double* phi);
+/// What a frame of the triangles shows: the lattice's points, the state (u, v, phi) and, for
+/// dynamic runs, the velocities (vu, vv, vphi; null: no velocity array).
+struct LatticeFrame {
+  const Lattice* lattice = nullptr;
+  const FrameTriangles* triangles = nullptr;
+  const double *u = nullptr, *v = nullptr, *phi = nullptr;
+  const double *vu = nullptr, *vv = nullptr, *vphi = nullptr;
+  bool corotated = false;                                // triangle_fields' frame
+  const std::vector<double>* triangle_weight = nullptr;  // 1 - damage per triangle, or null
+};
+
+std::string lattice_vtu(const LatticeFrame& frame, VtuFormat format);
+
+std::string springs_vtu(const Lattice& lat, const double* u, const double* v, const double* phi,
+                        VtuFormat format);
 
 }  // namespace lsma

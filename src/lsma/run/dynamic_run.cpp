@@ -18,6 +18,7 @@
 #include "lsma/io/atomic_file.hpp"
 #include "lsma/mapping/element_blocks.hpp"
 #include "lsma/output/vtu_writer.hpp"
+#include "lsma/run/vtu_frame.hpp"
 
 namespace lsma {
 
@@ -127,16 +128,40 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     if (ec) throw InputError(out_dir + ": cannot create output directory: " + ec.message());
     csv.emplace((std::filesystem::path(out_dir) / "timeseries.csv").string(), p.deck.probes);
   }
-  std::vector<std::pair<double, std::string>> frames;
+  std::vector<std::pair<double, std::string>> frames, spring_frames;
   const auto& nd = p.lattice.nodes;
+  // A state's two VTU files (output/vtu_writer.hpp): the triangles with their fields and the
+  // nodes' velocities, strains measured in the triangles' co-rotated frames where the forces
+  // are objective (fracture: node frames); and the springs.
+  const FrameTriangles frame_tris = files && out.vtu ? frame_triangles(p) : FrameTriangles{};
+  auto write_state = [&](const std::string& triangles, const std::string& springs) {
+    const LatticeFrame f{.lattice = &p.lattice,
+                         .triangles = &frame_tris,
+                         .u = nd.u.data(),
+                         .v = nd.v.data(),
+                         .phi = nd.phi.data(),
+                         .vu = sim.velocity(0).data(),
+                         .vv = sim.velocity(1).data(),
+                         .vphi = sim.velocity(2).data(),
+                         .corotated = fracture.has_value(),
+                         .triangle_weight = fracture ? &fracture->triangle_weights() : nullptr};
+    write_file_atomically((std::filesystem::path(out_dir) / triangles).string(),
+                          lattice_vtu(f, out.vtu_format));
+    write_file_atomically(
+        (std::filesystem::path(out_dir) / springs).string(),
+        springs_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data(), out.vtu_format));
+  };
   auto write_frame = [&](long step) {
-    char name[64];
+    char name[64], springs[64];
     std::snprintf(name, sizeof name, "frames/lattice_%07ld.vtu", step);
-    write_file_atomically((std::filesystem::path(out_dir) / name).string(),
-                          lattice_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data()));
+    std::snprintf(springs, sizeof springs, "frames/springs_%07ld.vtu", step);
+    write_state(name, springs);
     frames.emplace_back(sim.time(), name);
+    spring_frames.emplace_back(sim.time(), springs);
     write_file_atomically((std::filesystem::path(out_dir) / "lattice.pvd").string(),
                           pvd_index(frames));
+    write_file_atomically((std::filesystem::path(out_dir) / "springs.pvd").string(),
+                          pvd_index(spring_frames));
   };
 
   // Force probes read the integrator's forces: f_int and the driven DOFs' reactions.
@@ -248,9 +273,7 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
   if (fracture) r.breaks = fracture->log();
   r.seconds = seconds_since(t_start);
   if (!files) return r;  // a study's run: the caller reads the result
-  if (out.vtu && !series)
-    write_file_atomically((std::filesystem::path(out_dir) / "lattice.vtu").string(),
-                          lattice_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data()));
+  if (out.vtu && !series) write_state("lattice.vtu", "springs.vtu");
   if (fracture)
     write_file_atomically((std::filesystem::path(out_dir) / "breaks.csv").string(),
                           break_log_csv(fracture->log()));

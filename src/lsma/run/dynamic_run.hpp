@@ -1,8 +1,10 @@
 // A dynamic analysis of a problem (analysis type "dynamic"): Beeman time stepping to
 // end_time with the deck's loads, supports and motions, and its outputs:
 //   DIR/timeseries.csv   energies, balance and probes every csv_interval steps
-//   DIR/frames/*.vtu     lattice states every vtu_interval steps, indexed by DIR/lattice.pvd
-//                        (vtu_interval = 0: only the final state, as DIR/lattice.vtu)
+//   DIR/frames/*.vtu     lattice states every vtu_interval steps: the triangles
+//                        (lattice_*.vtu, indexed by DIR/lattice.pvd) and the springs
+//                        (springs_*.vtu, by DIR/springs.pvd); vtu_interval = 0: only the
+//                        final state, as DIR/lattice.vtu and DIR/springs.vtu
 //   DIR/breaks.csv       with [fracture]: every broken spring
 //   DIR/summary.json     counts, resolved deck, time step and its limit, why the run stopped
 //                        (end_time or a [[stop]] rule), final energies, the ledger's checks

@@ -16,6 +16,7 @@
 #include "lsma/mapping/element_blocks.hpp"
 #include "lsma/output/vtu_writer.hpp"
 #include "lsma/run/probes.hpp"
+#include "lsma/run/vtu_frame.hpp"
 #include "lsma/statics/load_stepping.hpp"
 #include "lsma/statics/sequentially_linear.hpp"
 
@@ -204,6 +205,7 @@ void run_sequential(Problem& p, StaticRun& run, std::optional<Fracture>& fractur
   run.sequential =
       run_sequentially_linear(p.lattice, p.bc, *fracture, law_of_triangle, options, observer);
   run.stopped_by = run.stop_rule >= 0 ? stops[run.stop_rule].name : run.sequential->ended_by;
+  run.triangle_weights = fracture->triangle_weights();
   run.solution.u = p.lattice.nodes.u;
   run.solution.v = p.lattice.nodes.v;
   run.solution.phi = p.lattice.nodes.phi;
@@ -329,9 +331,22 @@ nlohmann::json run_summary(const Problem& p, const StaticRun& run) {
 void write_static_outputs(const std::string& dir, Problem& p, const StaticRun& run) {
   const auto t0 = std::chrono::steady_clock::now();
   OutputDir out(dir);
-  if (p.deck.output.vtu)
-    out.add("lattice.vtu", lattice_vtu(p.lattice, run.solution.u.data(), run.solution.v.data(),
-                                       run.solution.phi.data()));
+  if (p.deck.output.vtu) {
+    // The strains in the triangles' co-rotated frames where the forces are objective
+    // (nonlinear), in the global frame for the linear springs (output/triangle_fields.hpp).
+    const FrameTriangles tris = frame_triangles(p);
+    const StaticSolution& x = run.solution;
+    LatticeFrame f{.lattice = &p.lattice,
+                   .triangles = &tris,
+                   .u = x.u.data(),
+                   .v = x.v.data(),
+                   .phi = x.phi.data()};
+    f.corotated = p.deck.analysis.kind == AnalysisSpec::Kind::nonlinear;
+    if (!run.triangle_weights.empty()) f.triangle_weight = &run.triangle_weights;
+    const VtuFormat format = p.deck.output.vtu_format;
+    out.add("lattice.vtu", lattice_vtu(f, format));
+    out.add("springs.vtu", springs_vtu(p.lattice, x.u.data(), x.v.data(), x.phi.data(), format));
+  }
   if (!run.events.empty()) {
     std::string csv =
         "event,load_factor,kind,element,tooth,threshold,broken,damaged,released,external_work,"

@@ -34,8 +34,9 @@ struct StaticRun {
   StaticSolution solution;
   std::optional<SequentialResult> sequential;  // sequentially linear analysis
   std::vector<EventLevel> events;              // its events
-  std::string stopped_by;                      // its end: a [[stop]] rule's name, or the reason
-  int stop_rule = -1;                          // index into the deck's stops, -1: none
+  std::vector<double> triangle_weights;  // its triangles' stiffness left: 1 - omega, 0 released
+  std::string stopped_by;                // its end: a [[stop]] rule's name, or the reason
+  int stop_rule = -1;                    // index into the deck's stops, -1: none
   std::optional<RelaxationResult> relaxation;  // when solved by dynamic relaxation
   std::vector<LoadLevel> levels;               // nonlinear analysis
   std::vector<ProbeValue> probes;
@@ -57,7 +58,7 @@ StaticRun run_static(Problem& problem, const LevelCallback& on_level = {});
 nlohmann::json run_summary(const Problem& problem, const StaticRun& run);
 
 /// Writes DIR/summary.json, DIR/levels.csv (nonlinear, sequentially linear), DIR/breaks.csv
-/// (sequentially linear) and (if enabled) DIR/lattice.vtu,
+/// (sequentially linear) and (if enabled) DIR/lattice.vtu and DIR/springs.vtu,
 /// after everything succeeded.
 void write_static_outputs(const std::string& dir, Problem& problem, const StaticRun& run);
 

@@ -4,10 +4,12 @@
 //   lsma audit DECK              does the spring network reproduce the FE stiffness?
 //   lsma verify [STUDY...] --out DIR   the paper's verification studies -> DIR/report.md
 //   lsma crack DIR [options]     the causal crack-tip tracker on a fracture run's output
+#include <omp.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,26 +24,41 @@
 #include "lsma/run/crack_report.hpp"
 #include "lsma/run/dynamic_run.hpp"
 #include "lsma/run/problem.hpp"
+#include "lsma/run/run_control.hpp"
 #include "lsma/run/static_run.hpp"
 #include "lsma/verify/plot_script.hpp"
 #include "lsma/verify/studies.hpp"
 
 namespace {
 
-// Progress of a long run on stderr: rewritten in place on a terminal; in a log (not a
-// terminal) one line per tenth of the run, so that it does not flood.
+// Progress of a dynamic run on stderr (stdout keeps the result): rewritten in place (`\r`)
+// on a terminal; anywhere else (a file, a pipe, a captured log) whole lines, one when a tenth
+// of the run has passed or 10 s since the last line, and the last, so that a log reads line by
+// line and does not flood.
 lsma::ProgressFn progress_printer() {
+  struct State {
+    long tenth = -1;
+    std::chrono::steady_clock::time_point last{};
+  };
   const bool tty = ::isatty(2);
-  auto last_tenth = std::make_shared<long>(-1);
-  return [tty, last_tenth](const lsma::ProgressInfo& p) {
+  auto state = std::make_shared<State>();
+  return [tty, state](const lsma::ProgressInfo& p) {
     const double pct = 100.0 * p.step / std::max(1L, p.total_steps);
-    char line[160];
-    std::snprintf(line, sizeof line, "[%5.1f%%] step %ld/%ld  %.3g steps/s  %.0f s left", pct,
-                  p.step, p.total_steps, p.steps_per_second, p.seconds_left);
+    char line[200];
+    int n = std::snprintf(line, sizeof line, "[%5.1f%%] step %ld/%ld  %.3g steps/s  %.0f s left",
+                          pct, p.step, p.total_steps, p.steps_per_second, p.seconds_left);
+    if (p.broken >= 0) n += std::snprintf(line + n, sizeof line - n, "  broken %ld", p.broken);
+    std::snprintf(line + n, sizeof line - n, "  |balance|/work %.1e", p.balance_ratio);
+    const bool last = p.last;  // a stop rule may end the run before total_steps
     if (tty) {
-      std::fprintf(stderr, "\r%s\033[K%s", line, p.step == p.total_steps ? "\n" : "");
-    } else if (const long tenth = static_cast<long>(pct / 10.0); tenth > *last_tenth) {
-      *last_tenth = tenth;
+      std::fprintf(stderr, "\r%s\033[K%s", line, last ? "\n" : "");
+      return;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    const long tenth = static_cast<long>(pct / 10.0);
+    if (tenth > state->tenth || now - state->last >= std::chrono::seconds(10) || last) {
+      state->tenth = tenth;
+      state->last = now;
       std::fprintf(stderr, "%s\n", line);
     }
   };
@@ -73,8 +90,9 @@ int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::s
   return 0;
 }
 
-int cmd_run(const std::string& deck_path, const std::string& out_dir, bool quiet) {
-  lsma::Problem p = lsma::build_problem(lsma::read_deck(deck_path));
+int cmd_run(const std::string& deck_path, const std::string& out_dir, bool quiet,
+            const std::vector<std::string>& overrides) {
+  lsma::Problem p = lsma::build_problem(lsma::read_deck(deck_path, overrides));
   if (p.deck.analysis.kind == lsma::AnalysisSpec::Kind::dynamic)
     return cmd_run_dynamic(p, deck_path, out_dir, quiet);
   const lsma::StaticRun run = lsma::run_static(p);
@@ -241,6 +259,8 @@ int cmd_crack(const CrackArgs& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // First, before any OpenMP call: the runtime reads its wait policy when it starts.
+  lsma::passive_wait_by_default(argv);
   CLI::App app{"lsma: lattice spring model with angle springs (Wang et al., TAFM 2020)"};
   app.set_version_flag("--version", std::string("lsma ") + LSMA_VERSION);
   app.require_subcommand(1);
@@ -256,6 +276,16 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "output directory (created; files are replaced atomically)")
       ->required();
   run->add_flag("--quiet,-q", quiet, "print nothing on success");
+  std::string threads;
+  const std::string threads_help =
+      "OpenMP threads (default: OMP_NUM_THREADS, else one per core); idle threads wait "
+      "passively unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set";
+  auto* run_threads = run->add_option("--threads", threads, threads_help);
+  std::vector<std::string> overrides;
+  run->add_option("--set", overrides,
+                  "section.key=VALUE (repeatable): a deck value as if written in the deck, VALUE "
+                  "in TOML (strings quoted); [[material]] etc. by number from 1: material.2.E=3e10")
+      ->allow_extra_args(false);
 
   auto* audit =
       app.add_subcommand("audit", "check that the springs reproduce K*delta of the FE model");
@@ -271,6 +301,7 @@ int main(int argc, char** argv) {
   verify->add_option("studies", names, "studies to run:" + study_list);
   verify->add_option("--out", verify_out, "output directory")->capture_default_str();
   verify->add_flag("--quiet,-q", quiet, "no progress lines");
+  auto* verify_threads = verify->add_option("--threads", threads, threads_help);
 
   CrackArgs crack_args;
   auto* crack = app.add_subcommand(
@@ -312,8 +343,10 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
+    if (run_threads->count() + verify_threads->count() > 0)
+      omp_set_num_threads(lsma::parse_threads(threads));
     if (*crack) return cmd_crack(crack_args);
-    if (*run) return cmd_run(deck, out_dir, quiet);
+    if (*run) return cmd_run(deck, out_dir, quiet, overrides);
     if (*audit) return cmd_audit(deck, seed);
     if (*verify) {
       lsma::run_studies(names, verify_out, [&](const std::string& line) {

@@ -1,7 +1,9 @@
 #include "lsma/io/deck.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -948,7 +950,81 @@ std::vector<DeckSection> deck_sections() {
   };
 }
 
-Deck parse_deck(const std::string& toml_text, const std::string& path) {
+namespace {
+
+// --- --set overrides (read_deck) ---------------------------------------------------------
+
+// Moves the override's values into the deck's table: tables are merged key by key, an array
+// of tables is entered by the number of one of its tables (from 1), and anything else replaces
+// the deck's value. The nodes are moved, not copied, because toml++ copies no source region:
+// a moved node keeps the option as its source, and source_pos reports it as the option.
+// Whether a top-level key is an array of tables ([[material]], ...): its row's doc says so.
+bool is_table_array(const std::string& key) {
+  for (const auto& k : top_keys())
+    if (k.name == key) return k.doc.substr(0, 2) == "[[";
+  return false;
+}
+
+void merge_override(toml::table& deck, toml::table& set, const std::string& path,
+                    const SourcePos& option) {
+  for (auto&& [key, value] : set) {
+    const std::string name =
+        path.empty() ? std::string(key.str()) : path + "." + std::string(key.str());
+    toml::node* target = deck.get(key.str());
+    toml::table* sub = value.as_table();
+    if (sub && target && target->is_table()) {
+      merge_override(*target->as_table(), *sub, name, option);
+    } else if (sub && target && target->is_array_of_tables()) {
+      toml::array& list = *target->as_array();
+      const std::string range = "1 to " + std::to_string(list.size());
+      for (auto&& [index, entry] : *sub) {
+        const std::string k(index.str());
+        char* end = nullptr;
+        const long n = std::strtol(k.c_str(), &end, 10);
+        if (k.empty() || *end != '\0' || !std::isdigit(static_cast<unsigned char>(k[0])))
+          throw InputError(option, "key '" + name + "." + k + "': [[" + name +
+                                       "]] is an array of tables: give the number of one (" +
+                                       range + "), as in " + name + ".1." + k);
+        if (n < 1 || n > static_cast<long>(list.size()))
+          throw InputError(option, "key '" + name + "." + k + "': the deck has " +
+                                       std::to_string(list.size()) + " [[" + name + "]] table" +
+                                       (list.size() == 1 ? "" : "s") + " (" + range +
+                                       "); --set changes one, it makes none");
+        toml::table* element = list[static_cast<std::size_t>(n - 1)].as_table();
+        if (!entry.is_table())
+          throw InputError(option, "key '" + name + "." + k + "': a table of [[" + name +
+                                       "]] is replaced key by key: give " + name + "." + k +
+                                       ".KEY=VALUE");
+        merge_override(*element, *entry.as_table(), name + "[" + k + "]", option);
+      }
+    } else if (sub && !target && path.empty() && is_table_array(name)) {
+      throw InputError(option, "key '" + name + "': the deck has no [[" + name +
+                                   "]] table; --set changes one, it makes none");
+    } else {
+      deck.insert_or_assign(toml::key(key), std::move(value));
+    }
+  }
+}
+
+void apply_override(toml::table& deck, const std::string& text) {
+  const SourcePos option{"--set " + text, 0, 0};
+  if (text.find('=') == std::string::npos)
+    throw InputError(option, "expected section.key=value (a TOML value; no '=' given)");
+  toml::table set;
+  try {
+    set = toml::parse(text, option.file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(option, "expected section.key=value with a TOML value (" +
+                                 std::string(e.description()) +
+                                 "; a string is quoted: analysis.type=\"dynamic\")");
+  }
+  merge_override(deck, set, "", option);
+}
+
+}  // namespace
+
+Deck parse_deck(const std::string& toml_text, const std::string& path,
+                const std::vector<std::string>& overrides) {
   toml::table tbl;
   try {
     tbl = toml::parse(toml_text, path);
@@ -956,8 +1032,10 @@ Deck parse_deck(const std::string& toml_text, const std::string& path) {
     throw InputError(source_pos(path, e.source()),
                      "TOML syntax error: " + std::string(e.description()));
   }
+  for (const std::string& o : overrides) apply_override(tbl, o);
   Deck deck;
   deck.path = path;
+  deck.overrides = overrides;
   const TomlTable root(tbl, path, "");
   read_keys(root, top_keys(), "", deck);
   read_model(root, deck);  // first: the plane state decides the admissible nu
@@ -980,12 +1058,12 @@ Deck parse_deck(const std::string& toml_text, const std::string& path) {
   return deck;
 }
 
-Deck read_deck(const std::string& path) {
+Deck read_deck(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(SourcePos{path, 0, 0}, "cannot open deck file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_deck(text.str(), path);
+  return parse_deck(text.str(), path, overrides);
 }
 
 nlohmann::json Deck::resolved() const {

@@ -228,6 +228,7 @@ struct OutputSpec {
 
 struct Deck {
   std::string path;  // the deck file, for messages ("<built-in>" for code-made decks)
+  std::vector<std::string> overrides;  // the --set options applied, as given (echoed in summary)
   std::string title;
   ElementModel model = ElementModel::lsma;
   PlaneState plane = PlaneState::stress;
@@ -252,10 +253,19 @@ struct Deck {
 /// Reads and checks a deck. Throws InputError "file:line:col: key '...': ..." for TOML
 /// syntax errors, unknown keys, wrong types, out-of-range values, missing required keys
 /// and references to undefined names that can be checked without the mesh.
-Deck read_deck(const std::string& path);
+///
+/// `overrides` are `lsma run --set` options, "section.key=value" with a TOML value, applied in
+/// order to the parsed TOML before it is read, as if written in the deck: the same checks
+/// hold, and a refusal of an overridden value names the option instead of a line of the file
+/// ("--set model.thickness=-1: key 'model.thickness': must be > 0 (got -1)"). The key is a
+/// TOML dotted key; the k-th table of an array of tables ([[material]], [[load]], ...) is
+/// addressed by its number as the deck's messages count it, from 1: material.2.E = the E of
+/// the second [[material]]. A new table of such an array cannot be made by an override.
+Deck read_deck(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// Same, from TOML text (path is used in messages and to resolve relative mesh files).
-Deck parse_deck(const std::string& toml_text, const std::string& path);
+Deck parse_deck(const std::string& toml_text, const std::string& path,
+                const std::vector<std::string>& overrides = {});
 
 /// A [[stop]] rule as the resolved deck echoes it: its name and its criterion's keys.
 nlohmann::json stop_json(const StopSpec& s);

@@ -5,6 +5,9 @@
 namespace lsma {
 
 SourcePos source_pos(const std::string& file, const toml::source_region& r) {
+  // A value of another source than the file is a --set option's (io/deck.hpp): the option
+  // names itself, a line and column of its text would only mislead.
+  if (r.path && !r.path->empty() && *r.path != file) return SourcePos{*r.path, 0, 0};
   return SourcePos{file, static_cast<std::size_t>(r.begin.line),
                    static_cast<std::size_t>(r.begin.column)};
 }

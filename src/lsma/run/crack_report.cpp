@@ -81,7 +81,18 @@ CrackReport crack_report(const std::string& dir, TrackerOptions options) {
     throw InputError(summary_path.string() +
                      ": no string `deck_file` (written by `lsma run` since the crack tracker)");
   const std::string deck_file = summary["deck_file"].get<std::string>();
-  const Problem p = build_problem(read_deck(deck_file));
+  // The run's --set options, so that the lattice is the run's (absent before they existed).
+  std::vector<std::string> overrides;
+  if (summary.contains("overrides")) {
+    if (!summary["overrides"].is_array())
+      throw InputError(summary_path.string() + ": `overrides` is not an array of strings");
+    for (const auto& o : summary["overrides"]) {
+      if (!o.is_string())
+        throw InputError(summary_path.string() + ": `overrides` is not an array of strings");
+      overrides.push_back(o.get<std::string>());
+    }
+  }
+  const Problem p = build_problem(read_deck(deck_file, overrides));
   const TriMesh& mesh = p.mesh;
   const Lattice& lat = p.lattice;
   const int nodes = count_of(summary, "nodes", summary_path.string());

@@ -229,9 +229,11 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
 
   // The ledger's invariants at every output step (the rows of timeseries.csv), also for a
   // study's run that writes no files.
+  double balance_ratio = 0;  // of the last row, for the progress line
   auto output_row = [&](long step) {
     const EnergyLedger e = sim.energy();
     r.ledger_check.observe(e);
+    if (r.ledger_check.scale() > 0) balance_ratio = std::abs(e.balance()) / r.ledger_check.scale();
     if (!csv && !probe_stops) return;
     const std::vector<ProbeValue> values = probes_now();
     if (csv) csv->row(step, e, values);
@@ -260,7 +262,7 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
     if (progress && (seconds_since(t_report) > 0.5 || last)) {
       t_report = std::chrono::steady_clock::now();
       const double rate = k / std::max(1e-9, seconds_since(t_loop));
-      progress({k, total, rate, (total - k) / rate});
+      progress({k, total, rate, (total - k) / rate, fracture ? broken : -1, balance_ratio, last});
     }
   }
   if (csv) csv->close();

@@ -28,8 +28,13 @@ namespace lsma {
 struct ProgressInfo {
   long step = 0, total_steps = 0;
   double steps_per_second = 0, seconds_left = 0;
+  long broken = -1;  // springs broken by their strain so far (-1: no [fracture])
+  // |energy balance| / W at the last row of timeseries.csv, W the ledger's energy scale
+  // (the largest |external work| so far, or the initial energy): the ratio its 1 % rule bounds.
+  double balance_ratio = 0;
+  bool last = false;  // the run has ended (at end_time or by a stop rule): the final call
 };
-/// Called about twice a second of wall time, and once at the end.
+/// Called about twice a second of wall time, and once at the end (with last set).
 using ProgressFn = std::function<void(const ProgressInfo&)>;
 
 /// Called after every step with the integrator (its time, step count, energies, forces); for

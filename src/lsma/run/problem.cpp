@@ -142,6 +142,7 @@ nlohmann::json summary_header(const Problem& p) {
   if (!p.deck.path.empty() && p.deck.path.front() != '<')
     j["deck_file"] = std::filesystem::absolute(p.deck.path).lexically_normal().string();
   j["threads"] = omp_get_max_threads();
+  j["overrides"] = p.deck.overrides;  // lsma run --set, as given, applied in this order
   j["nodes"] = p.lattice.n_nodes();
   j["springs"] = p.lattice.n_springs();
   j["triangles"] = p.mesh.n_tris();

@@ -19,8 +19,10 @@ add_executable(lsma_tests
   run/test_force_probes.cpp
   run/test_stop_rules.cpp
   io/test_deck_errors.cpp
+  io/test_deck_overrides.cpp
   cli/test_cli.cpp
   cli/test_crack_cli.cpp
+  cli/test_run_control.cpp
   bc/test_time_function.cpp
   bc/test_edge_loads.cpp
   dynamics/test_explicit_dynamics.cpp

@@ -16,3 +16,6 @@ add_executable(lsma_bench_sequentially_linear bench_sequentially_linear.cpp)
 target_link_libraries(lsma_bench_sequentially_linear PRIVATE lsma_lib benchmark::benchmark)
 set_target_properties(lsma_bench_sequentially_linear PROPERTIES RUNTIME_OUTPUT_DIRECTORY
   ${CMAKE_BINARY_DIR}/bench)
+add_executable(lsma_bench_threads bench_threads.cpp)
+target_link_libraries(lsma_bench_threads PRIVATE lsma_lib benchmark::benchmark)
+set_target_properties(lsma_bench_threads PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -1,6 +1,6 @@
 // Run control of a program that steps the lattice with OpenMP threads: how its idle threads
-// wait, and how many there are (`lsma run --threads N`, docs/dynamics.md "Threads and the wait
-// policy").
+// wait, and how many there are (`lsma run --threads N`, docs/deck.md "Running: threads, overrides,
+// progress").
 //
 // Why a wait policy: at a barrier libgomp lets a thread spin GOMP_SPINCOUNT = 300 000 times
 // before it sleeps. A dynamic step has a few barriers; when another process keeps the cores

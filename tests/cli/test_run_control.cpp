@@ -166,7 +166,7 @@ TEST_F(RunControl, OpenMpStartsPassiveWhenTheUserChoseNoPolicy) {
   const auto spins = spin_counts(r.err);
   ASSERT_EQ(spins.size(), 2u) << r.err;
   EXPECT_EQ(spins[1], "0");
-  EXPECT_TRUE(fs::is_regular_file(out / "summary.json"));
+  EXPECT_EQ(summary(out)["wait_policy"], "passive (lsma's default)");
 }
 
 // A policy the user set is kept, and the program starts once.
@@ -176,12 +176,15 @@ TEST_F(RunControl, TheUsersWaitPolicyIsKept) {
   const struct {
     const char* env;
     const char* spins;
-  } cases[] = {{"-u GOMP_SPINCOUNT OMP_WAIT_POLICY=active", "30000000000"},
-               {"-u OMP_WAIT_POLICY GOMP_SPINCOUNT=1234", "1234"}};
+    const char* policy;
+  } cases[] = {
+      {"-u GOMP_SPINCOUNT OMP_WAIT_POLICY=active", "30000000000", "OMP_WAIT_POLICY=active"},
+      {"-u OMP_WAIT_POLICY GOMP_SPINCOUNT=1234", "1234", "GOMP_SPINCOUNT=1234"}};
   for (const auto& c : cases) {
     const CliResult r = lsma(args, std::string(c.env) + " OMP_DISPLAY_ENV=verbose");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(spin_counts(r.err), std::vector<std::string>{c.spins}) << c.env << "\n" << r.err;
+    EXPECT_EQ(summary(out)["wait_policy"], c.policy);
   }
 }
 

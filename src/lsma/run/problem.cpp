@@ -14,6 +14,7 @@
 #include "lsma/mesh/gmsh_reader.hpp"
 #include "lsma/mesh/node_sets.hpp"
 #include "lsma/mesh/structured_mesh.hpp"
+#include "lsma/run/run_control.hpp"
 
 namespace lsma {
 
@@ -142,6 +143,7 @@ nlohmann::json summary_header(const Problem& p) {
   if (!p.deck.path.empty() && p.deck.path.front() != '<')
     j["deck_file"] = std::filesystem::absolute(p.deck.path).lexically_normal().string();
   j["threads"] = omp_get_max_threads();
+  j["wait_policy"] = wait_policy();   // of the OpenMP runtime (run/run_control.hpp)
   j["overrides"] = p.deck.overrides;  // lsma run --set, as given, applied in this order
   j["nodes"] = p.lattice.n_nodes();
   j["springs"] = p.lattice.n_springs();

@@ -272,4 +272,32 @@ TEST_F(RunControl, ProgressIsWholeLinesWithBrokenSpringsAndBalanceOffATerminal) 
   EXPECT_TRUE(fs::is_regular_file(out / "crack.json"));
 }
 
+// On a terminal (a pseudo-terminal of script(1), util-linux) the line is rewritten in place:
+// a carriage return before it, an erase to the end of the line after it, and a newline after
+// the last; the same run into a file has neither.
+TEST_F(RunControl, ProgressIsRewrittenInPlaceOnATerminal) {
+  if (exit_status(std::system("script --version >/dev/null 2>&1")) != 0)
+    GTEST_SKIP() << "no script(1) to give the program a terminal";
+  const fs::path step = fs::path(LSMA_SOURCE_DIR) / "examples" / "step_load" / "step_load.toml";
+  const fs::path out = dir_ / "out", typescript = dir_ / "terminal.txt";
+  const std::string run =
+      quoted(LSMA_EXE) + " run " + quoted(step.string()) + " --out " + quoted(out.string());
+  ASSERT_EQ(exit_status(std::system(("script -qec " + quoted(run) + " /dev/null >" +
+                                     quoted(typescript.string()) + " 2>&1 </dev/null")
+                                        .c_str())),
+            0);
+  const std::string terminal = read_text(typescript);
+  const auto last = terminal.find("\r[100.0%] step ");
+  ASSERT_NE(last, std::string::npos) << terminal;
+  const auto end = terminal.find('\n', last);
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_NE(terminal.substr(last, end - last).find("|balance|/work"), std::string::npos);
+  EXPECT_NE(terminal.substr(last, end - last).find("\033[K"), std::string::npos) << terminal;
+
+  const CliResult file = lsma("run " + quoted(step.string()) + " --out " + quoted(out.string()));
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  EXPECT_EQ(file.err.find('\r'), std::string::npos) << file.err;
+  EXPECT_NE(file.err.find("[100.0%] step "), std::string::npos) << file.err;
+}
+
 }  // namespace

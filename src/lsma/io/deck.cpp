@@ -954,11 +954,12 @@ namespace {
 
 // --- --set overrides (read_deck) ---------------------------------------------------------
 
-// Moves the override's values into the deck's table: tables are merged key by key, an array
-// of tables is entered by the number of one of its tables (from 1), and anything else replaces
-// the deck's value. The nodes are moved, not copied, because toml++ copies no source region:
-// a moved node keeps the option as its source, and source_pos reports it as the option.
-// Whether a top-level key is an array of tables ([[material]], ...): its row's doc says so.
+// Moves the override's values into the deck's table: tables of a dotted key are merged key by
+// key, an array of tables is entered by the number of one of its tables (from 1), and anything
+// else, an inline table { ... } too, replaces the deck's value, as writing it would. The nodes are
+// moved, not copied, because toml++ copies no source region: a moved node keeps the option as its
+// source, and source_pos reports it as the option. Whether a top-level key is an array of tables
+// ([[material]], ...): its row's doc says so.
 bool is_table_array(const std::string& key) {
   for (const auto& k : top_keys())
     if (k.name == key) return k.doc.substr(0, 2) == "[[";
@@ -972,9 +973,9 @@ void merge_override(toml::table& deck, toml::table& set, const std::string& path
         path.empty() ? std::string(key.str()) : path + "." + std::string(key.str());
     toml::node* target = deck.get(key.str());
     toml::table* sub = value.as_table();
-    if (sub && target && target->is_table()) {
+    if (sub && !sub->is_inline() && target && target->is_table()) {
       merge_override(*target->as_table(), *sub, name, option);
-    } else if (sub && target && target->is_array_of_tables()) {
+    } else if (sub && !sub->is_inline() && target && target->is_array_of_tables()) {
       toml::array& list = *target->as_array();
       const std::string range = "1 to " + std::to_string(list.size());
       for (auto&& [index, entry] : *sub) {
@@ -990,12 +991,18 @@ void merge_override(toml::table& deck, toml::table& set, const std::string& path
                                        std::to_string(list.size()) + " [[" + name + "]] table" +
                                        (list.size() == 1 ? "" : "s") + " (" + range +
                                        "); --set changes one, it makes none");
-        toml::table* element = list[static_cast<std::size_t>(n - 1)].as_table();
-        if (!entry.is_table())
+        const auto at = list.cbegin() + (n - 1);
+        toml::table* element = entry.as_table();
+        if (!element)
           throw InputError(option, "key '" + name + "." + k + "': a table of [[" + name +
-                                       "]] is replaced key by key: give " + name + "." + k +
-                                       ".KEY=VALUE");
-        merge_override(*element, *entry.as_table(), name + "[" + k + "]", option);
+                                       "]] is not a value: give " + name + "." + k +
+                                       ".KEY=VALUE, or the whole table as " + name + "." + k +
+                                       "={KEY = VALUE, ...}");
+        if (element->is_inline())
+          list.replace(at, std::move(*element));
+        else
+          merge_override(*list[static_cast<std::size_t>(n - 1)].as_table(), *element,
+                         name + "[" + k + "]", option);
       }
     } else if (sub && !target && path.empty() && is_table_array(name)) {
       throw InputError(option, "key '" + name + "': the deck has no [[" + name +

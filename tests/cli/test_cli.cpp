@@ -158,7 +158,8 @@ TEST_F(Cli, GoodDeckWritesSummaryAndVtu) {
   ASSERT_TRUE(s["probes"].contains("tip_rotation"));
   EXPECT_LT(s["probes"]["tip_rotation"].get<double>(), 0.0);
 
-  // The triangles and the springs, binary by default (zlib-compressed appended arrays).
+  // The triangles and the springs, binary by default (zlib-compressed appended arrays), their
+  // floating-point arrays Float32 ([output] vtu_precision's default).
   for (const char* file : {"lattice.vtu", "springs.vtu"}) {
     SCOPED_TRACE(file);
     ASSERT_TRUE(fs::is_regular_file(out / file));
@@ -167,6 +168,8 @@ TEST_F(Cli, GoodDeckWritesSummaryAndVtu) {
     EXPECT_NE(vtu.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos);
     EXPECT_NE(vtu.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
     EXPECT_NE(vtu.find("<AppendedData encoding=\"raw\">"), std::string::npos);
+    EXPECT_NE(vtu.find("<DataArray type=\"Float32\""), std::string::npos);
+    EXPECT_EQ(vtu.find("Float64"), std::string::npos);
     EXPECT_EQ(xml_attribute(vtu, "NumberOfPoints"), s["nodes"].get<long long>());
     EXPECT_EQ(xml_attribute(vtu, "NumberOfCells"),
               s[file == std::string("lattice.vtu") ? "triangles" : "springs"].get<long long>());
@@ -256,6 +259,11 @@ const std::vector<BadCliDeck> bad_cli_decks = {
      "[1.0, 1.0]\ncells = [2, 2]\n"
      "[analysis]\ntype = \"dynamic\"\nend_time = 1.0\ndt = 1.0\n",
      12, 6, "exceeds the stable limit"},
+    {"VtuPrecisionNotAType",
+     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = "
+     "[2, 2]\n"
+     "[output]\nvtu_precision = \"double\"\n",
+     9, 17, "key 'output.vtu_precision': \"double\" is not one of \"float32\", \"float64\""},
     {"DynamicAnalysisWithoutDensity",
      "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = "
      "[2, 2]\n"

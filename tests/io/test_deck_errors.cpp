@@ -125,6 +125,22 @@ const std::vector<BadDeck> bad_decks = {
      9,
      14,
      {"output.vtu_format", "\"hdf5\" is not one of \"binary\", \"ascii\""}},
+    {"UnknownVtuPrecisionIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[output]\n"
+     "vtu_precision = \"float16\"\n",
+     9,
+     17,
+     {"output.vtu_precision", "\"float16\" is not one of \"float32\", \"float64\""}},
+    {"VtuPrecisionOfAsciiFilesIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[output]\n"
+     "vtu_format = \"ascii\"\nvtu_precision = \"float64\"\n",
+     10,
+     17,
+     {"output.vtu_precision", "applies to vtu_format = \"binary\" only"}},
     {"FloatCellCountsAreRefused",
      Level::deck,
      "[[material]]\nE = 1e9\nnu = 0.25\n"

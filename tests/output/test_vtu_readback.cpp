@@ -1,10 +1,12 @@
 // Every array of the VTU files read back by VTK itself (python3-vtk9): the test writes a state
 // of a plate (a finite rotation with a random strain field, random rotations and velocities,
-// damaged and released triangles, broken springs) in both formats, dumps the solver's arrays
-// as JSON, and tests/output/vtu_readback.py compares each array the reader returns with them
-// or with the field it forms itself (docs of the script). To show the comparison can fail, a
-// copy with two velocity components swapped in the JSON and a copy of the file with one
-// array's offset pointing at another array of the same size must both be refused.
+// damaged and released triangles, broken springs) as ASCII and as binary Float32 and Float64,
+// dumps the solver's arrays as JSON, and tests/output/vtu_readback.py compares each array the
+// reader returns with them or with the field it forms itself (docs of the script): Float64 to
+// 1e-12, Float32 to the rounding of a double to the nearest float. To show the comparison can
+// fail, for either precision a copy with two velocity components swapped in the JSON and a
+// copy of the file with one array's offset pointing at another array of the same size must
+// both be refused.
 // Skipped when python3-vtk9 was not found at configure time (tests/CMakeLists.txt).
 #include <gtest/gtest.h>
 
@@ -44,11 +46,13 @@ struct Written {
 };
 
 #ifdef LSMA_PYTHON_VTK
-int readback(const fs::path& dir, double tol) {
+// precision: the binary files' floating-point type, checked by the script ("": ASCII).
+int readback(const fs::path& dir, double tol, const std::string& precision) {
   char t[32];
   std::snprintf(t, sizeof t, "%.3g", tol);
   const std::string cmd = std::string(LSMA_PYTHON_VTK) + " '" + LSMA_SOURCE_DIR +
-                          "/tests/output/vtu_readback.py' '" + dir.string() + "' " + t;
+                          "/tests/output/vtu_readback.py' '" + dir.string() + "' " + t + " " +
+                          precision;
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -126,41 +130,53 @@ TEST(VtuReadback, VtkReadsEveryArrayBackAsTheSolverHasIt) {
   std::vector<int> broken(m);
   for (int k = 0; k < m; ++k) broken[k] = lat.springs.state[k] == SpringState::broken;
   x["broken"] = broken;
-  for (VtuFormat format : {VtuFormat::binary, VtuFormat::ascii}) {
-    SCOPED_TRACE(to_string(format));
-    const fs::path d = dir / std::string(to_string(format));
+  // Binary: the exact doubles (Float64) or their nearest floats (Float32, within 2^-24
+  // relative; the script's bound); ASCII: their 9 significant digits.
+  const fs::path ascii = dir / "ascii";
+  fs::create_directories(ascii);
+  write_text(ascii / "lattice.vtu", lattice_vtu(f, VtuFormat::ascii));
+  write_text(ascii / "springs.vtu",
+             springs_vtu(lat, u.data(), v.data(), phi.data(), VtuFormat::ascii));
+  write_text(ascii / "expected.json", x.dump());
+  EXPECT_EQ(readback(ascii, 1e-8, ""), 0) << "ascii";
+  for (VtuPrecision precision : {VtuPrecision::float32, VtuPrecision::float64}) {
+    const std::string name(to_string(precision));
+    SCOPED_TRACE(name);
+    const fs::path d = dir / name;
     fs::create_directories(d);
-    write_text(d / "lattice.vtu", lattice_vtu(f, format));
-    write_text(d / "springs.vtu", springs_vtu(lat, u.data(), v.data(), phi.data(), format));
+    write_text(d / "lattice.vtu", lattice_vtu(f, VtuFormat::binary, precision));
+    write_text(d / "springs.vtu",
+               springs_vtu(lat, u.data(), v.data(), phi.data(), VtuFormat::binary, precision));
     write_text(d / "expected.json", x.dump());
-    // Binary: the exact doubles; ASCII: their 9 significant digits.
-    EXPECT_EQ(readback(d, format == VtuFormat::binary ? 1e-12 : 1e-8), 0);
-  }
+    EXPECT_EQ(readback(d, 1e-12, name), 0);
+    std::printf("vtu_readback.py: the three refusals that follow are expected\n");
+    // Float64 does not pass as Float32 (the types are checked), nor the other way round.
+    EXPECT_EQ(readback(d, 1e-12, precision == VtuPrecision::float32 ? "float64" : "float32"), 1);
 
-  // The same check refuses a swapped component ...
-  std::printf("vtu_readback.py: the two refusals that follow are expected\n");
-  const fs::path bad = dir / "bad";
-  fs::create_directories(bad);
-  fs::copy(dir / "binary" / "lattice.vtu", bad / "lattice.vtu");
-  fs::copy(dir / "binary" / "springs.vtu", bad / "springs.vtu");
-  nlohmann::json swapped = x;
-  std::swap(swapped["vu"], swapped["vv"]);
-  write_text(bad / "expected.json", swapped.dump());
-  EXPECT_EQ(readback(bad, 1e-12), 1);
-  // ... and an offset pointing at the wrong array (rotation's at the damage fraction's).
-  write_text(bad / "expected.json", x.dump());
-  std::string vtu = read_text(bad / "lattice.vtu");
-  auto offset_at = [&](const std::string& name) {
-    const std::size_t at = vtu.find("offset=\"", vtu.find("Name=\"" + name + "\"")) + 8;
-    return std::make_pair(at, vtu.find('"', at) - at);
-  };
-  const auto [at, len] = offset_at("rotation");
-  const auto [from, from_len] = offset_at("damage_fraction");
-  const std::string other = vtu.substr(from, from_len);
-  ASSERT_NE(vtu.substr(at, len), other);
-  vtu.replace(at, len, other);
-  write_text(bad / "lattice.vtu", vtu);
-  EXPECT_EQ(readback(bad, 1e-12), 1);
+    // The same check refuses a swapped component ...
+    const fs::path bad = dir / ("bad_" + name);
+    fs::create_directories(bad);
+    fs::copy(d / "lattice.vtu", bad / "lattice.vtu");
+    fs::copy(d / "springs.vtu", bad / "springs.vtu");
+    nlohmann::json swapped = x;
+    std::swap(swapped["vu"], swapped["vv"]);
+    write_text(bad / "expected.json", swapped.dump());
+    EXPECT_EQ(readback(bad, 1e-12, name), 1);
+    // ... and an offset pointing at the wrong array (rotation's at the damage fraction's).
+    write_text(bad / "expected.json", x.dump());
+    std::string vtu = read_text(bad / "lattice.vtu");
+    auto offset_at = [&](const std::string& array) {
+      const std::size_t at = vtu.find("offset=\"", vtu.find("Name=\"" + array + "\"")) + 8;
+      return std::make_pair(at, vtu.find('"', at) - at);
+    };
+    const auto [at, len] = offset_at("rotation");
+    const auto [from, from_len] = offset_at("damage_fraction");
+    const std::string other = vtu.substr(from, from_len);
+    ASSERT_NE(vtu.substr(at, len), other);
+    vtu.replace(at, len, other);
+    write_text(bad / "lattice.vtu", vtu);
+    EXPECT_EQ(readback(bad, 1e-12, name), 1);
+  }
   fs::remove_all(dir);
 #endif
 }

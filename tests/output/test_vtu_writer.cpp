@@ -5,16 +5,20 @@
 //    the largest principal co-rotated strain against the softening law's equivalent strain
 //    (its own Green-strain eigenvalue code, fracture/softening.cpp); damage and the per-point
 //    mean against the weights;
-//  - the binary file at most 1/2 of the ASCII one, for a dynamic run of 1e4 points (exact
-//    doubles do not compress much: 8 bytes of nearly random mantissa against about 15 characters
-//    of 9 digits; only zeros, repeats and integers shrink far, docs/deck.md [output]);
+//  - the binary file (Float32, the default) at most 1/4 of the ASCII one, and with exact
+//    Float64 at most 1/2, for a dynamic run of 1e4 points (doubles do not compress much: 8
+//    bytes of nearly random mantissa against about 15 characters of 9 digits; only zeros,
+//    repeats and integers shrink far; a float has 4 bytes, docs/deck.md [output]);
 //  - every array read back by VTK itself (python3-vtk9, tests/output/vtu_readback.py) and
 //    compared with the solver's arrays and with fields the script forms independently.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -181,7 +185,7 @@ TEST(VtkXml, AppendedArraysAreZlibBlocksBehindAUInt64HeaderAtTheirOffsets) {
   for (std::size_t k = 0; k < big.size(); ++k) big[k] = std::sin(0.1 * k);
   for (std::size_t k = 0; k < one_block.size(); ++k) one_block[k] = -1.0 * k;
   const std::int32_t ints[5] = {3, -1, 4, 1, -5};
-  VtkXmlFile f(VtuFormat::binary, "UnstructuredGrid");
+  VtkXmlFile f(VtuFormat::binary, "UnstructuredGrid", VtuPrecision::float64);
   f.array("big", 1, big.data(), big.size());
   f.array("full", 3, one_block.data(), one_block.size());
   f.array("ints", 0, ints, 5);
@@ -228,6 +232,64 @@ TEST(VtkXml, AppendedArraysAreZlibBlocksBehindAUInt64HeaderAtTheirOffsets) {
   EXPECT_EQ(std::memcmp(i.data(), ints, sizeof ints), 0);
 }
 
+// A Float32 file: the floating-point arrays say Float32 and hold 4 bytes per value, each the
+// nearest float (within half a float ulp, 2^-24 relative, of the double), the integers are
+// untouched; the Float64 file says Float64.
+TEST(VtkXml, Float32ArraysHoldTheNearestFloatsAndIntegersKeepTheirType) {
+  std::vector<double> x(1000);
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = std::exp(0.05 * k - 20.0) * std::sin(1.3 * k);
+  const std::int32_t ints[3] = {7, -2, 123456789};
+  for (VtuPrecision precision : {VtuPrecision::float32, VtuPrecision::float64}) {
+    SCOPED_TRACE(to_string(precision));
+    VtkXmlFile f(VtuFormat::binary, "UnstructuredGrid", precision);
+    f.array("x", 1, x.data(), x.size());
+    f.array("ints", 0, ints, 3);
+    const std::string file = f.finish();
+    const bool f32 = precision == VtuPrecision::float32;
+    EXPECT_NE(file.find(std::string("<DataArray type=\"") + (f32 ? "Float32" : "Float64") +
+                        "\" Name=\"x\""),
+              std::string::npos);
+    EXPECT_NE(file.find("<DataArray type=\"Int32\" Name=\"ints\""), std::string::npos);
+    const char* data = file.data() + file.find("<AppendedData encoding=\"raw\">\n_") +
+                       std::string("<AppendedData encoding=\"raw\">\n_").size();
+    // One block each: header [1, block_size, bytes, compressed size], then the block.
+    std::uint64_t h[4];
+    std::memcpy(h, data, sizeof h);
+    const std::size_t width = f32 ? 4 : 8;
+    ASSERT_EQ(h[0], 1u);
+    ASSERT_EQ(h[2], width * x.size());
+    std::vector<Bytef> buf(h[2]);
+    uLongf n = static_cast<uLongf>(buf.size());
+    ASSERT_EQ(uncompress(buf.data(), &n, reinterpret_cast<const Bytef*>(data + 32), h[3]), Z_OK);
+    ASSERT_EQ(n, h[2]);
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      double got;
+      if (f32) {
+        float g;
+        std::memcpy(&g, buf.data() + 4 * k, 4);
+        got = g;
+        EXPECT_LE(std::abs(got - x[k]), std::ldexp(std::abs(x[k]), -24)) << k;
+        // The nearest: neither neighbouring float is closer.
+        EXPECT_LE(std::abs(got - x[k]), std::abs(std::nextafter(g, 2.0f * g) - x[k])) << k;
+        EXPECT_LE(std::abs(got - x[k]), std::abs(std::nextafter(g, -2.0f * g) - x[k])) << k;
+      } else {
+        std::memcpy(&got, buf.data() + 8 * k, 8);
+        EXPECT_EQ(got, x[k]) << k;
+      }
+    }
+    const char* second = data + 32 + h[3];
+    std::uint64_t hi[4];
+    std::memcpy(hi, second, sizeof hi);
+    ASSERT_EQ(hi[2], sizeof ints);
+    std::int32_t back[3];
+    uLongf ni = sizeof back;
+    ASSERT_EQ(uncompress(reinterpret_cast<Bytef*>(back), &ni,
+                         reinterpret_cast<const Bytef*>(second + 32), hi[3]),
+              Z_OK);
+    EXPECT_EQ(std::memcmp(back, ints, sizeof ints), 0);
+  }
+}
+
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() /
                      ("lsma_vtu_" + name + "_" +
@@ -238,38 +300,44 @@ fs::path fresh_dir(const std::string& name) {
 }
 
 // A steel plate of 100 x 100 points under a step load on its right side, run for 100 steps;
-// its final VTU files in both formats.
-TEST(VtuWriter, BinaryFilesAreAtMostHalfTheAsciiOnesAt1e4Points) {
+// its final VTU files as ASCII and as binary of either precision.
+TEST(VtuWriter, BinaryFilesAreAtMostAQuarterOfTheAsciiOnesAt1e4PointsAndHalfWithFloat64) {
   const std::string more =
       "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
       "[[load]]\nset = \"right\"\ntype = \"total\"\nfx = 2e5\nfy = 1e5\n"
       "time = { kind = \"step\", t0 = 0.0 }\n"
       "[analysis]\ntype = \"dynamic\"\nend_time = 1e-4\n";
-  std::uintmax_t sizes[2][2];
-  for (VtuFormat format : {VtuFormat::ascii, VtuFormat::binary}) {
-    Problem p =
-        test::plate({.model = ElementModel::lsma,
-                     .plane = PlaneState::stress,
-                     .thickness = 0.01,
-                     .material = test::steel(),
-                     .lx = 1.0,
-                     .ly = 1.0,
-                     .nx = 99,
-                     .ny = 99},
-                    more + "[output]\nvtu_format = \"" + std::string(to_string(format)) + "\"\n");
+  const char* files[2] = {"lattice.vtu", "springs.vtu"};
+  const char* output[3] = {"vtu_format = \"ascii\"\n",
+                           "vtu_format = \"binary\"\nvtu_precision = \"float64\"\n",
+                           ""};  // the default: binary, float32
+  std::uintmax_t sizes[3][2];
+  for (int c = 0; c < 3; ++c) {
+    Problem p = test::plate({.model = ElementModel::lsma,
+                             .plane = PlaneState::stress,
+                             .thickness = 0.01,
+                             .material = test::steel(),
+                             .lx = 1.0,
+                             .ly = 1.0,
+                             .nx = 99,
+                             .ny = 99},
+                            more + "[output]\n" + output[c]);
     ASSERT_EQ(p.lattice.n_nodes(), 10000);
-    const fs::path dir = fresh_dir(std::string(to_string(format)));
+    ASSERT_EQ(p.deck.output.vtu_precision, c == 1 ? VtuPrecision::float64 : VtuPrecision::float32);
+    const fs::path dir = fresh_dir("size" + std::to_string(c));
     const DynamicRunResult r = run_dynamic(p, dir.string(), {});
     ASSERT_GT(r.steps, 20);
-    sizes[format == VtuFormat::binary][0] = fs::file_size(dir / "lattice.vtu");
-    sizes[format == VtuFormat::binary][1] = fs::file_size(dir / "springs.vtu");
+    for (int k = 0; k < 2; ++k) sizes[c][k] = fs::file_size(dir / files[k]);
     fs::remove_all(dir);
   }
   for (int k = 0; k < 2; ++k) {
-    SCOPED_TRACE(k == 0 ? "lattice.vtu" : "springs.vtu");
-    std::printf("%s: ascii %ju bytes, binary %ju bytes (%.3f)\n",
-                k == 0 ? "lattice.vtu" : "springs.vtu", sizes[0][k], sizes[1][k],
-                static_cast<double>(sizes[1][k]) / static_cast<double>(sizes[0][k]));
+    SCOPED_TRACE(files[k]);
+    const auto ratio = [&](int c) {
+      return static_cast<double>(sizes[c][k]) / static_cast<double>(sizes[0][k]);
+    };
+    std::printf("%s: ascii %ju bytes, binary float64 %ju (%.3f), binary float32 %ju (%.3f)\n",
+                files[k], sizes[0][k], sizes[1][k], ratio(1), sizes[2][k], ratio(2));
+    EXPECT_LE(4 * sizes[2][k], sizes[0][k]);
     EXPECT_LE(2 * sizes[1][k], sizes[0][k]);
   }
 }

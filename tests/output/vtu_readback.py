@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Reads lsma's VTU files back with VTK itself (python3-vtk9) and checks every array.
 
-Usage: vtu_readback.py DIR TOL
+Usage: vtu_readback.py DIR TOL [float32|float64]
 
 DIR holds lattice.vtu and springs.vtu (output/vtu_writer.hpp) and expected.json, the
 solver's arrays the files were written from (tests/output/test_vtu_readback.cpp). The arrays
@@ -11,7 +11,14 @@ compared with the file's; the fields the writer derives are formed here again, i
 gradient (U = sqrt(F^T F), from its eigenvalues), the plane stress or strain Hooke's law, the
 damage 1 - weight and its mean over a point's triangles, the springs' strains (d_j - d_i).n / L0
 and (d_j - d_i).s / L0 - (phi_i + phi_j) / 2. Each array must match to TOL relative to its
-largest magnitude, and the files must hold no array besides these.
+largest magnitude, and the files must hold no array besides these. With a precision
+(binary files), every floating-point array must have that type, and a float32 file's values
+may also differ by its rounding: |got - expected| <= 2^-24 |expected| + TOL max|expected|
++ 2^-150 element by element. A float has a 24-bit significand, so rounding a double to the
+nearest float errs by at most half a unit in its last place, 2^-24 relative; below 2^-126
+the floats are subnormal, spaced 2^-149 apart (half of it absolute); TOL max|expected| is
+the float64 allowance for the script's own formation of the derived fields. Truncating
+instead of rounding errs by up to 2^-23 relative and fails.
 Exit 0 when everything matches; 1 with one line per mismatch.
 """
 import json
@@ -40,14 +47,27 @@ def arrays(data):
     return {data.GetArrayName(k): vtk_to_numpy(data.GetArray(k)) for k in range(data.GetNumberOfArrays())}
 
 
-def check(where, name, got, expected, tol):
+precision = None  # "float32" or "float64": the floating-point arrays' type in the file
+
+
+def check(where, name, got, expected, tol, floating=True):
+    if floating and precision is not None and got.dtype != np.dtype(precision):
+        problems.append(f"{where} {name}: type {got.dtype}, expected {precision}")
     expected = np.asarray(expected, dtype=float)
     got = np.asarray(got, dtype=float)
     if got.shape != expected.shape:
         problems.append(f"{where} {name}: shape {got.shape}, expected {expected.shape}")
         return
-    scale = max(np.max(np.abs(expected)) if expected.size else 0.0, 1e-300)
-    err = np.max(np.abs(got - expected)) / scale if expected.size else 0.0
+    if not expected.size:
+        return
+    scale = max(np.max(np.abs(expected)), 1e-300)
+    if floating and precision == "float32":
+        bound = 2.0**-24 * np.abs(expected) + tol * scale + 2.0**-150
+        excess = np.max(np.abs(got - expected) / bound)
+        if not excess <= 1:
+            problems.append(f"{where} {name}: error {excess:.3e} times the float32 bound")
+        return
+    err = np.max(np.abs(got - expected)) / scale
     if not err <= tol:
         problems.append(f"{where} {name}: relative error {err:.3e} > {tol:g}")
 
@@ -65,7 +85,9 @@ def planar(a, b):
 
 
 def main():
+    global precision
     folder, tol = sys.argv[1], float(sys.argv[2])
+    precision = sys.argv[3] if len(sys.argv) > 3 else None
     with open(f"{folder}/expected.json") as f:
         x = json.load(f)
     X, Y = np.array(x["x0"]), np.array(x["y0"])
@@ -107,8 +129,8 @@ def main():
     grid = read(f"{folder}/lattice.vtu")
     where = "lattice.vtu"
     check(where, "points", vtk_to_numpy(grid.GetPoints().GetData()), planar(X, Y), tol)
-    check(where, "connectivity", vtk_to_numpy(grid.GetCells().GetConnectivityArray()), tri.ravel(), 0)
-    check(where, "types", vtk_to_numpy(grid.GetCellTypesArray()), np.full(len(tri), 5), 0)
+    check(where, "connectivity", vtk_to_numpy(grid.GetCells().GetConnectivityArray()), tri.ravel(), 0, False)
+    check(where, "types", vtk_to_numpy(grid.GetCellTypesArray()), np.full(len(tri), 5), 0, False)
     check_arrays(where + " points", arrays(grid.GetPointData()), {
         "displacement": planar(u, v),
         "rotation": phi,
@@ -134,8 +156,8 @@ def main():
     where = "springs.vtu"
     check(where, "points", vtk_to_numpy(grid.GetPoints().GetData()), planar(X, Y), tol)
     check(where, "connectivity", vtk_to_numpy(grid.GetCells().GetConnectivityArray()),
-          np.column_stack([i, j]).ravel(), 0)
-    check(where, "types", vtk_to_numpy(grid.GetCellTypesArray()), np.full(len(i), 3), 0)
+          np.column_stack([i, j]).ravel(), 0, False)
+    check(where, "types", vtk_to_numpy(grid.GetCellTypesArray()), np.full(len(i), 3), 0, False)
     check_arrays(where + " points", arrays(grid.GetPointData()), {
         "displacement": planar(u, v),
         "rotation": phi,

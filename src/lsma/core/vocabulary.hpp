@@ -180,6 +180,15 @@ struct Vocabulary<VtuFormat> {
       {{VtuFormat::binary, "binary"}, {VtuFormat::ascii, "ascii"}}};
 };
 
+/// The floating-point type of a binary VTU file's arrays (output/vtk_xml.hpp): Float32 (the
+/// doubles rounded to nearest, half the bytes) or Float64 (exact). Integer arrays keep theirs.
+enum class VtuPrecision { float32, float64 };
+template <>
+struct Vocabulary<VtuPrecision> {
+  static constexpr std::array<Named<VtuPrecision>, 2> names{
+      {{VtuPrecision::float32, "float32"}, {VtuPrecision::float64, "float64"}}};
+};
+
 /// The strain a spring's critical strain is compared with (fracture/break_pass.hpp).
 enum class StrainMeasure { normal, principal };
 template <>

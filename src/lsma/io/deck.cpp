@@ -364,6 +364,8 @@ const std::vector<Key<OutputSpec>>& output_keys() {
        at_least(1)},
       {"vtu_format", &OutputSpec::vtu_format,
        "the VTU files' arrays: binary (appended, zlib-compressed) or ascii"},
+      {"vtu_precision", &OutputSpec::vtu_precision,
+       "binary VTU files: floating-point arrays as float32 (rounded) or float64 (exact)"},
   };
   return k;
 }
@@ -891,6 +893,11 @@ void read_output(const TomlTable& root, Deck& deck) {
   const auto t = root.table("output");
   if (!t) return;
   read_keys(*t, output_keys(), "", deck.output);
+  // ASCII writes every float as Float64 text of 9 significant digits: a precision asked for
+  // would be silently ignored.
+  if (deck.output.vtu_format == VtuFormat::ascii && t->has("vtu_precision"))
+    t->fail("vtu_precision",
+            "applies to vtu_format = \"binary\" only (ASCII files hold 9 significant digits)");
   finish_section(*t, key_infos(output_keys()), "", "");
 }
 

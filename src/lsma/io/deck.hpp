@@ -224,6 +224,7 @@ struct OutputSpec {
   long vtu_interval = 0;   // dynamic: steps between VTU frames (0: the final state only)
   long csv_interval = 10;  // dynamic: steps between rows of timeseries.csv
   VtuFormat vtu_format = VtuFormat::binary;  // the VTU files' arrays: zlib binary or ASCII
+  VtuPrecision vtu_precision = VtuPrecision::float32;  // binary: Float32 or (exact) Float64
 };
 
 struct Deck {

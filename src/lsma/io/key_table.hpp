@@ -47,7 +47,7 @@ using FieldOf =
                  ElementModel S::*, PlaneState S::*, MeshKind S::*, DiagonalPattern S::*, Dof S::*,
                  LoadKind S::*, TimeFunctionKind S::*, MotionKind S::*, AnalysisType S::*,
                  NonlinearForces S::*, StrainMeasure S::*, RateLaw S::*, SofteningMeasure S::*,
-                 ProbeQuantity S::*, ProbeStat S::*, VtuFormat S::*>;
+                 ProbeQuantity S::*, ProbeStat S::*, VtuFormat S::*, VtuPrecision S::*>;
 
 template <class S>
 struct Key {

@@ -15,7 +15,8 @@ namespace lsma {
 // The raw bytes are written as the host holds them, and the file says LittleEndian.
 static_assert(std::endian::native == std::endian::little, "the VTU writer assumes little-endian");
 
-VtkXmlFile::VtkXmlFile(VtuFormat format, std::string_view type) : format_(format) {
+VtkXmlFile::VtkXmlFile(VtuFormat format, std::string_view type, VtuPrecision precision)
+    : format_(format), precision_(precision) {
   xml_ = "<?xml version=\"1.0\"?>\n<VTKFile type=\"";
   xml_ += type;
   xml_ += "\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\"";
@@ -92,11 +93,17 @@ void append_values(std::string& xml, const T* values, std::size_t count, int com
 
 void VtkXmlFile::array(std::string_view name, int components, const double* values,
                        std::size_t count) {
-  open_array("Float64", name, components);
-  if (format_ == VtuFormat::binary)
-    append_binary(values, count * sizeof(double));
-  else
+  if (format_ == VtuFormat::ascii) {
+    open_array("Float64", name, components);
     append_values(xml_, values, count, components);
+  } else if (precision_ == VtuPrecision::float64) {
+    open_array("Float64", name, components);
+    append_binary(values, count * sizeof(double));
+  } else {
+    open_array("Float32", name, components);
+    const std::vector<float> rounded(values, values + count);  // to nearest (IEEE default)
+    append_binary(rounded.data(), count * sizeof(float));
+  }
 }
 
 void VtkXmlFile::array(std::string_view name, int components, const std::int32_t* values,

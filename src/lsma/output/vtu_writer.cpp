@@ -52,12 +52,12 @@ void close_piece(VtkXmlFile& f) { f.xml() += "</Piece>\n</UnstructuredGrid>\n"; 
 
 }  // namespace
 
-std::string lattice_vtu(const LatticeFrame& fr, VtuFormat format) {
+std::string lattice_vtu(const LatticeFrame& fr, VtuFormat format, VtuPrecision precision) {
   LSMA_REQUIRE(fr.lattice && fr.triangles && fr.u && fr.v && fr.phi, "lattice_vtu: no state");
   const Lattice& lat = *fr.lattice;
   const NodeArrays& nd = lat.nodes;
   const int n = lat.n_nodes(), nt = fr.triangles->size();
-  VtkXmlFile f(format, "UnstructuredGrid");
+  VtkXmlFile f(format, "UnstructuredGrid", precision);
   std::vector<std::int32_t> conn(3 * static_cast<std::size_t>(nt));
   for (int e = 0; e < nt; ++e)
     for (int k = 0; k < 3; ++k) conn[3 * e + k] = fr.triangles->corners.tri[e][k];
@@ -87,10 +87,10 @@ std::string lattice_vtu(const LatticeFrame& fr, VtuFormat format) {
 }
 
 std::string springs_vtu(const Lattice& lat, const double* u, const double* v, const double* phi,
-                        VtuFormat format) {
+                        VtuFormat format, VtuPrecision precision) {
   const int n = lat.n_nodes(), m = lat.n_springs();
   const auto& sp = lat.springs;
-  VtkXmlFile f(format, "UnstructuredGrid");
+  VtkXmlFile f(format, "UnstructuredGrid", precision);
   std::vector<std::int32_t> conn(2 * static_cast<std::size_t>(m));
   for (int s = 0; s < m; ++s) {
     conn[2 * s] = sp.i[s];

@@ -6,7 +6,8 @@
 //    damage (output/triangle_fields.hpp), and per point also the velocity (dynamic runs),
 //    the damage fraction and the mass;
 //  - springs_vtu: one line cell (VTK_LINE) per spring with its strains, forces and state.
-// The arrays are ASCII or zlib-compressed appended binary (output/vtk_xml.hpp).
+// The arrays are ASCII or zlib-compressed appended binary, Float32 or Float64
+// (output/vtk_xml.hpp).
 #pragma once
 
 #include <string>
@@ -29,9 +30,11 @@ struct LatticeFrame {
   const std::vector<double>* triangle_weight = nullptr;  // 1 - damage per triangle, or null
 };
 
-std::string lattice_vtu(const LatticeFrame& frame, VtuFormat format);
+/// precision: the binary files' floating-point type (output/vtk_xml.hpp).
+std::string lattice_vtu(const LatticeFrame& frame, VtuFormat format,
+                        VtuPrecision precision = VtuPrecision::float32);
 
 std::string springs_vtu(const Lattice& lat, const double* u, const double* v, const double* phi,
-                        VtuFormat format);
+                        VtuFormat format, VtuPrecision precision = VtuPrecision::float32);
 
 }  // namespace lsma

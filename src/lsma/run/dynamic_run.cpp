@@ -146,10 +146,10 @@ DynamicRunResult run_dynamic(Problem& p, const std::string& out_dir, const Progr
                          .corotated = fracture.has_value(),
                          .triangle_weight = fracture ? &fracture->triangle_weights() : nullptr};
     write_file_atomically((std::filesystem::path(out_dir) / triangles).string(),
-                          lattice_vtu(f, out.vtu_format));
-    write_file_atomically(
-        (std::filesystem::path(out_dir) / springs).string(),
-        springs_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data(), out.vtu_format));
+                          lattice_vtu(f, out.vtu_format, out.vtu_precision));
+    write_file_atomically((std::filesystem::path(out_dir) / springs).string(),
+                          springs_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data(),
+                                      out.vtu_format, out.vtu_precision));
   };
   auto write_frame = [&](long step) {
     char name[64], springs[64];

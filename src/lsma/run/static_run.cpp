@@ -344,8 +344,10 @@ void write_static_outputs(const std::string& dir, Problem& p, const StaticRun& r
     f.corotated = p.deck.analysis.kind == AnalysisSpec::Kind::nonlinear;
     if (!run.triangle_weights.empty()) f.triangle_weight = &run.triangle_weights;
     const VtuFormat format = p.deck.output.vtu_format;
-    out.add("lattice.vtu", lattice_vtu(f, format));
-    out.add("springs.vtu", springs_vtu(p.lattice, x.u.data(), x.v.data(), x.phi.data(), format));
+    const VtuPrecision precision = p.deck.output.vtu_precision;
+    out.add("lattice.vtu", lattice_vtu(f, format, precision));
+    out.add("springs.vtu",
+            springs_vtu(p.lattice, x.u.data(), x.v.data(), x.phi.data(), format, precision));
   }
   if (!run.events.empty()) {
     std::string csv =

@@ -15,35 +15,16 @@
 #include <string>
 #include <vector>
 
+#include "../support/cli_process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << text;
-}
-
-// Single-quoted for sh; temp paths hold no quote, but a path with spaces must still work.
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-int exit_status(int raw) { return raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1; }
+using lsma::test::CliResult;
+using lsma::test::exit_status;
+using lsma::test::quoted;
+using lsma::test::read_text;
+using lsma::test::write_text;
 
 // One folder per test, under one folder per test process, so parallel ctest runs and
 // reruns never see each other's files.

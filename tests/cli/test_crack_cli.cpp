@@ -12,34 +12,16 @@
 #include <sstream>
 #include <string>
 
+#include "../support/cli_process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << text;
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-int exit_status(int raw) { return raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1; }
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using lsma::test::CliResult;
+using lsma::test::exit_status;
+using lsma::test::quoted;
+using lsma::test::read_text;
+using lsma::test::write_text;
 
 // A plane-strain plate (nu = 0.25: a Poisson solid) pulled at its right edge until 60 springs
 // have broken; Weibull strengths, so that cracks nucleate apart and link up.

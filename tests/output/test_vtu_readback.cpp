@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/cli_process.hpp"
 #include "../support/scenes.hpp"
 #include "lsma/lattice/spring_measures.hpp"
 #include "lsma/output/vtu_writer.hpp"
@@ -29,16 +30,8 @@ namespace lsma {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
+using lsma::test::read_text;
+using lsma::test::write_text;
 
 struct Written {
   fs::path dir;

@@ -55,14 +55,7 @@ class Cli : public ::testing::Test {
 
   /// The program with `env` (e.g. "NAME=value") set for it.
   CliResult lsma_with_env(const std::string& env, const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = (env.empty() ? "" : "env " + env + " ") + quoted(LSMA_EXE) + " " +
-                            args + " >" + quoted(out.string()) + " 2>" + quoted(err.string());
-    CliResult r;
-    r.exit_code = exit_status(std::system(cmd.c_str()));
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
+    return lsma::test::run_program(LSMA_EXE, args, dir_, env);
   }
 
   CliResult run(const fs::path& deck_path, const fs::path& out_dir) const {

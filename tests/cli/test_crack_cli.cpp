@@ -83,14 +83,7 @@ class CrackCli : public ::testing::Test {
   }
 
   static CliResult lsma(const std::string& args) {
-    const fs::path out = root_ / "stdout.txt", err = root_ / "stderr.txt";
-    const std::string cmd =
-        quoted(LSMA_EXE) + " " + args + " >" + quoted(out.string()) + " 2>" + quoted(err.string());
-    CliResult r;
-    r.exit_code = exit_status(std::system(cmd.c_str()));
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
+    return lsma::test::run_program(LSMA_EXE, args, root_);
   }
 
   /// A copy of the run's folder, to be changed.

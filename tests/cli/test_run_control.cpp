@@ -51,14 +51,7 @@ class RunControl : public ::testing::Test {
   /// The program with `env` (arguments of env(1): "-u NAME", "NAME=value") set for it;
   /// stdout and stderr to files, so neither is a terminal.
   CliResult lsma(const std::string& args, const std::string& env = "") const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = (env.empty() ? "" : "env " + env + " ") + quoted(LSMA_EXE) + " " +
-                            args + " >" + quoted(out.string()) + " 2>" + quoted(err.string());
-    CliResult r;
-    r.exit_code = exit_status(std::system(cmd.c_str()));
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
+    return lsma::test::run_program(LSMA_EXE, args, dir_, env);
   }
 
   fs::path deck(const std::string& text) const {

@@ -39,4 +39,18 @@ struct CliResult {
   std::string out, err;
 };
 
+/// `exe args` run by sh with `env` (arguments of env(1): "-u NAME", "NAME=value") set for
+/// it, stdout and stderr to files in `dir` (so neither is a terminal), read back.
+inline CliResult run_program(const std::string& exe, const std::string& args,
+                             const std::filesystem::path& dir, const std::string& env = "") {
+  const std::filesystem::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + quoted(exe) + " " + args +
+                          " >" + quoted(out.string()) + " 2>" + quoted(err.string());
+  CliResult r;
+  r.exit_code = exit_status(std::system(cmd.c_str()));
+  r.out = read_text(out);
+  r.err = read_text(err);
+  return r;
+}
+
 }  // namespace lsma::test

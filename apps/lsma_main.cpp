@@ -23,6 +23,8 @@
 #include "lsma/mapping/audit.hpp"
 #include "lsma/run/crack_report.hpp"
 #include "lsma/run/dynamic_run.hpp"
+#include "lsma/run/interrupt.hpp"
+#include "lsma/run/output_dir.hpp"
 #include "lsma/run/problem.hpp"
 #include "lsma/run/run_control.hpp"
 #include "lsma/run/static_run.hpp"
@@ -65,8 +67,15 @@ lsma::ProgressFn progress_printer() {
 }
 
 int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::string& out_dir,
-                    bool quiet) {
-  const auto r = lsma::run_dynamic(p, out_dir, quiet ? lsma::ProgressFn{} : progress_printer());
+                    lsma::OutputMode mode, bool quiet) {
+  // Ctrl-C and SIGTERM end the run after its step, with a checkpoint (run/interrupt.hpp).
+  lsma::install_interrupt_handlers();
+  const auto r =
+      lsma::run_dynamic(p, {out_dir, mode}, quiet ? lsma::ProgressFn{} : progress_printer());
+  if (r.status == "interrupted") {
+    std::fprintf(stderr, "%s: %s\n", out_dir.c_str(), r.reason.c_str());
+    return 128 + r.signal;  // the shell's convention for a process ended by a signal
+  }
   // A violated invariant is a warning, even with --quiet: the run's files are written, and
   // summary.json's energy.checks says which rule failed where.
   if (!r.ledger_check.ok())
@@ -90,12 +99,19 @@ int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::s
   return 0;
 }
 
-int cmd_run(const std::string& deck_path, const std::string& out_dir, bool quiet,
-            const std::vector<std::string>& overrides) {
+int cmd_run(const std::string& deck_path, const std::string& out_dir, lsma::OutputMode mode,
+            bool quiet, const std::vector<std::string>& overrides) {
+  // The folder's rule first (run/output_dir.hpp): a refused --out costs no setup.
+  lsma::check_output_dir(out_dir, mode);
   lsma::Problem p = lsma::build_problem(lsma::read_deck(deck_path, overrides));
   if (p.deck.analysis.kind == lsma::AnalysisSpec::Kind::dynamic)
-    return cmd_run_dynamic(p, deck_path, out_dir, quiet);
+    return cmd_run_dynamic(p, deck_path, out_dir, mode, quiet);
+  if (mode == lsma::OutputMode::resume)
+    throw lsma::InputError(deck_path +
+                           ": --resume continues dynamic runs; this deck's analysis "
+                           "is static");
   const lsma::StaticRun run = lsma::run_static(p);
+  lsma::prepare_output_dir(out_dir, mode);  // only now: a failed solve leaves DIR as it was
   lsma::write_static_outputs(out_dir, p, run);
   if (!quiet) {
     if (run.sequential) {
@@ -273,8 +289,19 @@ int main(int argc, char** argv) {
       "run a deck's analysis; writes DIR/summary.json, DIR/lattice.vtu, DIR/springs.vtu "
       "(and, dynamic, DIR/timeseries.csv, DIR/lattice.pvd)");
   run->add_option("deck", deck, "TOML input deck (see docs/deck.md)")->required();
-  run->add_option("--out", out_dir, "output directory (created; files are replaced atomically)")
-      ->required();
+  std::string resume_dir;
+  bool overwrite = false;
+  auto* run_out = run->add_option(
+      "--out", out_dir,
+      "output directory: created, or empty (see --overwrite); written as the run goes, "
+      "summary.json's status says whether it is complete");
+  auto* run_resume =
+      run->add_option("--resume", resume_dir,
+                      "continue the dynamic run whose output directory is DIR from its checkpoint "
+                      "(DIR/checkpoint.lsma, docs/checkpoint.md), writing on into DIR");
+  run->add_flag("--overwrite", overwrite, "clear a non-empty --out first");
+  run_out->excludes(run_resume);
+  run_resume->excludes("--overwrite");
   run->add_flag("--quiet,-q", quiet, "print nothing on success");
   std::string threads;
   const std::string threads_help =
@@ -346,7 +373,14 @@ int main(int argc, char** argv) {
     if (run_threads->count() + verify_threads->count() > 0)
       omp_set_num_threads(lsma::parse_threads(threads));
     if (*crack) return cmd_crack(crack_args);
-    if (*run) return cmd_run(deck, out_dir, quiet, overrides);
+    if (*run) {
+      if (run_out->count() + run_resume->count() == 0)
+        throw lsma::InputError("lsma run: give --out DIR (or --resume DIR to continue a run)");
+      const auto mode = run_resume->count() > 0 ? lsma::OutputMode::resume
+                        : overwrite             ? lsma::OutputMode::overwrite
+                                                : lsma::OutputMode::fresh;
+      return cmd_run(deck, run_resume->count() > 0 ? resume_dir : out_dir, mode, quiet, overrides);
+    }
     if (*audit) return cmd_audit(deck, seed);
     if (*verify) {
       lsma::run_studies(names, verify_out, [&](const std::string& line) {

@@ -18,6 +18,7 @@ add_executable(lsma_tests
   run/test_nonlinear_analysis.cpp
   run/test_force_probes.cpp
   run/test_stop_rules.cpp
+  run/test_checkpoint.cpp
   io/test_deck_errors.cpp
   io/test_deck_overrides.cpp
   cli/test_cli.cpp
@@ -73,5 +74,7 @@ endif()
 # ctest -j N runs N test processes at once: with OpenMP's default team of one thread per
 # core each, the threads outnumber the cores and every barrier of a step can wait a time
 # slice (a 1e5-step test went from 3 s to 136 s). One thread per test process; the tests of
-# thread independence set their thread counts themselves.
-gtest_discover_tests(lsma_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+# thread independence set their thread counts themselves, and their idle threads wait
+# passively (spinning threads of two test processes on two cores slowed them 10x).
+gtest_discover_tests(lsma_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
+  "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")

@@ -347,10 +347,10 @@ TEST_F(Cli, NonlinearAnalysisReportsFreeModesOfTheSupports) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-TEST_F(Cli, RunWithoutOutIsRefusedByTheOptionParser) {
+TEST_F(Cli, RunWithoutOutIsRefused) {
   const CliResult r = lsma("run " + quoted(deck("good.toml", good_deck).string()));
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("--out is required"), std::string::npos) << r.err;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("give --out DIR"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -147,7 +147,8 @@ TEST_F(RunControl, OpenMpStartsPassiveWhenTheUserChoseNoPolicy) {
 // A policy the user set is kept, and the program starts once.
 TEST_F(RunControl, TheUsersWaitPolicyIsKept) {
   const fs::path d = deck(cantilever), out = dir_ / "out";
-  const std::string args = "run " + quoted(d.string()) + " --out " + quoted(out.string()) + " -q";
+  const std::string args =
+      "run " + quoted(d.string()) + " --out " + quoted(out.string()) + " --overwrite -q";
   const struct {
     const char* env;
     const char* spins;
@@ -269,7 +270,8 @@ TEST_F(RunControl, ProgressIsRewrittenInPlaceOnATerminal) {
   EXPECT_NE(terminal.substr(last, end - last).find("|balance|/work"), std::string::npos);
   EXPECT_NE(terminal.substr(last, end - last).find("\033[K"), std::string::npos) << terminal;
 
-  const CliResult file = lsma("run " + quoted(step.string()) + " --out " + quoted(out.string()));
+  const CliResult file =
+      lsma("run " + quoted(step.string()) + " --out " + quoted(out.string()) + " --overwrite");
   ASSERT_EQ(file.exit_code, 0) << file.err;
   EXPECT_EQ(file.err.find('\r'), std::string::npos) << file.err;
   EXPECT_NE(file.err.find("[100.0%] step "), std::string::npos) << file.err;

@@ -212,4 +212,66 @@ WallEnergies RigidWalls::energies() const {
   return e;
 }
 
+void RigidWalls::save_state(StateWriter& out) const {
+  std::vector<double> motion;  // per wall: x, v, a, a_prev, x_old, force, force_old (2 each)
+  std::vector<int> touching;
+  for (const State& s : state_) {
+    for (const auto* a : {&s.x, &s.v, &s.a, &s.a_prev, &s.x_old, &s.force, &s.force_old})
+      motion.insert(motion.end(), a->begin(), a->end());
+    touching.push_back(s.touching);
+  }
+  std::vector<std::uint8_t> flags;  // per point: active, trial_active
+  std::vector<double> values;       // per point: s0, trial_s0, energy, slip_work
+  for (const auto& points : points_)
+    for (const Point& q : points) {
+      flags.push_back(q.active);
+      flags.push_back(q.trial_active);
+      values.insert(values.end(), {q.s0, q.trial_s0, q.energy, q.slip_work});
+    }
+  out.put("walls.motion", motion);
+  out.put("walls.touching", touching);
+  out.put("walls.point_flags", flags);
+  out.put("walls.point_values", values);
+  out.put("walls.time", time_);
+  out.put("walls.started", started_);
+  out.put("walls.friction", friction_);
+  out.put("walls.work", work_);
+}
+
+void RigidWalls::restore_state(const StateReader& in) {
+  long points = 0;
+  for (const auto& p : points_) points += static_cast<long>(p.size());
+  std::vector<double> motion, values;
+  std::vector<int> touching;
+  std::vector<std::uint8_t> flags;
+  const long walls = static_cast<long>(state_.size());
+  in.get("walls.motion", motion, 14 * walls);
+  in.get("walls.touching", touching, walls);
+  in.get("walls.point_flags", flags, 2 * points);
+  in.get("walls.point_values", values, 4 * points);
+  std::size_t at = 0;
+  for (std::size_t w = 0; w < state_.size(); ++w) {
+    State& s = state_[w];
+    for (auto* a : {&s.x, &s.v, &s.a, &s.a_prev, &s.x_old, &s.force, &s.force_old}) {
+      (*a)[0] = motion[at++];
+      (*a)[1] = motion[at++];
+    }
+    s.touching = touching[w];
+  }
+  std::size_t f = 0, v = 0;
+  for (auto& pts : points_)
+    for (Point& q : pts) {
+      q.active = flags[f++] != 0;
+      q.trial_active = flags[f++] != 0;
+      q.s0 = values[v++];
+      q.trial_s0 = values[v++];
+      q.energy = values[v++];
+      q.slip_work = values[v++];
+    }
+  time_ = in.get_double("walls.time");
+  started_ = in.get_bool("walls.started");
+  friction_ = in.get_double("walls.friction");
+  work_ = in.get_double("walls.work");
+}
+
 }  // namespace lsma

@@ -36,6 +36,7 @@
 
 #include "lsma/bc/histories.hpp"
 #include "lsma/bc/time_function.hpp"
+#include "lsma/core/state_archive.hpp"
 #include "lsma/lattice/lattice.hpp"
 #include "lsma/mesh/tri_mesh.hpp"
 
@@ -115,6 +116,10 @@ class RigidWalls {
   /// Points of wall w in contact at the last add_forces.
   int in_contact(int w) const { return state_[w].touching; }
   WallEnergies energies() const;
+  /// The walls' motion, forces and contact points as a checkpoint holds them (records
+  /// "walls.*"); restore_state after start(dt) of walls built from the same deck.
+  void save_state(StateWriter& out) const;
+  void restore_state(const StateReader& in);
 
  private:
   struct State {

@@ -1,1 +1,1 @@
-target_sources(lsma_lib PRIVATE error.cpp)
+target_sources(lsma_lib PRIVATE error.cpp state_archive.cpp)

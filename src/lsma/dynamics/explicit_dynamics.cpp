@@ -624,4 +624,69 @@ EnergyLedger ExplicitDynamics::energy() const {
   return e;
 }
 
+// Every member that step() carries from one step to the next; scratch (old_loaded_,
+// old_driven_, damping_partial_) is rewritten before it is read and is left out.
+void ExplicitDynamics::save_state(StateWriter& out) const {
+  static const char* dof[3] = {"u", "v", "phi"};
+  out.put("dynamics.time", time_);
+  out.put("dynamics.steps", steps_);
+  out.put("dynamics.dt", dt_);
+  out.put("dynamics.lean", lean_);
+  out.put("dynamics.velocities_current", velocities_current_);
+  for (int k = 0; k < 3; ++k) {
+    const std::string d = dof[k];
+    out.put("dynamics.velocity." + d, vel_[k]);
+    out.put("dynamics.drift." + d, drift_[k]);
+    out.put("dynamics.acceleration." + d, acc_[k]);
+    out.put("dynamics.acceleration_previous." + d, acc_prev_[k]);
+    out.put("dynamics.internal_force." + d, fint_[k]);
+    out.put("dynamics.internal_force_other." + d, fint_other_[k]);
+    out.put("dynamics.external_force." + d, fext_[k]);
+    out.put("dynamics.external_force_new." + d, fext_new_[k]);
+  }
+  out.put("dynamics.reactions", reaction_);
+  out.put("dynamics.load_now", load_now_);
+  out.put("dynamics.load_new", load_new_);
+  out.put("dynamics.fracture_dissipation", fracture_dissipation_);
+  out.put("dynamics.softening_dissipation", softening_dissipation_);
+  out.put("dynamics.external_work", external_work_);
+  out.put("dynamics.damping_dissipation", damping_dissipation_);
+  out.put("dynamics.damping_power", damping_power_);
+  out.put("dynamics.initial_total", initial_total_);
+}
+
+void ExplicitDynamics::restore_state(const StateReader& in) {
+  static const char* dof[3] = {"u", "v", "phi"};
+  if (in.get_double("dynamics.dt") != dt_ || in.get_bool("dynamics.lean") != lean_)
+    throw InputError(in.source() +
+                     ": the checkpoint's time step or integrator form differs from this run's "
+                     "(the checkpoint belongs to another deck)");
+  time_ = in.get_double("dynamics.time");
+  steps_ = in.get_long("dynamics.steps");
+  velocities_current_ = in.get_bool("dynamics.velocities_current");
+  for (int k = 0; k < 3; ++k) {
+    const std::string d = dof[k];
+    in.get("dynamics.velocity." + d, vel_[k], static_cast<long>(vel_[k].size()));
+    in.get("dynamics.drift." + d, drift_[k], static_cast<long>(drift_[k].size()));
+    in.get("dynamics.acceleration." + d, acc_[k], static_cast<long>(acc_[k].size()));
+    in.get("dynamics.acceleration_previous." + d, acc_prev_[k],
+           static_cast<long>(acc_prev_[k].size()));
+    in.get("dynamics.internal_force." + d, fint_[k], static_cast<long>(fint_[k].size()));
+    in.get("dynamics.internal_force_other." + d, fint_other_[k],
+           static_cast<long>(fint_other_[k].size()));
+    in.get("dynamics.external_force." + d, fext_[k], static_cast<long>(fext_[k].size()));
+    in.get("dynamics.external_force_new." + d, fext_new_[k],
+           static_cast<long>(fext_new_[k].size()));
+  }
+  in.get("dynamics.reactions", reaction_, static_cast<long>(reaction_.size()));
+  in.get("dynamics.load_now", load_now_, static_cast<long>(load_now_.size()));
+  in.get("dynamics.load_new", load_new_, static_cast<long>(load_new_.size()));
+  fracture_dissipation_ = in.get_double("dynamics.fracture_dissipation");
+  softening_dissipation_ = in.get_double("dynamics.softening_dissipation");
+  external_work_ = in.get_double("dynamics.external_work");
+  damping_dissipation_ = in.get_double("dynamics.damping_dissipation");
+  damping_power_ = in.get_double("dynamics.damping_power");
+  initial_total_ = in.get_double("dynamics.initial_total");
+}
+
 }  // namespace lsma

@@ -23,6 +23,7 @@
 
 #include "lsma/bc/histories.hpp"
 #include "lsma/bc/rigid_wall.hpp"
+#include "lsma/core/state_archive.hpp"
 #include "lsma/dynamics/stable_time_step.hpp"
 #include "lsma/forces/element_corotated_forces.hpp"
 #include "lsma/forces/linear_kernel.hpp"
@@ -125,6 +126,15 @@ class ExplicitDynamics {
   void reactions(std::array<std::vector<double>, 3>& out) const;
   /// The rigid walls (null without them): their forces on the body and their motion.
   const RigidWalls* walls() const { return walls_; }
+
+  /// What a continuation needs (core/state_archive.hpp, records "dynamics.*"): time, step
+  /// count, Beeman's arrays, the forces, the supports' reactions and the ledger's sums.
+  /// restore_state takes a state saved by an integrator built the same way (same lattice,
+  /// loads, motions and options) right after its construction; the lattice's arrays (u, v,
+  /// phi, the springs' blocks and states), the fracture and the walls are restored by their
+  /// owners. The continuation then takes the same steps, bit for bit.
+  void save_state(StateWriter& out) const;
+  void restore_state(const StateReader& in);
 
  private:
   struct Driven {

@@ -85,4 +85,42 @@ std::string LedgerCheck::violations_text() const {
   return s;
 }
 
+void LedgerCheck::save_state(StateWriter& out) const {
+  std::vector<double> values;  // per invariant: worst, worst_time, first time, first value
+  std::vector<long> violations;
+  for (const LedgerInvariant& r : inv_) {
+    values.insert(values.end(),
+                  {r.worst, r.worst_time, r.first_violation_time, r.first_violation_value});
+    violations.push_back(r.violations);
+  }
+  out.put("ledger_check.values", values);
+  out.put("ledger_check.violations", violations);
+  out.put("ledger_check.rows", rows_);
+  out.put("ledger_check.sums",
+          std::vector<double>{scale_, max_work_, last_fracture_, last_softening_, last_friction_});
+}
+
+void LedgerCheck::restore_state(const StateReader& in) {
+  std::vector<double> values, sums;
+  std::vector<long> violations;
+  const long n = static_cast<long>(inv_.size());
+  in.get("ledger_check.values", values, 4 * n);
+  in.get("ledger_check.violations", violations, n);
+  in.get("ledger_check.sums", sums, 5);
+  for (std::size_t k = 0; k < inv_.size(); ++k) {
+    LedgerInvariant& r = inv_[k];
+    r.worst = values[4 * k];
+    r.worst_time = values[4 * k + 1];
+    r.first_violation_time = values[4 * k + 2];
+    r.first_violation_value = values[4 * k + 3];
+    r.violations = violations[k];
+  }
+  rows_ = in.get_long("ledger_check.rows");
+  scale_ = sums[0];
+  max_work_ = sums[1];
+  last_fracture_ = sums[2];
+  last_softening_ = sums[3];
+  last_friction_ = sums[4];
+}
+
 }  // namespace lsma

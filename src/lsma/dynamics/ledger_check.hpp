@@ -45,6 +45,9 @@ class LedgerCheck {
   const std::vector<LedgerInvariant>& invariants() const { return inv_; }
   /// One line per violated invariant ("" when all hold).
   std::string violations_text() const;
+  /// The checks' state as a checkpoint holds it (records "ledger_check.*").
+  void save_state(StateWriter& out) const;
+  void restore_state(const StateReader& in);
 
  private:
   std::vector<LedgerInvariant> inv_;

@@ -68,4 +68,25 @@ double BrokenSpringContact::dot_displacement(const Lattice& lat, const double* u
   return sum;
 }
 
+void BrokenSpringContact::save_state(StateWriter& out) const {
+  out.put("contact.springs", springs_);
+  out.put("contact.k_n", k_n_);
+  out.put("contact.length", length_);
+  out.put("contact.fx", fx_);
+  out.put("contact.fy", fy_);
+  out.put("contact.energy", energy_);
+  out.put("contact.active", active_);
+}
+
+void BrokenSpringContact::restore_state(const StateReader& in) {
+  in.get("contact.springs", springs_);
+  const long n = static_cast<long>(springs_.size());
+  in.get("contact.k_n", k_n_, n);
+  in.get("contact.length", length_, n);
+  in.get("contact.fx", fx_, n);
+  in.get("contact.fy", fy_, n);
+  energy_ = in.get_double("contact.energy");
+  active_ = in.get_int("contact.active");
+}
+
 }  // namespace lsma

@@ -20,6 +20,7 @@
 
 #include <vector>
 
+#include "lsma/core/state_archive.hpp"
 #include "lsma/lattice/lattice.hpp"
 
 namespace lsma {
@@ -43,6 +44,9 @@ class BrokenSpringContact {
   int active() const { return active_; }
   /// Contact length of the k-th spring handed to add() [m].
   double contact_length(int k) const { return length_[k]; }
+  /// The broken springs' contacts as a checkpoint holds them (records "contact.*").
+  void save_state(StateWriter& out) const;
+  void restore_state(const StateReader& in);
 
  private:
   std::vector<int> springs_;

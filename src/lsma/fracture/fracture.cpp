@@ -176,4 +176,65 @@ int Fracture::break_pass(Lattice& lat, const double* u, const double* v, const d
   return n + static_cast<int>(last_damaged_.size());
 }
 
+void Fracture::save_state(StateWriter& out) const {
+  std::vector<double> times, values;  // values per event: x, y, strain, threshold
+  std::vector<long> steps;
+  std::vector<int> springs;
+  std::vector<std::uint8_t> modes;
+  for (const BreakEvent& e : log_) {
+    times.push_back(e.time);
+    steps.push_back(e.step);
+    springs.push_back(e.spring);
+    values.insert(values.end(), {e.x, e.y, e.strain, e.threshold});
+    modes.push_back(static_cast<std::uint8_t>(e.mode));
+  }
+  out.put("fracture.log.time", times);
+  out.put("fracture.log.step", steps);
+  out.put("fracture.log.spring", springs);
+  out.put("fracture.log.values", values);
+  out.put("fracture.log.mode", modes);
+  out.put("fracture.released", released_);
+  out.put("fracture.weight", weight_);
+  out.put("fracture.live_triangles", live_tris_);
+  contact_.save_state(out);
+  if (softening_) softening_->save_state(out);
+}
+
+void Fracture::restore_state(const StateReader& in) {
+  std::vector<double> times, values;
+  std::vector<long> steps;
+  std::vector<int> springs;
+  std::vector<std::uint8_t> modes;
+  in.get("fracture.log.time", times);
+  const long n = static_cast<long>(times.size());
+  in.get("fracture.log.step", steps, n);
+  in.get("fracture.log.spring", springs, n);
+  in.get("fracture.log.values", values, 4 * n);
+  in.get("fracture.log.mode", modes, n);
+  log_.resize(times.size());
+  for (std::size_t k = 0; k < log_.size(); ++k) {
+    if (springs[k] < 0 || springs[k] >= static_cast<int>(live_tris_.size()) || modes[k] > 2)
+      throw InputError(in.source() + ": checkpoint break log entry " + std::to_string(k) +
+                       " names no spring of this lattice");
+    log_[k] = BreakEvent{.time = times[k],
+                         .step = steps[k],
+                         .spring = springs[k],
+                         .x = values[4 * k],
+                         .y = values[4 * k + 1],
+                         .strain = values[4 * k + 2],
+                         .threshold = values[4 * k + 3],
+                         .mode = static_cast<BreakMode>(modes[k])};
+  }
+  in.get("fracture.released", released_, static_cast<long>(released_.size()));
+  in.get("fracture.weight", weight_, static_cast<long>(weight_.size()));
+  in.get("fracture.live_triangles", live_tris_, static_cast<long>(live_tris_.size()));
+  contact_.restore_state(in);
+  if (softening_) softening_->restore_state(in);
+  // The last pass's lists belong to the step that made them; a continuation starts between
+  // steps, where nothing reads them before the next pass rewrites them.
+  last_released_.clear();
+  last_damaged_.clear();
+  last_broken_ = 0;
+}
+
 }  // namespace lsma

@@ -95,6 +95,12 @@ class Fracture {
   const TriangleSoftening* softening() const { return softening_ ? &*softening_ : nullptr; }
   /// Whether broken springs release their triangles (FractureOptions::release_triangles).
   bool releases_triangles() const { return release_; }
+  /// What a continuation needs (records "fracture.*", "contact.*", "softening.*"): the
+  /// break log, the released triangles and their weights, the springs' live triangles, the
+  /// contact and the softening state. restore_state on a Fracture built from the same
+  /// intact lattice and options; the lattice's own arrays are the caller's to restore.
+  void save_state(StateWriter& out) const;
+  void restore_state(const StateReader& in);
 
  private:
   void release_triangle(Lattice& lat, int e, const double* u, const double* v, const double* phi,

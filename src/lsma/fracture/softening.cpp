@@ -316,4 +316,22 @@ void TriangleSoftening::raise(int e, double eq, const double* u, const double* v
   }
 }
 
+void TriangleSoftening::save_state(StateWriter& out) const {
+  out.put("softening.kappa", kappa_);
+  out.put("softening.omega", omega_);
+  out.put("softening.width", width_);
+  out.put("softening.eps_f", eps_f_);
+  out.put("softening.onset", onset_);
+  out.put("softening.capped", capped_);
+}
+
+void TriangleSoftening::restore_state(const StateReader& in) {
+  in.get("softening.kappa", kappa_, static_cast<long>(kappa_.size()));
+  in.get("softening.omega", omega_, static_cast<long>(omega_.size()));
+  in.get("softening.width", width_, static_cast<long>(width_.size()));
+  in.get("softening.eps_f", eps_f_, static_cast<long>(eps_f_.size()));
+  in.get("softening.onset", onset_, static_cast<long>(onset_.size()));
+  capped_ = in.get_long("softening.capped");
+}
+
 }  // namespace lsma

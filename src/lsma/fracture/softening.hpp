@@ -42,6 +42,7 @@
 #include <string>
 #include <vector>
 
+#include "lsma/core/state_archive.hpp"
 #include "lsma/fracture/dynamic_increase.hpp"
 #include "lsma/lattice/element_blocks.hpp"
 #include "lsma/lattice/lattice.hpp"
@@ -110,6 +111,10 @@ class TriangleSoftening {
                                 const double* vv) const;
   /// Softening triangles whose dynamic increase was capped at sqrt(2 l_ch / w_e).
   long capped() const { return capped_; }
+  /// The triangles' history, damage, band widths, failure strains and onsets as a
+  /// checkpoint holds them (records "softening.*").
+  void save_state(StateWriter& out) const;
+  void restore_state(const StateReader& in);
   /// The law's omega(kappa) for onset eps_0 and full damage eps_f.
   static double damage_of(double kappa, double eps_0, double eps_f);
   /// The equivalent strain lambda_1 - 1 of triangle e at (u, v), with the principal direction

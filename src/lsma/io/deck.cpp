@@ -364,6 +364,13 @@ const std::vector<Key<OutputSpec>>& output_keys() {
        {},
        false,
        at_least(1)},
+      {"checkpoint_interval",
+       &OutputSpec::checkpoint_interval,
+       "dynamic: steps between checkpoints, DIR/checkpoint.lsma, for lsma run --resume (0: "
+       "none; an interrupted run writes one anyway)",
+       {},
+       false,
+       at_least(0)},
       {"vtu_format", &OutputSpec::vtu_format,
        "the VTU files' arrays: binary (appended, zlib-compressed) or ascii"},
       {"vtu_precision", &OutputSpec::vtu_precision,

@@ -221,8 +221,9 @@ struct ProbeSpec {
 
 struct OutputSpec {
   bool vtu = true;
-  long vtu_interval = 0;   // dynamic: steps between VTU frames (0: the final state only)
-  long csv_interval = 10;  // dynamic: steps between rows of timeseries.csv
+  long vtu_interval = 0;         // dynamic: steps between VTU frames (0: the final state only)
+  long csv_interval = 10;        // dynamic: steps between rows of timeseries.csv
+  long checkpoint_interval = 0;  // dynamic: steps between checkpoints (0: none; run/checkpoint.hpp)
   VtuFormat vtu_format = VtuFormat::binary;  // the VTU files' arrays: zlib binary or ASCII
   VtuPrecision vtu_precision = VtuPrecision::float32;  // binary: Float32 or (exact) Float64
 };

@@ -6,12 +6,19 @@
 //                        (springs_*.vtu, by DIR/springs.pvd); vtu_interval = 0: only the
 //                        final state, as DIR/lattice.vtu and DIR/springs.vtu
 //   DIR/breaks.csv       with [fracture]: every broken spring
-//   DIR/summary.json     counts, resolved deck, time step and its limit, why the run stopped
+//   DIR/checkpoint.lsma  every checkpoint_interval steps and when interrupted: the state a
+//                        continuation (--resume) needs (run/checkpoint.hpp)
+//   DIR/summary.json     status ("running", "completed", "failed", "interrupted") and why,
+//                        counts, resolved deck, time step and its limit, why the run stopped
 //                        (end_time or a [[stop]] rule), final energies, the ledger's checks
 //                        (dynamics/ledger_check.hpp), probes, timings
+// The folder is written as the run goes: timeseries.csv and breaks.csv are flushed at every
+// row of the time series (run/streamed_file.hpp), so that they end at a whole row whenever
+// the run is stopped, even by SIGKILL; frames, PVD indexes, checkpoints and summary.json are
+// written to a temporary name and renamed, so none ever looks whole when it is not.
+// summary.json says "running" from the first step until the run ends. The folder is set up
+// (run/output_dir.hpp) only after the run could be: an input error writes nothing.
 // An empty DIR writes nothing: studies run decks through the same loop and read the result.
-// Every file is written to a temporary name and renamed, so none ever looks whole when it
-// is not. The directory is created only after the run could be set up.
 #pragma once
 
 #include <functional>
@@ -20,6 +27,7 @@
 #include "lsma/dynamics/explicit_dynamics.hpp"
 #include "lsma/dynamics/ledger_check.hpp"
 #include "lsma/fracture/break_event.hpp"
+#include "lsma/run/output_dir.hpp"
 #include "lsma/run/probes.hpp"
 #include "lsma/run/problem.hpp"
 
@@ -51,7 +59,22 @@ struct BreakStop {
   std::function<bool(double x, double y)> hit;  // empty: no such rule
 };
 
+/// Where a run writes and how it treats what is there (run/output_dir.hpp).
+struct RunOutput {
+  RunOutput() = default;
+  RunOutput(std::string d) : dir(std::move(d)) {}  // NOLINT: a folder name is a RunOutput
+  RunOutput(const char* d) : dir(d) {}             // NOLINT
+  RunOutput(std::string d, OutputMode m) : dir(std::move(d)), mode(m) {}
+  std::string dir;  // empty: no files (a study's run)
+  OutputMode mode = OutputMode::fresh;
+};
+
 struct DynamicRunResult {
+  // "completed" (end_time or a stop rule), "failed" (a guard or an error stopped it) or
+  // "interrupted" (SIGINT/SIGTERM: a checkpoint was written); reason says why in words.
+  std::string status = "completed", reason;
+  int signal = 0;          // interrupted: the signal received
+  long resumed_from = -1;  // the checkpoint's step when the run continued one (-1: none)
   long steps = 0;
   double dt = 0, dt_limit = 0, end_time = 0;
   std::string stopped_by = "end_time";  // or the name of the [[stop]] rule that ended the run
@@ -64,8 +87,10 @@ struct DynamicRunResult {
   double seconds = 0;
 };
 
-DynamicRunResult run_dynamic(Problem& problem, const std::string& out_dir,
-                             const ProgressFn& progress, const StepObserver& observer = {},
-                             const BreakStop& break_stop = {});
+/// Runs the problem's dynamic analysis. With out.mode resume, continues the run in out.dir
+/// from its checkpoint (refused, InputError, if the checkpoint is missing, corrupt or of
+/// another deck); the continuation's files and results are those of the uninterrupted run.
+DynamicRunResult run_dynamic(Problem& problem, const RunOutput& out, const ProgressFn& progress,
+                             const StepObserver& observer = {}, const BreakStop& break_stop = {});
 
 }  // namespace lsma

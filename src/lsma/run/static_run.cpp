@@ -254,6 +254,8 @@ StaticRun run_static(Problem& p, const LevelCallback& on_level) {
 
 nlohmann::json run_summary(const Problem& p, const StaticRun& run) {
   nlohmann::json j = summary_header(p);
+  j["status"] = "completed";  // a static run writes its files only when it has succeeded
+  j["reason"] = "solved";
   if (run.sequential) {
     const SequentialResult& r = *run.sequential;
     const auto& spec = p.deck.analysis.sequentially_linear;

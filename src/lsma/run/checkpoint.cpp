@@ -1,0 +1,111 @@
+#include "lsma/run/checkpoint.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "lsma/core/error.hpp"
+
+namespace lsma {
+
+nlohmann::json checkpoint_deck(const Deck& deck) {
+  nlohmann::json j = deck.resolved();
+  j.erase("output");
+  j.erase("title");
+  if (j.contains("analysis")) j["analysis"].erase("end_time");
+  if (j.contains("mesh")) j["mesh"].erase("file");
+  return j;
+}
+
+void save_run_identity(StateWriter& out, const Deck& deck, const Lattice& lat) {
+  out.put("run.deck", checkpoint_deck(deck).dump());
+  out.put("lattice.x0", lat.nodes.x0);
+  out.put("lattice.y0", lat.nodes.y0);
+  out.put("lattice.u", lat.nodes.u);
+  out.put("lattice.v", lat.nodes.v);
+  out.put("lattice.phi", lat.nodes.phi);
+  out.put("lattice.block", lat.springs.block);
+  std::vector<std::uint8_t> state(lat.springs.state.size());
+  for (std::size_t s = 0; s < state.size(); ++s)
+    state[s] = static_cast<std::uint8_t>(lat.springs.state[s]);
+  out.put("lattice.spring_state", state);
+  out.put("lattice.frame_weight", lat.springs.frame_weight);
+}
+
+namespace {
+
+// The first key (flattened JSON pointer, as "/material/0/E") whose value differs.
+std::string first_difference(const nlohmann::json& a, const nlohmann::json& b) {
+  const nlohmann::json fa = a.flatten(), fb = b.flatten();
+  for (const auto& [key, value] : fa.items())
+    if (!fb.contains(key) || fb[key] != value) return key;
+  for (const auto& [key, value] : fb.items())
+    if (!fa.contains(key)) return key;
+  return "";
+}
+
+std::string value_at(const nlohmann::json& flat, const std::string& key) {
+  return flat.contains(key) ? flat[key].dump() : "absent";
+}
+
+}  // namespace
+
+void restore_lattice(const StateReader& in, const Deck& deck, Lattice& lat) {
+  const nlohmann::json mine = checkpoint_deck(deck);
+  const std::string text = in.get_text("run.deck");
+  const nlohmann::json theirs = nlohmann::json::parse(text, nullptr, false);
+  if (theirs.is_discarded())
+    throw InputError(in.source() + ": the checkpoint's deck record is not JSON (corrupt file)");
+  if (theirs != mine) {
+    const std::string key = first_difference(theirs, mine);
+    std::string dotted = key;  // "/material/0/E" -> "material.0.E"
+    for (char& c : dotted)
+      if (c == '/') c = '.';
+    if (!dotted.empty() && dotted.front() == '.') dotted.erase(0, 1);
+    throw InputError(in.source() + ": written by a run of another deck: key '" + dotted + "' is " +
+                     value_at(theirs.flatten(), key) + " there and " +
+                     value_at(mine.flatten(), key) + " in " + deck.path +
+                     " (only [output], analysis.end_time and the title may change on --resume)");
+  }
+  const long n = lat.n_nodes(), m = lat.n_springs();
+  std::vector<double> x0, y0;
+  in.get("lattice.x0", x0, n);
+  in.get("lattice.y0", y0, n);
+  if (x0 != lat.nodes.x0 || y0 != lat.nodes.y0)
+    throw InputError(in.source() +
+                     ": written for a mesh with other points than this deck's mesh (the mesh "
+                     "file changed since)");
+  in.get("lattice.u", lat.nodes.u, n);
+  in.get("lattice.v", lat.nodes.v, n);
+  in.get("lattice.phi", lat.nodes.phi, n);
+  in.get("lattice.block", lat.springs.block, 9 * m);
+  std::vector<std::uint8_t> state;
+  in.get("lattice.spring_state", state, m);
+  for (long s = 0; s < m; ++s) {
+    if (state[s] > 1)
+      throw InputError(in.source() + ": checkpoint spring state " + std::to_string(state[s]) +
+                       " is not intact (0) or broken (1)");
+    lat.springs.state[s] = static_cast<SpringState>(state[s]);
+  }
+  in.get("lattice.frame_weight", lat.springs.frame_weight);
+  if (!lat.springs.frame_weight.empty() && static_cast<long>(lat.springs.frame_weight.size()) != m)
+    throw InputError(in.source() + ": checkpoint record 'lattice.frame_weight' has " +
+                     std::to_string(lat.springs.frame_weight.size()) +
+                     " values where this run has " + std::to_string(m) + " springs");
+}
+
+StateReader read_checkpoint(const std::string& dir) {
+  const std::filesystem::path path = std::filesystem::path(dir) / checkpoint_file_name;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(path.string() +
+                     ": no checkpoint to resume from (a run writes one every "
+                     "[output] checkpoint_interval steps and when it is interrupted)");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (!in) throw InputError(path.string() + ": cannot read the checkpoint");
+  return StateReader(s.str(), path.string());
+}
+
+}  // namespace lsma

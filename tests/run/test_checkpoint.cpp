@@ -1,0 +1,229 @@
+// Checkpoint and restart of a dynamic run (run/checkpoint.hpp, docs/checkpoint.md): a run
+// interrupted at any step and continued with --resume writes the files of the run that was
+// never interrupted, byte for byte, whatever the thread counts of the two parts; and a
+// checkpoint that is corrupt, truncated or of another deck is refused with a message that
+// says which. The reference is the uninterrupted run of the same deck: the continuation must
+// be that run, not close to it.
+#include <gtest/gtest.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "../support/cli_process.hpp"
+#include "lsma/core/error.hpp"
+#include "lsma/io/deck.hpp"
+#include "lsma/run/checkpoint.hpp"
+#include "lsma/run/dynamic_run.hpp"
+#include "lsma/run/interrupt.hpp"
+#include "lsma/run/problem.hpp"
+
+namespace lsma {
+namespace {
+
+namespace fs = std::filesystem;
+using test::read_text;
+using test::write_text;
+
+// A concrete block crushed between a held and a moving rough plate, a free wall with a mass
+// and a ground spring thrown at its side, mass damping: every part of the state a run
+// carries (Beeman's arrays, breaks and contact or softening, the walls' motion, friction
+// anchors and contact points, the ledger's checks, a probe, a stop rule).
+std::string block_deck(const std::string& material, const std::string& output) {
+  return "[model]\nthickness = 0.025\n"
+         "[[material]]\nE = 36e9\nnu = 0.18\ndensity = 2400.0\n" +
+         material +
+         "[mesh]\nkind = \"rectangle\"\nsize = [0.05, 0.1]\ncells = [10, 20]\n"
+         "diagonal = \"alternating\"\n"
+         "[fracture]\nmeasure = \"normal\"\ncontact = true\n"
+         "[[wall]]\nname = \"bottom\"\npoint = [0.0, 0.0]\nnormal = [0.0, 1.0]\nfriction = 0.2\n"
+         "[[wall]]\nname = \"top\"\npoint = [0.0, 0.1]\nnormal = [0.0, -1.0]\nfriction = 0.2\n"
+         "kind = \"velocity\"\nvalue = [0.0, -4.0]\ntime = { kind = \"ramp\", t0 = 0.0, t1 = 10e-6 "
+         "}\n"
+         "[[wall]]\nname = \"side\"\npoint = [0.05001, 0.0]\nnormal = [-1.0, 0.0]\nmass = 0.05\n"
+         "initial_velocity = [-1.0, 0.0]\nground_stiffness = 1e5\n"
+         "[[probe]]\nname = \"load\"\nwall = \"top\"\nquantity = \"reaction_y\"\n"
+         "[[stop]]\nname = \"late\"\nat_time = 1.9e-4\n"
+         "[analysis]\ntype = \"dynamic\"\nend_time = 2e-4\ndt_safety = 0.4\nmass_damping = 500.0\n"
+         "[output]\ncsv_interval = 7\nvtu_interval = 300\n" +
+         output;
+}
+
+struct Material {
+  const char* name;
+  const char* keys;
+};
+const Material materials[] = {
+    {"BrittleSprings", "critical_strain = 1.16e-4\n"},
+    {"SofteningTriangles", "tensile_strength = 4.0e6\nfracture_energy = 60.0\n"}};
+
+class Checkpoint : public ::testing::TestWithParam<Material> {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("lsma_checkpoint_" + std::to_string(::getpid()) + "_" + GetParam().name);
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    threads_ = omp_get_max_threads();
+  }
+  void TearDown() override {
+    request_interrupt(0);
+    omp_set_num_threads(threads_);
+    fs::remove_all(dir_);
+  }
+  Deck deck(const std::string& output = "") const {
+    return parse_deck(block_deck(GetParam().keys, output), (dir_ / "block.toml").string());
+  }
+  // The run into `out` (mode), on `threads` threads, interrupted (SIGTERM) after step
+  // `interrupt_at` when > 0.
+  DynamicRunResult run(const fs::path& out, OutputMode mode, int threads, long interrupt_at = 0,
+                       const std::string& output = "") const {
+    omp_set_num_threads(threads);
+    Problem p = build_problem(deck(output));
+    const StepObserver stop_at = [&](const ExplicitDynamics& sim) {
+      if (sim.step_count() == interrupt_at) request_interrupt(SIGTERM);
+    };
+    DynamicRunResult r =
+        run_dynamic(p, {out.string(), mode}, {}, interrupt_at > 0 ? stop_at : StepObserver{});
+    request_interrupt(0);
+    return r;
+  }
+  fs::path dir_;
+  int threads_ = 1;
+};
+
+// Every file of the uninterrupted run, and the same in the continued one: the text files
+// and the frames byte for byte, summary.json in all that describes the run's physics.
+void expect_same_outputs(const fs::path& a, const fs::path& b) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::recursive_directory_iterator(a))
+    if (e.is_regular_file() && e.path().filename() != "summary.json" &&
+        e.path().filename() != checkpoint_file_name)
+      names.push_back(fs::relative(e.path(), a).string());
+  ASSERT_GE(names.size(), 6u);  // csv, breaks, two indexes, frames
+  for (const auto& n : names) {
+    SCOPED_TRACE(n);
+    ASSERT_TRUE(fs::exists(b / n));
+    EXPECT_TRUE(read_text(a / n) == read_text(b / n)) << "files differ";
+  }
+  for (const auto& e : fs::recursive_directory_iterator(b))
+    if (e.is_regular_file() && e.path().filename() != checkpoint_file_name)
+      EXPECT_TRUE(fs::exists(a / fs::relative(e.path(), b))) << "extra file " << e.path();
+  const auto sa = nlohmann::json::parse(read_text(a / "summary.json"));
+  const auto sb = nlohmann::json::parse(read_text(b / "summary.json"));
+  for (const char* key : {"energy", "probes", "fracture", "walls", "status"})
+    EXPECT_EQ(sa[key], sb[key]) << key;
+  for (const char* key : {"steps", "end_time", "stopped_by", "frames", "dt"})
+    EXPECT_EQ(sa["dynamics"][key], sb["dynamics"][key]) << key;
+}
+
+bool has_temporaries(const fs::path& dir) {
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) return true;
+  return false;
+}
+
+TEST_P(Checkpoint, AnInterruptedRunContinuedOnOtherThreadCountsWritesTheUninterruptedRunsFiles) {
+  const fs::path whole = dir_ / "whole", parts = dir_ / "parts";
+  const DynamicRunResult a = run(whole, OutputMode::fresh, 1);
+  ASSERT_EQ(a.status, "completed");
+  ASSERT_EQ(a.stopped_by, "late");
+  ASSERT_GT(a.breaks.size(), 20u);  // the state that matters has grown
+  ASSERT_TRUE(a.ledger_check.ok()) << a.ledger_check.violations_text();
+
+  // Interrupted at a step that is no output step (csv every 7, frames every 300).
+  const long at = 1001;
+  const DynamicRunResult b = run(parts, OutputMode::fresh, 2, at);
+  EXPECT_EQ(b.status, "interrupted");
+  EXPECT_EQ(b.steps, at);
+  EXPECT_EQ(b.signal, SIGTERM);
+  EXPECT_TRUE(fs::exists(parts / checkpoint_file_name));
+  EXPECT_FALSE(has_temporaries(parts));
+  const auto sb = nlohmann::json::parse(read_text(parts / "summary.json"));
+  EXPECT_EQ(sb["status"], "interrupted");
+  EXPECT_NE(sb["reason"].get<std::string>().find("SIGTERM"), std::string::npos);
+
+  const DynamicRunResult c = run(parts, OutputMode::resume, 1);
+  EXPECT_EQ(c.status, "completed");
+  EXPECT_EQ(c.resumed_from, at);
+  EXPECT_EQ(c.steps, a.steps);
+  EXPECT_EQ(c.breaks.size(), a.breaks.size());
+  expect_same_outputs(whole, parts);
+  EXPECT_EQ(nlohmann::json::parse(read_text(parts / "summary.json"))["resumed_from_step"], at);
+}
+
+// A run that went on past its last checkpoint (killed, or completed) and is continued from
+// it: the continuation cuts timeseries.csv and breaks.csv back to the checkpoint, removes
+// the later frames and writes them again, the same.
+TEST_P(Checkpoint, AContinuationFromAPeriodicCheckpointCutsTheFilesBackAndWritesThemAgain) {
+  const fs::path whole = dir_ / "whole", again = dir_ / "again";
+  ASSERT_EQ(run(whole, OutputMode::fresh, 1).status, "completed");
+  ASSERT_EQ(run(again, OutputMode::fresh, 2, 0, "checkpoint_interval = 400\n").status, "completed");
+  const std::string csv_before = read_text(again / "timeseries.csv");
+  const DynamicRunResult c = run(again, OutputMode::resume, 2, 0, "checkpoint_interval = 400\n");
+  EXPECT_EQ(c.resumed_from, 2000);  // the last multiple of 400 before the stop at 2124
+  EXPECT_EQ(read_text(again / "timeseries.csv"), csv_before);
+  expect_same_outputs(whole, again);
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST_P(Checkpoint, ACorruptTruncatedOrForeignCheckpointIsRefusedSayingWhy) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run(out, OutputMode::fresh, 1, 500).status, "interrupted");
+  const fs::path ck = out / checkpoint_file_name;
+  const std::string good = read_text(ck);
+  auto resume_message = [&] { return error_of([&] { run(out, OutputMode::resume, 1); }); };
+
+  std::string flipped = good;
+  flipped[flipped.size() / 2] ^= 0x10;
+  write_text(ck, flipped);
+  EXPECT_NE(resume_message().find("checksum does not match"), std::string::npos)
+      << resume_message();
+  write_text(ck, good.substr(0, good.size() - 1000));
+  EXPECT_NE(resume_message().find("checksum does not match"), std::string::npos);
+  write_text(ck, "not a checkpoint");
+  EXPECT_NE(resume_message().find("not an lsma checkpoint"), std::string::npos);
+  std::string version = good;
+  version[8] = 7;  // a version this lsma does not read (checked before the checksum)
+  write_text(ck, version);
+  EXPECT_NE(resume_message().find("format version 7"), std::string::npos) << resume_message();
+  fs::remove(ck);
+  EXPECT_NE(resume_message().find("no checkpoint to resume from"), std::string::npos);
+
+  // Another deck: a different Young's modulus is named, as the deck's key.
+  write_text(ck, good);
+  const std::string other = error_of([&] {
+    Deck d = parse_deck(block_deck(std::string(GetParam().keys) + "", ""), "other.toml");
+    d.materials[0].E = 30e9;
+    Problem p = build_problem(d);
+    run_dynamic(p, {out.string(), OutputMode::resume}, {});
+  });
+  EXPECT_NE(other.find("another deck: key 'material.0.E'"), std::string::npos) << other;
+  // A time series that is not the one the checkpoint recorded.
+  const std::string csv = read_text(out / "timeseries.csv");
+  std::string edited = csv;
+  edited[edited.size() / 2] = edited[edited.size() / 2] == '1' ? '2' : '1';
+  write_text(out / "timeseries.csv", edited);
+  EXPECT_NE(resume_message().find("does not hold what the checkpoint recorded"), std::string::npos)
+      << resume_message();
+  write_text(out / "timeseries.csv", csv);
+  EXPECT_EQ(run(out, OutputMode::resume, 1).status, "completed");  // and whole again, it goes on
+}
+
+INSTANTIATE_TEST_SUITE_P(Block, Checkpoint, ::testing::ValuesIn(materials),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace lsma

@@ -1,4 +1,5 @@
 // The meshes were made by
+//   gmsh -2 -setnumber h 0.008 notched_strip.geo -format msh41 -o notched_strip_8mm.msh
 //   gmsh -2 -setnumber h 0.004 notched_strip.geo -format msh41 -o notched_strip_4mm.msh
 //   gmsh -2 -setnumber h 0.002 notched_strip.geo -format msh41 -o notched_strip_2mm.msh
 // (Gmsh 4.8.4). Groups: surface "concrete", curves "left", "right".

@@ -1,8 +1,9 @@
 // Rectangle 2 x 1 with a circular hole of radius r at its centre.
-// Regenerate: gmsh -2 -format msh41 plate_hole.geo -o plate_hole_v41.msh
-//             gmsh -2 -format msh22 plate_hole.geo -o plate_hole_v22.msh
-// and with -save_all (Mesh.SaveAll=1, writes the circle centre node and a point element on
-// it) to plate_hole_saveall_v41.msh / plate_hole_saveall_v22.msh.
+// plate_hole.msh (the mesh of plate_hole.toml) was made, in this folder, by
+//   gmsh -2 -format msh41 plate_hole.geo -o plate_hole.msh
+// (Gmsh 4.8.4; the command gives the committed file byte for byte).
+// Groups: surface "plate", curves "left", "right". The reader's tests use the same geometry
+// (tests/data/plate_hole.geo, meshed there in MSH 4.1 and 2.2, with and without -save_all).
 r = 0.25;
 lc = 0.1;
 Point(1) = {0, 0, 0, lc};

@@ -75,3 +75,28 @@ endif()
 # slice (a 1e5-step test went from 3 s to 136 s). One thread per test process; the tests of
 # thread independence set their thread counts themselves.
 gtest_discover_tests(lsma_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# The commands the example decks' comments give (`# Run:` and the like), run as written from a
+# scratch folder: one test per deck, with the label "examples" (minutes in all; .ci/run's
+# sanitizer build skips them with -LE examples). Listed when ctest runs, so a new deck is a
+# new test without a rebuild.
+add_executable(lsma_example_tests examples/test_example_commands.cpp
+                                  examples/test_example_meshes.cpp)
+target_link_libraries(lsma_example_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest
+                                                 GTest::gtest_main)
+target_compile_definitions(lsma_example_tests PRIVATE
+  LSMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LSMA_EXE="$<TARGET_FILE:lsma>")
+add_dependencies(lsma_example_tests lsma)
+# The committed meshes are remade by their .geo comments' commands where the Gmsh they name is
+# installed (examples/test_example_meshes.cpp); without Gmsh that test is skipped.
+find_program(LSMA_GMSH_EXE gmsh)
+if(LSMA_GMSH_EXE)
+  execute_process(COMMAND ${LSMA_GMSH_EXE} --version OUTPUT_VARIABLE lsma_gmsh_version
+                  ERROR_VARIABLE lsma_gmsh_version OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_STRIP_TRAILING_WHITESPACE)
+  target_compile_definitions(lsma_example_tests PRIVATE LSMA_GMSH="${LSMA_GMSH_EXE}"
+                             LSMA_GMSH_VERSION="${lsma_gmsh_version}")
+endif()
+gtest_discover_tests(lsma_example_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS examples ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)

@@ -10,10 +10,17 @@
 //    "sleeve_fixed", "sleeve_loaded");
 //  - concrete and steel are separate physical surfaces sharing the flank lines, so the
 //    springs there are interface springs (bonded: they never break).
-// Mesh: gmsh -2 -setnumber h 0.0045 ct.geo -format msh41 -o ct_coarse.msh
-// The meshes of the mesh study (`lsma verify ct`, docs/fracture.md §4) add
-//   -setnumber alg A    (6 Frontal-Delaunay, the default; 5 Delaunay; 1 MeshAdapt)
-//   -setnumber angle D  (the geometry turned by D degrees about the centre, meshed anew)
+// The meshes (Gmsh 4.8.4; each command gives the committed file byte for byte):
+//   gmsh -2 -setnumber h 0.0045 ct.geo -format msh41 -o ct_coarse.msh
+//   gmsh -2 -setnumber h 0.00225 ct.geo -format msh41 -o ct_fine.msh
+// and those of the mesh study (`lsma verify ct`, docs/fracture.md §4), which add
+// -setnumber alg A (6 Frontal-Delaunay, the default; 5 Delaunay; 1 MeshAdapt) or
+// -setnumber angle D (the geometry turned by D degrees about the centre, meshed anew):
+//   gmsh -2 -setnumber h 0.0045 -setnumber alg 5 ct.geo -format msh41 -o ct_coarse_alg5.msh
+//   gmsh -2 -setnumber h 0.0045 -setnumber alg 1 ct.geo -format msh41 -o ct_coarse_alg1.msh
+//   gmsh -2 -setnumber h 0.0045 -setnumber angle 37 ct.geo -format msh41 -o ct_coarse_rot37.msh
+//   gmsh -2 -setnumber h 0.00225 -setnumber alg 5 ct.geo -format msh41 -o ct_fine_alg5.msh
+//   gmsh -2 -setnumber h 0.00225 -setnumber alg 1 ct.geo -format msh41 -o ct_fine_alg1.msh
 If (!Exists(h))
   h = 0.0045;  // target spring length
 EndIf

@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test program; test files mirror src/. Every example deck is also run (see cli/).
+# One test program; test files mirror src/. The example decks' tests are lsma_example_tests
+# (below).
 add_executable(lsma_tests
   core/test_error.cpp
   fem/test_materials.cpp
@@ -50,7 +51,6 @@ add_executable(lsma_tests
   verify/test_fracture_study.cpp
   output/test_vtu_writer.cpp
   output/test_vtu_readback.cpp
-  examples/test_examples.cpp
 )
 target_link_libraries(lsma_tests PRIVATE lsma_studies GTest::gtest GTest::gtest_main)
 target_compile_definitions(lsma_tests PRIVATE
@@ -76,14 +76,15 @@ endif()
 # thread independence set their thread counts themselves.
 gtest_discover_tests(lsma_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 
-# The commands the example decks' comments give (`# Run:` and the like), run as written from a
-# scratch folder: one test per deck, with the label "examples" (minutes in all; .ci/run's
-# sanitizer build skips them with -LE examples). Listed when ctest runs, so a new deck is a
-# new test without a rebuild.
-add_executable(lsma_example_tests examples/test_example_commands.cpp
+# The example decks: each read and built, the commands their comments give (`# Run:` and the
+# like) run as written from a scratch folder, one test per deck, their meshes remade, and the
+# decks' answers (tests/examples/). Label "examples": about a minute on one Release thread, and
+# several under the sanitizers, which .ci/run's sanitizer build skips (-LE examples): they
+# run through code the studies' and the units' tests run there too. Listed when ctest runs, so
+# a new deck is a new test without a rebuild.
+add_executable(lsma_example_tests examples/test_examples.cpp examples/test_example_commands.cpp
                                   examples/test_example_meshes.cpp)
-target_link_libraries(lsma_example_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest
-                                                 GTest::gtest_main)
+target_link_libraries(lsma_example_tests PRIVATE lsma_studies GTest::gtest GTest::gtest_main)
 target_compile_definitions(lsma_example_tests PRIVATE
   LSMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LSMA_EXE="$<TARGET_FILE:lsma>")

@@ -25,6 +25,7 @@ add_executable(lsma_tests
   cli/test_cli.cpp
   cli/test_crack_cli.cpp
   cli/test_run_control.cpp
+  cli/test_run_state.cpp
   bc/test_time_function.cpp
   bc/test_edge_loads.cpp
   dynamics/test_explicit_dynamics.cpp

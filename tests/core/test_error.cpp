@@ -133,6 +133,11 @@ TEST(ErrorReport, MapsEachKindToItsExitCodeAndPrefix) {
   EXPECT_EQ(solve.exit_code, 3);
   EXPECT_EQ(solve.message, "error: singular stiffness");
 
+  // A run that went wrong on its way (run/run_guard.hpp): exit 3 too, and said so.
+  const ErrorReport failed = report_of_throwing([] { throw RunFailure("step 7: u is nan"); });
+  EXPECT_EQ(failed.exit_code, 3);
+  EXPECT_EQ(failed.message, "error: run failed: step 7: u is nan");
+
   const ErrorReport internal = report_of_throwing([] { LSMA_REQUIRE(false, "bug"); });
   EXPECT_EQ(internal.exit_code, 4);
   EXPECT_EQ(internal.message.rfind("lsma: internal error: tests/core/test_error.cpp:", 0), 0u)

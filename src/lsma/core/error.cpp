@@ -26,6 +26,8 @@ ErrorReport report_error(const std::exception_ptr& error) {
     return {2, e.what()};
   } catch (const SolveError& e) {
     return {3, std::string("error: ") + e.what()};
+  } catch (const RunFailure& e) {
+    return {3, std::string("error: run failed: ") + e.what()};
   } catch (const InternalError& e) {
     return {
         4, std::string("lsma: internal error: ") + e.what() + " (a bug in lsma, not in the input)"};

@@ -4,6 +4,9 @@
 //    prints it once and exits 2. Library code never prints or exits.
 //  - SolveError: the input is well formed but the problem cannot be solved as posed
 //    (e.g. a singular stiffness). The message names the likely cause. Exit 3.
+//  - RunFailure: a run that started went wrong on its way (a dynamic run whose values turned
+//    non-finite or ran away, run/run_guard.hpp). The message names the step, the time, the
+//    point and the quantity. Exit 3, as an unsolvable problem: the input was well formed.
 //  - InternalError: a bug in lsma. An invariant that no deck, mesh or option can break
 //    (arrays of different lengths, a call in the wrong order, a case the function does not
 //    handle) was broken. Thrown by the two check macros below; the CLI reports it as
@@ -46,6 +49,14 @@ class SolveError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A run that failed on its way (run/run_guard.hpp): not an InputError (the deck was read and
+/// accepted) and not a SolveError, so that the run loop can tell it apart and record the
+/// failure (its status, the last good state) before it reaches the program.
+class RunFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A broken invariant of the code, not of the input. Not derived from InputError or
 /// SolveError, so that no handler of those (which may add a deck position) catches it.
 class InternalError : public std::logic_error {
@@ -54,9 +65,9 @@ class InternalError : public std::logic_error {
 };
 
 /// What the program does with an error that reached it: the exit code and the one line it
-/// prints on stderr. 2: InputError (the message as is), 3: SolveError ("error: ..."),
-/// 4: InternalError or any other exception ("lsma: internal error: ..."). apps/lsma_main.cpp
-/// is its only user; it is here so that the mapping is tested.
+/// prints on stderr. 2: InputError (the message as is), 3: SolveError ("error: ...") and
+/// RunFailure ("error: run failed: ..."), 4: InternalError or any other exception ("lsma: internal
+/// error: ..."). apps/lsma_main.cpp is its only user; it is here so that the mapping is tested.
 struct ErrorReport {
   int exit_code = 4;
   std::string message;

@@ -18,6 +18,7 @@ add_executable(lsma_tests
   run/test_nonlinear_analysis.cpp
   run/test_force_probes.cpp
   run/test_stop_rules.cpp
+  run/test_run_guard.cpp
   io/test_deck_errors.cpp
   io/test_deck_overrides.cpp
   cli/test_cli.cpp

@@ -1,2 +1,2 @@
 target_sources(lsma_lib PRIVATE problem.cpp probes.cpp static_run.cpp dynamic_run.cpp crack_report.cpp
-  vtu_frame.cpp run_control.cpp)
+  vtu_frame.cpp run_control.cpp run_guard.cpp)

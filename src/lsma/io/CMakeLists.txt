@@ -3,4 +3,5 @@ target_sources(lsma_lib PRIVATE
   key_table.cpp
   deck.cpp
   atomic_file.cpp
+  utf8.cpp
 )

@@ -10,6 +10,7 @@
 #include "lsma/fracture/break_log.hpp"
 #include "lsma/io/atomic_file.hpp"
 #include "lsma/io/deck.hpp"
+#include "lsma/io/utf8.hpp"
 #include "lsma/run/problem.hpp"
 
 namespace lsma {
@@ -157,7 +158,7 @@ CrackReport crack_report(const std::string& dir, TrackerOptions options) {
   r.json = r.track.to_json();
   r.json["rayleigh_speed_from"] = rayleigh_from;
   r.json["run"] = {
-      {"dir", dir},
+      {"dir", valid_utf8(dir)},  // a path: any bytes (io/utf8.hpp)
       {"deck_file", deck_file},
       {"breaks", static_cast<int>(events.size())},
       {"notch_tip", options.notch_tip ? nlohmann::json(*options.notch_tip) : nlohmann::json()},

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "lsma/io/key_table.hpp"
+#include "lsma/io/utf8.hpp"
 #include "lsma/mapping/spring_mapping.hpp"
 #include "lsma/mesh/boundary_edges.hpp"
 #include "lsma/mesh/gmsh_reader.hpp"
@@ -138,13 +139,16 @@ TimeFunction time_function(const TimeFunctionSpec& f) {
 nlohmann::json summary_header(const Problem& p) {
   nlohmann::json j;
   j["lsma_version"] = LSMA_VERSION;
-  j["deck"] = p.deck.path;
+  // File names and options are bytes, JSON is UTF-8 (io/utf8.hpp): a name that is not UTF-8
+  // is written with U+FFFD in place of its stray bytes.
+  j["deck"] = valid_utf8(p.deck.path);
   // Absolute, so that `lsma crack DIR` rebuilds the lattice from any working folder.
   if (!p.deck.path.empty() && p.deck.path.front() != '<')
-    j["deck_file"] = std::filesystem::absolute(p.deck.path).lexically_normal().string();
+    j["deck_file"] = valid_utf8(std::filesystem::absolute(p.deck.path).lexically_normal().string());
   j["threads"] = omp_get_max_threads();
-  j["wait_policy"] = wait_policy();   // of the OpenMP runtime (run/run_control.hpp)
-  j["overrides"] = p.deck.overrides;  // lsma run --set, as given, applied in this order
+  j["wait_policy"] = wait_policy();          // of the OpenMP runtime (run/run_control.hpp)
+  j["overrides"] = nlohmann::json::array();  // lsma run --set, as given, applied in this order
+  for (const std::string& o : p.deck.overrides) j["overrides"].push_back(valid_utf8(o));
   j["nodes"] = p.lattice.n_nodes();
   j["springs"] = p.lattice.n_springs();
   j["triangles"] = p.mesh.n_tris();

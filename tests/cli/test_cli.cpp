@@ -243,6 +243,24 @@ const std::vector<BadCliDeck> bad_cli_decks = {
      "[2, 2]\n"
      "[analysis]\ntype = \"dynamic\"\nend_time = 1.0\n",
      8, 1, "density > 0"},
+    // A history needs time: a deck without [analysis] is static, and refuses it as such.
+    {"MotionWithoutAnAnalysisTable",
+     "[[material]]\nE = 1e9\nnu = 0.3\n[mesh]\nkind = \"rectangle\"\nsize = [1.0, 1.0]\ncells = "
+     "[2, 2]\n[[motion]]\nset = \"right\"\ndof = \"u\"\nvalue = 0.1\n",
+     8, 1, "no [analysis] table"},
+    // Step counts that no long holds (the run formed -2^63 steps and exited 0).
+    {"TimeStepTooSmallForTheEndTime",
+     "[[material]]\nE = 1e9\nnu = 0.3\ndensity = 1000.0\n[mesh]\nkind = \"rectangle\"\nsize = "
+     "[1.0, 1.0]\ncells = [2, 2]\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1.0\ndt = 1e-300\n",
+     11, 12,
+     "key 'analysis.end_time': end_time / dt = 1 s / 1e-300 s (analysis.dt) = 1e+300 steps"},
+    // Mass damping beyond Beeman's damped stability (alpha dt < 3/5) ran to NaN energies.
+    {"MassDampingBeyondTheDampedStability",
+     "[[material]]\nE = 1e9\nnu = 0.3\ndensity = 1000.0\n[mesh]\nkind = \"rectangle\"\nsize = "
+     "[1.0, 1.0]\ncells = [2, 2]\n"
+     "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\ndt = 1e-5\nmass_damping = 1e12\n",
+     13, 16, "key 'analysis.mass_damping'"},
 };
 
 class CliBadDeck : public Cli, public ::testing::WithParamInterface<BadCliDeck> {};
@@ -294,9 +312,63 @@ TEST_F(Cli, MissingDeckFileIsNamed) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-// u and v held along a whole side stop both translations and the rigid rotation, but not
-// Allman's equal-rotation mode (phi = const, u = v = 0): the solver must say so, not
-// produce garbage.
+// A folder opens as a stream that reads nothing: it was read as an empty deck.
+TEST_F(Cli, ADirectoryGivenAsTheDeckIsNamed) {
+  const fs::path folder = dir_ / "decks", out = dir_ / "out";
+  fs::create_directories(folder);
+  const CliResult r = run(folder, out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, folder.string() + ": is a directory, not a deck file\n");
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Cli, ADeckThatCannotBeReadIsNamedWithTheReason) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root reads any file";
+  const fs::path locked = deck("locked.toml", good_deck), out = dir_ / "out";
+  fs::permissions(locked, fs::perms::none);
+  const CliResult r = run(locked, out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, locked.string() + ": cannot open deck file: Permission denied\n");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// A file name is bytes, JSON is UTF-8: a deck, a mesh folder and an output folder named in
+// Latin-1 (0xE9, 0xFF, 0xFE are no UTF-8) run, and summary.json is valid JSON with U+FFFD in
+// place of the stray bytes (it ended in "internal error: [json.exception.type_error.316]"
+// after part of the output was written).
+TEST_F(Cli, FileNamesThatAreNotUtf8RunAndWriteValidJson) {
+  const std::string replacement = "\xEF\xBF\xBD";
+  {
+    const fs::path out = dir_ / "out\xFE";
+    const CliResult r = run(deck("caf\xE9.toml", good_deck), out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
+    EXPECT_EQ(s["deck"], (dir_ / ("caf" + replacement + ".toml")).string());
+    EXPECT_TRUE(fs::is_regular_file(out / "lattice.vtu"));
+  }
+  // Dynamic, its Gmsh mesh in the same folder: the resolved mesh path is a name too.
+  const fs::path folder = dir_ / "m\xFF";
+  fs::create_directories(folder);
+  fs::copy_file(fs::path(LSMA_SOURCE_DIR) / "tests" / "data" / "two_material_v41.msh",
+                folder / "mesh.msh");
+  write_text(folder / "dyn.toml",
+             "[[material]]\nE = 1e9\nnu = 0.3\ndensity = 1000.0\n"
+             "[mesh]\nkind = \"gmsh\"\nfile = \"mesh.msh\"\n"
+             "[analysis]\ntype = \"dynamic\"\nend_time = 1e-6\n");
+  const fs::path out = dir_ / "dyn\xFE";
+  const CliResult r = run(folder / "dyn.toml", out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
+  const std::string clean = (dir_ / ("m" + replacement)).string();
+  EXPECT_EQ(s["deck"], clean + "/dyn.toml");
+  EXPECT_EQ(s["resolved_deck"]["mesh"]["file"], clean + "/mesh.msh");
+  EXPECT_GT(s["dynamics"]["steps"].get<long>(), 0);
+}
+
+// u and v held along a whole side stop both translations// u and v held along a whole side stop
+// both translations and the rigid rotation, but not Allman's equal-rotation mode (phi = const, u =
+// v = 0): the solver must say so, not produce garbage.
 TEST_F(Cli, UnheldPhiIsReportedAsTheEqualRotationMode) {
   const fs::path out = dir_ / "out";
   const CliResult r = run(deck("singular.toml",

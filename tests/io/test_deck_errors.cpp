@@ -425,7 +425,7 @@ const std::vector<BadDeck> bad_decks = {
      "[analysis]\ntype = \"nonlinear\"\nload_steps = 0\n",
      10,
      14,
-     {"analysis.load_steps", "must be >= 1"}},
+     {"analysis.load_steps", "must lie in [1, 1e+12] (got 0)"}},
     {"NodeFrameForcesWithCstAreRefused",
      Level::deck,
      "[model]\nelement = \"cst\"\n"
@@ -961,6 +961,70 @@ const std::vector<BadDeck> bad_decks = {
      13,
      8,
      {"analysis.type", "need type = \"dynamic\""}},
+    // No [analysis] table: the static default, which refuses histories as type = "static"
+    // does.
+    {"MotionWithoutAnAnalysisTableIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n"
+     "[[motion]]\nset = \"right\"\ndof = \"u\"\nvalue = 0.3\n",
+     8,
+     1,
+     {"motion[1]", "need [analysis] type = \"dynamic\"", "no [analysis] table"}},
+    // Step counts (io/deck.hpp, max_steps): end_time / dt beyond 1e12 steps, refused when the
+    // deck gives dt; and the counts of the static analyses and the output intervals.
+    {"TimeStepTooSmallForTheEndTimeIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\n"
+     "end_time = 1e-3\ndt = 1e-300\n",
+     10,
+     12,
+     {"analysis.end_time", "= 1e+297 steps", "more than the 1e+12 steps a run may take"}},
+    {"EndTimeOfMoreThanMaxStepsIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\n"
+     "end_time = 1e30\ndt = 1e-6\n",
+     10,
+     12,
+     {"analysis.end_time", "1e+36 steps"}},
+    {"MassDampingBeyondTheDampedStabilityIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"dynamic\"\n"
+     "end_time = 1e-3\ndt = 1e-6\nmass_damping = 1e12\n",
+     12,
+     16,
+     {"analysis.mass_damping", "alpha dt = 1e+12 /s x 1e-06 s (analysis.dt) = 1000000",
+      "unless alpha dt < 0.6", "alpha must be < 600000 /s"}},
+    {"LoadStepsBeyondMaxStepsAreRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"nonlinear\"\nload_steps = 9223372036854775807\n",
+     10,
+     14,
+     {"analysis.load_steps", "must lie in [1, 1e+12]"}},
+    {"RelaxationIterationsBeyondMaxStepsAreRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[analysis]\ntype = "
+     "\"relaxation\"\nmax_iterations = 1000000000001\n",
+     10,
+     18,
+     {"analysis.max_iterations", "must lie in [1, 1e+12]"}},
+    {"CsvIntervalBeyondMaxStepsIsRefused",
+     Level::deck,
+     "[[material]]\nE = 1e9\nnu = 0.25\n"
+     "[mesh]\nkind = \"rectangle\"\nsize = [2.0, 1.0]\ncells = [4, 2]\n[output]\n"
+     "csv_interval = 2000000000000\n",
+     9,
+     16,
+     {"output.csv_interval", "must lie in [1, 1e+12]"}},
     {"MotionOfPhiInCstIsRefused",
      Level::deck,
      "[model]\nelement = \"cst\"\n[[material]]\nE = 1e9\nnu = 0.25\n"
@@ -1615,4 +1679,51 @@ TEST(DeckProblem, DtSafetyIsTheFractionOfTheStableLimit) {
   EXPECT_EQ(r.steps, static_cast<long>(std::ceil(1e-3 / r.dt - 1e-9)));
   EXPECT_EQ(r.stopped_by, "end_time");
   EXPECT_GE(r.end_time, 1e-3 * (1 - 1e-12));
+}
+
+// The step count of a dynamic run whose dt the run derives (dt_safety, or the default): the
+// checks that need dt happen when the run knows it, at the deck's keys.
+std::string step_count_refusal(const char* analysis, double dt) {
+  const lsma::Deck deck = lsma::parse_deck(std::string(minimal_deck) + analysis, "bad.toml");
+  try {
+    (void)lsma::dynamic_step_count(deck.analysis, dt);
+  } catch (const lsma::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DeckStepCount, IsTheCeilingOfEndTimeOverDt) {
+  const lsma::Deck deck = lsma::parse_deck(
+      std::string(minimal_deck) + "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\n", "good.toml");
+  EXPECT_EQ(lsma::dynamic_step_count(deck.analysis, 1e-6), 1000);  // 1e-3 / 1e-6 = 1000 + ulps
+  EXPECT_EQ(lsma::dynamic_step_count(deck.analysis, 3e-7), 3334);  // 3333.33...: a partial step
+  EXPECT_EQ(lsma::dynamic_step_count(deck.analysis, std::ldexp(1.0, -30)), 1073742);  // exact
+}
+
+TEST(DeckStepCount, AnEndTimeOfMoreThanMaxStepsOfTheDerivedDtIsRefusedAtTheEndTime) {
+  const std::string m = step_count_refusal(
+      "[analysis]\ntype = \"dynamic\"\nend_time = 1e30\ndt_safety = 0.5\n", 1e-6);
+  EXPECT_EQ(m.rfind("bad.toml:10:12: key 'analysis.end_time': ", 0), 0u) << m;
+  EXPECT_NE(m.find("dt_safety = 0.5 x the stable limit"), std::string::npos) << m;
+  EXPECT_NE(m.find("1e+36 steps: more than the 1e+12 steps a run may take"), std::string::npos)
+      << m;
+  // Past what a long holds too (the count the run formed before: -2^63 steps).
+  const std::string huge =
+      step_count_refusal("[analysis]\ntype = \"dynamic\"\nend_time = 1e300\n", 1e-300);
+  EXPECT_NE(huge.find("the default 0.9 x the stable limit"), std::string::npos) << huge;
+  EXPECT_NE(huge.find("inf steps"), std::string::npos) << huge;
+}
+
+// alpha dt < 3/5 (io/deck.hpp, max_damping_dt): the edge of Beeman's damped stability for a
+// mode without stiffness.
+TEST(DeckStepCount, MassDampingOfTheDerivedDtIsRefusedAtItsKeyFromThreeFifthsPerStep) {
+  const char* deck = "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\nmass_damping = 1e6\n";
+  EXPECT_EQ(step_count_refusal(deck, 0.59e-6), "");
+  const std::string m = step_count_refusal(deck, 0.6e-6);
+  EXPECT_EQ(m.rfind("bad.toml:11:16: key 'analysis.mass_damping': ", 0), 0u) << m;
+  EXPECT_NE(m.find("unless alpha dt < 0.6"), std::string::npos) << m;
+  const std::string big = step_count_refusal(
+      "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\nmass_damping = 1e12\n", 1e-7);
+  EXPECT_EQ(big.rfind("bad.toml:11:16: key 'analysis.mass_damping': ", 0), 0u) << big;
 }

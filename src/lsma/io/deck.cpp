@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -11,6 +13,7 @@
 
 #include "lsma/io/key_table.hpp"
 #include "lsma/io/toml_reader.hpp"
+#include "lsma/io/utf8.hpp"
 
 namespace lsma {
 
@@ -274,16 +277,24 @@ const std::vector<Key<RelaxationSpec>>& relaxation_keys() {
        "relaxation",
        false,
        {0, 1, true, true}},
-      {"max_iterations", &RelaxationSpec::max_iterations, "iterations before a solve error",
-       "relaxation", false, at_least(1)},
+      {"max_iterations",
+       &RelaxationSpec::max_iterations,
+       "iterations before a solve error",
+       "relaxation",
+       false,
+       {1, max_steps}},
   };
   return k;
 }
 
 const std::vector<Key<NonlinearSpec>>& nonlinear_keys() {
   static const std::vector<Key<NonlinearSpec>> k = {
-      {"load_steps", &NonlinearSpec::load_steps, "equal load-factor steps to the full load",
-       "nonlinear", false, at_least(1)},
+      {"load_steps",
+       &NonlinearSpec::load_steps,
+       "equal load-factor steps to the full load",
+       "nonlinear",
+       false,
+       {1, max_steps}},
       {"forces", &NonlinearSpec::forces, "the objective spring forces Newton uses", "nonlinear"},
       {"tolerance",
        &NonlinearSpec::tolerance,
@@ -311,8 +322,12 @@ const std::vector<Key<SequentiallyLinearSpec>>& sequentially_linear_keys() {
        false,
        {1, 100, true, false},
        "a ratio above 1"},
-      {"max_events", &SequentiallyLinearSpec::max_events, "events before the analysis ends",
-       "sequentially_linear", false, at_least(1)},
+      {"max_events",
+       &SequentiallyLinearSpec::max_events,
+       "events before the analysis ends",
+       "sequentially_linear",
+       false,
+       {1, max_steps}},
   };
   return k;
 }
@@ -357,13 +372,13 @@ const std::vector<Key<OutputSpec>>& output_keys() {
        "dynamic: steps between VTU frames (0: the final state only)",
        {},
        false,
-       at_least(0)},
+       {0, max_steps}},
       {"csv_interval",
        &OutputSpec::csv_interval,
        "dynamic: steps between rows of timeseries.csv",
        {},
        false,
-       at_least(1)},
+       {1, max_steps}},
       {"vtu_format", &OutputSpec::vtu_format,
        "the VTU files' arrays: binary (appended, zlib-compressed) or ascii"},
       {"vtu_precision", &OutputSpec::vtu_precision,
@@ -699,6 +714,7 @@ void check_walls(const Deck& deck) {
 void read_motions(const TomlTable& root, Deck& deck) {
   for (const TomlTable& t : root.table_array("motion")) {
     MotionSpec m;
+    m.pos = t.table_pos();
     m.set = read_set_ref(t);
     read_keys(t, motion_keys(), "", m);
     if (m.dof == Dof::phi && !has_rotation(deck.model))
@@ -797,7 +813,16 @@ void read_stops(const TomlTable& root, Deck& deck) {
 void read_analysis(const TomlTable& root, Deck& deck) {
   const auto t = root.table("analysis");
   AnalysisSpec& a = deck.analysis;
-  if (!t) return;
+  if (!t) {
+    // No [analysis]: the static default, which has no time for a history to run in.
+    if (!deck.motions.empty())
+      throw InputError(deck.motions.front().pos,
+                       "key 'motion[1]': [[motion]] histories need [analysis] type = "
+                       "\"dynamic\", and this deck has no [analysis] table (its analysis is "
+                       "static): add [analysis] with type = \"dynamic\" and end_time, or remove "
+                       "the [[motion]] tables");
+    return;
+  }
   a.pos = t->table_pos();
   read_keys(*t, analysis_keys(), "", a);
   const std::string type = to_string(a.kind);
@@ -807,8 +832,13 @@ void read_analysis(const TomlTable& root, Deck& deck) {
   read_keys(*t, sequentially_linear_keys(), type, a.sequentially_linear);
   if (a.kind == AnalysisType::dynamic && t->has("dt") && t->has("dt_safety"))
     t->fail("dt_safety", "give either 'analysis.dt' or 'analysis.dt_safety', not both");
+  a.dynamic.end_time_pos = t->pos("end_time");
+  a.dynamic.dt_pos = t->pos("dt");
+  a.dynamic.mass_damping_pos = t->pos("mass_damping");
   if (a.kind == AnalysisType::dynamic && t->has("dt")) a.pos = t->pos("dt");
   if (a.kind == AnalysisType::dynamic && t->has("dt_safety")) a.pos = t->pos("dt_safety");
+  // A time step given: the checks that need it, now (a derived one is checked by the run).
+  if (a.kind == AnalysisType::dynamic && a.dynamic.dt > 0) dynamic_step_count(a, a.dynamic.dt);
   if (a.kind == AnalysisType::nonlinear) {
     if (deck.model == ElementModel::born)
       t->fail(
@@ -1073,11 +1103,45 @@ Deck parse_deck(const std::string& toml_text, const std::string& path,
 }
 
 Deck read_deck(const std::string& path, const std::vector<std::string>& overrides) {
+  const SourcePos file{path, 0, 0};
+  // A folder opens as a stream that reads nothing: it would pass for an empty deck.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(file, "is a directory, not a deck file");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourcePos{path, 0, 0}, "cannot open deck file");
+  if (!in)
+    throw InputError(file, std::string("cannot open deck file") +
+                               (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
   std::ostringstream text;
   text << in.rdbuf();
+  if (in.bad()) throw InputError(file, "cannot read deck file");
   return parse_deck(text.str(), path, overrides);
+}
+
+long dynamic_step_count(const AnalysisSpec& analysis, double dt) {
+  const DynamicSpec& d = analysis.dynamic;
+  LSMA_REQUIRE(dt > 0 && std::isfinite(dt), "dynamic_step_count: dt = " + num(dt));
+  // Where dt came from, for the messages.
+  const std::string from = d.dt > 0 ? "analysis.dt"
+                           : d.dt_safety > 0
+                               ? "dt_safety = " + num(d.dt_safety) + " x the stable limit"
+                               : "the default 0.9 x the stable limit";
+  const double steps = d.end_time / dt;
+  if (!(steps <= max_steps))
+    throw InputError(d.end_time_pos,
+                     "key 'analysis.end_time': end_time / dt = " + num(d.end_time) + " s / " +
+                         num(dt) + " s (" + from + ") = " + num(steps) + " steps: more than the " +
+                         num(max_steps) +
+                         " steps a run may take (a larger dt or a shorter end_time)");
+  if (!(d.mass_damping * dt < max_damping_dt))
+    throw InputError(d.mass_damping_pos,
+                     "key 'analysis.mass_damping': alpha dt = " + num(d.mass_damping) + " /s x " +
+                         num(dt) + " s (" + from + ") = " + num(d.mass_damping * dt) +
+                         ", and the damped Beeman step is unstable unless alpha dt < " +
+                         num(max_damping_dt) + ": alpha must be < " + num(max_damping_dt / dt) +
+                         " /s with this dt");
+  return static_cast<long>(std::ceil(steps - 1e-9));
 }
 
 nlohmann::json Deck::resolved() const {
@@ -1091,7 +1155,7 @@ nlohmann::json Deck::resolved() const {
     j["material"].push_back(e);
   }
   if (mesh.kind == MeshKind::gmsh) {
-    j["mesh"] = {{"kind", "gmsh"}, {"file", mesh.file}};
+    j["mesh"] = {{"kind", "gmsh"}, {"file", valid_utf8(mesh.file)}};  // a path: any bytes
   } else {
     const auto& r = mesh.rectangle;
     j["mesh"] = {{"kind", "rectangle"},

@@ -108,6 +108,7 @@ struct MotionSpec {
   Kind kind = Kind::velocity;
   double value = 0.0;  // amplitude [m, rad, m/s or rad/s]
   TimeFunctionSpec time;
+  SourcePos pos;  // the [[motion]] table
 };
 
 /// [[wall]]: a rigid wall or platen in penalty contact with the lattice points of a dynamic
@@ -148,6 +149,9 @@ struct DynamicSpec {
   double dt = 0.0;            // [s]; 0 = dt_safety (or 0.9) x the stable limit
   double dt_safety = 0.0;     // dt as a fraction of the stable limit; 0 = not given
   double mass_damping = 0.0;  // alpha [1/s] of f = -alpha m v
+  // Where the keys stand (the [analysis] table when absent), for the refusals that need the
+  // time step (dynamic_step_count).
+  SourcePos end_time_pos, dt_pos, mass_damping_pos;
 };
 
 /// [analysis] keys of type = "relaxation".
@@ -267,6 +271,27 @@ Deck read_deck(const std::string& path, const std::vector<std::string>& override
 /// Same, from TOML text (path is used in messages and to resolve relative mesh files).
 Deck parse_deck(const std::string& toml_text, const std::string& path,
                 const std::vector<std::string>& overrides = {});
+
+/// The most steps a dynamic run may take, and the most iterations, load steps or events of the
+/// static analyses: far below what a step counter (long) holds, far above any run that ends.
+inline constexpr double max_steps = 1e12;
+
+/// Beeman's step with mass damping (the predictor v_p, docs/dynamics.md) is stable only while
+/// alpha dt < 3/5: for a mode without stiffness (rigid-body motion, and the limit of the lowest
+/// modes) the step's characteristic polynomial, in z per step with c = alpha dt, is
+///   z^3 + (11 c / 6 - 1) z^2 - (7 c / 6) z + c / 3,
+/// whose value at z = -1 is 10 c / 3 - 2: a root leaves the unit circle through -1 at c = 3/5.
+/// Stiff modes lower the bound further (to 0 as omega dt reaches 2); the runaway guard
+/// (run/run_guard.hpp) stops such runs.
+inline constexpr double max_damping_dt = 0.6;
+
+/// The number of steps of a dynamic analysis with time step dt, ceil(end_time / dt) (a last
+/// partial step counts whole), after the checks that need dt: end_time / dt <= max_steps
+/// (refused naming analysis.end_time) and mass_damping x dt < max_damping_dt (refused naming
+/// analysis.mass_damping). Throws InputError at the key's position. The deck reader calls it
+/// when the deck gives dt; the dynamic run calls it with the dt it derives from the stable
+/// limit (dt_safety).
+long dynamic_step_count(const AnalysisSpec& analysis, double dt);
 
 /// A [[stop]] rule as the resolved deck echoes it: its name and its criterion's keys.
 nlohmann::json stop_json(const StopSpec& s);

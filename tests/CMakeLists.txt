@@ -21,6 +21,7 @@ add_executable(lsma_tests
   run/test_run_guard.cpp
   io/test_deck_errors.cpp
   io/test_deck_overrides.cpp
+  io/test_utf8.cpp
   cli/test_cli.cpp
   cli/test_crack_cli.cpp
   cli/test_run_control.cpp

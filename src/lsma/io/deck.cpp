@@ -833,7 +833,6 @@ void read_analysis(const TomlTable& root, Deck& deck) {
   if (a.kind == AnalysisType::dynamic && t->has("dt") && t->has("dt_safety"))
     t->fail("dt_safety", "give either 'analysis.dt' or 'analysis.dt_safety', not both");
   a.dynamic.end_time_pos = t->pos("end_time");
-  a.dynamic.dt_pos = t->pos("dt");
   a.dynamic.mass_damping_pos = t->pos("mass_damping");
   if (a.kind == AnalysisType::dynamic && t->has("dt")) a.pos = t->pos("dt");
   if (a.kind == AnalysisType::dynamic && t->has("dt_safety")) a.pos = t->pos("dt_safety");

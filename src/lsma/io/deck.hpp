@@ -151,7 +151,7 @@ struct DynamicSpec {
   double mass_damping = 0.0;  // alpha [1/s] of f = -alpha m v
   // Where the keys stand (the [analysis] table when absent), for the refusals that need the
   // time step (dynamic_step_count).
-  SourcePos end_time_pos, dt_pos, mass_damping_pos;
+  SourcePos end_time_pos, mass_damping_pos;
 };
 
 /// [analysis] keys of type = "relaxation".

@@ -115,6 +115,7 @@ bool has_temporaries(const fs::path& dir) {
 
 // The folder of a run stopped at any moment: every line of the CSV files whole (as many
 // fields as the header), every frame a .pvd lists there and whole, summary.json whole.
+void expect_readable_frames(const fs::path& out);
 void expect_readable(const fs::path& out) {
   for (const char* csv : {"timeseries.csv", "breaks.csv"}) {
     SCOPED_TRACE(csv);
@@ -125,6 +126,11 @@ void expect_readable(const fs::path& out) {
     const auto fields = std::count(lines[0].begin(), lines[0].end(), ',');
     for (const auto& l : lines) EXPECT_EQ(std::count(l.begin(), l.end(), ','), fields) << l;
   }
+  expect_readable_frames(out);
+  EXPECT_NO_THROW((void)nlohmann::json::parse(read_text(out / "summary.json")));
+}
+
+void expect_readable_frames(const fs::path& out) {
   const std::string pvd = read_text(out / "lattice.pvd");
   EXPECT_NE(pvd.find("</VTKFile>"), std::string::npos);
   int frames = 0;
@@ -136,7 +142,6 @@ void expect_readable(const fs::path& out) {
     ++frames;
   }
   EXPECT_GE(frames, 1);
-  EXPECT_NO_THROW((void)nlohmann::json::parse(read_text(out / "summary.json")));
 }
 
 void expect_same_files(const fs::path& a, const fs::path& b) {
@@ -227,6 +232,46 @@ TEST_F(RunState, ANonEmptyOutIsRefusedUnlessOverwriteWhichClearsIt) {
   const CliResult both = lsma("run -q " + deck() + " --out " + quoted(out.string()) + " --resume " +
                               quoted(out.string()));
   EXPECT_EQ(both.exit_code, 2);
+}
+
+// A load of -1e308 N: the run's values overflow within steps. The guard (run/run_guard.hpp)
+// ends the run at the first output row where a value is not finite or runs away, exit 3,
+// naming step, point and quantity; summary.json says "failed" with that reason; the frames and
+// rows kept are those before it, each whole, and no temporary file is left.
+TEST_F(RunState, ARunawayRunStopsWithExit3KeepingItsLastGoodRowsAndFrames) {
+  write_text(dir_ / "runaway.toml",
+             "[model]\nthickness = 0.01\n"
+             "[[material]]\nE = 210e9\nnu = 0.3\ndensity = 7800\n"
+             "[mesh]\nkind = \"rectangle\"\nsize = [0.2, 0.02]\ncells = [10, 2]\n"
+             "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
+             "[[load]]\nset = \"right\"\nfy = -1e308\n"
+             "[analysis]\ntype = \"dynamic\"\nend_time = 1e-3\n"
+             "[output]\ncsv_interval = 5\nvtu_interval = 5\n");
+  const fs::path out = dir_ / "out";
+  const CliResult r =
+      lsma("run -q " + quoted((dir_ / "runaway.toml").string()) + " --out " + quoted(out.string()));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_EQ(r.err.rfind("error: run failed: step ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(" of point "), std::string::npos) << r.err;
+  const auto s = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(s["status"], "failed");
+  EXPECT_NE(s["reason"].get<std::string>().find(" of point "), std::string::npos);
+  EXPECT_FALSE(has_temporaries(out));
+  // Every row and frame kept is finite: the failed row is not among them.
+  const auto rows = lines_of(read_text(out / "timeseries.csv"));
+  ASSERT_GE(rows.size(), 2u);
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k].find("nan"), std::string::npos) << rows[k];
+    EXPECT_EQ(rows[k].find("inf"), std::string::npos) << rows[k];
+  }
+  const long failed_step = std::stol(r.err.substr(std::string("error: run failed: step ").size()));
+  for (const auto& e : fs::directory_iterator(out / "frames")) {
+    long step = -1;
+    std::sscanf(e.path().filename().string().c_str(), "%*[a-z]_%ld.vtu", &step);
+    EXPECT_LT(step, failed_step) << e.path();
+  }
+  expect_readable_frames(out);
 }
 
 }  // namespace

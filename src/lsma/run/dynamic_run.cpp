@@ -19,6 +19,7 @@
 #include "lsma/output/vtu_writer.hpp"
 #include "lsma/run/checkpoint.hpp"
 #include "lsma/run/interrupt.hpp"
+#include "lsma/run/run_guard.hpp"
 #include "lsma/run/streamed_file.hpp"
 #include "lsma/run/vtu_frame.hpp"
 
@@ -240,7 +241,8 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
   DynamicRunResult r;
   r.dt = sim.dt();
   r.dt_limit = sim.bound().dt_limit;
-  const long total = static_cast<long>(std::ceil(an.dynamic.end_time / r.dt - 1e-9));
+  // The step count, refused beyond max_steps (also where dt came from the stable limit).
+  const long total = dynamic_step_count(an, r.dt);
   const OutputSpec& out = p.deck.output;
   const bool series = files && out.vtu && out.vtu_interval > 0;
   const auto& stops = p.deck.stops;
@@ -250,6 +252,7 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
   // (the integrator and the fracture were built as the first run built them, from the intact
   // lattice at rest: their constant parts are the same, their state is overwritten).
   LoopState ls;
+  RunGuard guard(p.lattice);  // non-finite or runaway values end the run (run/run_guard.hpp)
   ls.peak.assign(stops.size(), 0.0);
   ls.rows_below.assign(stops.size(), 0);
   std::optional<StreamedFile> csv, breaks_csv;
@@ -260,6 +263,7 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
     if (fracture) fracture->restore_state(in);
     if (!walls.empty()) walls.restore_state(in);
     r.ledger_check.restore_state(in);
+    guard.restore_max_work(in.get_double("run.guard_max_work"));
     ls.step = in.get_long("run.step");
     ls.logged = in.get_long("run.logged");
     ls.broken = in.get_long("run.broken");
@@ -434,6 +438,7 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
     w.put("run.broken", ls.broken);
     w.put("run.breaks_written", ls.breaks_written);
     w.put("run.balance_ratio", ls.balance_ratio);
+    w.put("run.guard_max_work", guard.max_work());
     w.put("run.peak", ls.peak);
     w.put("run.rows_below", ls.rows_below);
     w.put("run.frame_steps", ls.frame_steps);
@@ -447,8 +452,15 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
 
   // The ledger's invariants at every output step (the rows of timeseries.csv), also for a
   // study's run that writes no files.
+  // A guard's trip stops the run before the step's frame is written: the frames kept are the
+  // last good ones, and timeseries.csv ends at the last good row.
   auto output_row = [&](long step) {
     const EnergyLedger e = sim.energy();
+    if (auto trip = guard.check(step, e, nd.u.data(), nd.v.data(),
+                                p.lattice.has_rotation() ? nd.phi.data() : nullptr,
+                                sim.velocity(0).data(), sim.velocity(1).data(),
+                                p.lattice.has_rotation() ? sim.velocity(2).data() : nullptr))
+      throw RunFailure(trip->message());
     r.ledger_check.observe(e);
     if (r.ledger_check.scale() > 0)
       ls.balance_ratio = std::abs(e.balance()) / r.ledger_check.scale();
@@ -462,18 +474,18 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
   };
 
   long k = ls.step;
-  if (!resume) {
-    output_row(0);
-    if (series) write_frame(0);
-  }
-  if (files) {
-    r.status = "running";
-    write_summary();
-  }
   auto t_report = std::chrono::steady_clock::now();
   const auto t_loop = t_report;
   const long first = k;
   try {
+    if (!resume) {
+      output_row(0);
+      if (series) write_frame(0);
+    }
+    if (files) {
+      r.status = "running";
+      write_summary();
+    }
     for (bool last = k >= total; !last;) {
       sim.step();
       ++k;

@@ -376,6 +376,11 @@ int main(int argc, char** argv) {
     if (*run) {
       if (run_out->count() + run_resume->count() == 0)
         throw lsma::InputError("lsma run: give --out DIR (or --resume DIR to continue a run)");
+      if ((run_out->count() > 0 && out_dir.empty()) ||
+          (run_resume->count() > 0 && resume_dir.empty()))
+        throw lsma::InputError(std::string("lsma run: ") +
+                               (run_out->count() > 0 ? "--out" : "--resume") +
+                               " names no folder (an empty name)");
       const auto mode = run_resume->count() > 0 ? lsma::OutputMode::resume
                         : overwrite             ? lsma::OutputMode::overwrite
                                                 : lsma::OutputMode::fresh;

@@ -229,6 +229,11 @@ TEST_F(RunState, ANonEmptyOutIsRefusedUnlessOverwriteWhichClearsIt) {
   EXPECT_EQ(no_checkpoint.exit_code, 2);
   EXPECT_NE(no_checkpoint.err.find("no checkpoint to resume from"), std::string::npos)
       << no_checkpoint.err;
+  for (const char* option : {"--out", "--resume"}) {
+    const CliResult empty = lsma("run -q " + deck() + " " + option + " ''");
+    EXPECT_EQ(empty.exit_code, 2);
+    EXPECT_NE(empty.err.find("names no folder"), std::string::npos) << empty.err;
+  }
   const CliResult both = lsma("run -q " + deck() + " --out " + quoted(out.string()) + " --resume " +
                               quoted(out.string()));
   EXPECT_EQ(both.exit_code, 2);

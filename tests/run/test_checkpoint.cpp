@@ -219,6 +219,14 @@ TEST_P(Checkpoint, ACorruptTruncatedOrForeignCheckpointIsRefusedSayingWhy) {
   EXPECT_NE(resume_message().find("does not hold what the checkpoint recorded"), std::string::npos)
       << resume_message();
   write_text(out / "timeseries.csv", csv);
+  // An end_time before the checkpoint's time leaves nothing to continue.
+  const std::string early = error_of([&] {
+    Deck d = deck();
+    d.analysis.dynamic.end_time = 1e-5;
+    Problem p = build_problem(d);
+    run_dynamic(p, {out.string(), OutputMode::resume}, {});
+  });
+  EXPECT_NE(early.find("is before the checkpoint's time"), std::string::npos) << early;
   EXPECT_EQ(run(out, OutputMode::resume, 1).status, "completed");  // and whole again, it goes on
 }
 

@@ -276,6 +276,11 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
     if (ls.step != sim.step_count())
       throw InputError(in.source() + ": the checkpoint's run step and integrator step differ");
     r.resumed_from = ls.step;
+    if (total < ls.step)
+      throw InputError(an.pos, "key 'analysis.end_time': " + std::to_string(an.dynamic.end_time) +
+                                   " s is before the checkpoint's time " +
+                                   std::to_string(sim.time()) + " s (step " +
+                                   std::to_string(ls.step) + "): nothing to continue");
     // The folder back to the checkpoint: the files cut back to what they held then, the
     // frames written after it removed.
     remove_stale_temporaries(out_dir);

@@ -115,10 +115,13 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
       EXPECT_TRUE(fs::exists(a / fs::relative(e.path(), b))) << "extra file " << e.path();
   const auto sa = nlohmann::json::parse(read_text(a / "summary.json"));
   const auto sb = nlohmann::json::parse(read_text(b / "summary.json"));
-  for (const char* key : {"energy", "probes", "fracture", "walls", "status"})
-    EXPECT_EQ(sa[key], sb[key]) << key;
+  for (const char* key : {"energy", "probes", "fracture", "walls", "status"}) {
+    EXPECT_EQ(sa.contains(key), sb.contains(key)) << key;
+    if (sa.contains(key) && sb.contains(key)) EXPECT_EQ(sa.at(key), sb.at(key)) << key;
+  }
+  ASSERT_TRUE(sa.contains("energy"));
   for (const char* key : {"steps", "end_time", "stopped_by", "frames", "dt"})
-    EXPECT_EQ(sa["dynamics"][key], sb["dynamics"][key]) << key;
+    EXPECT_EQ(sa.at("dynamics").at(key), sb.at("dynamics").at(key)) << key;
 }
 
 bool has_temporaries(const fs::path& dir) {
@@ -228,6 +231,35 @@ TEST_P(Checkpoint, ACorruptTruncatedOrForeignCheckpointIsRefusedSayingWhy) {
   });
   EXPECT_NE(early.find("is before the checkpoint's time"), std::string::npos) << early;
   EXPECT_EQ(run(out, OutputMode::resume, 1).status, "completed");  // and whole again, it goes on
+}
+
+// Without damping or fracture the integrator runs its lean form (drift velocities, the
+// velocities formed on demand: dynamics/explicit_dynamics.hpp), whose state is another set of
+// arrays; a support and a step load, frames at every 40 steps.
+TEST(CheckpointLean, AnUndampedElasticRunContinuesIntoTheUninterruptedRunsFiles) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("lsma_checkpoint_lean_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Deck d = parse_deck(
+      "[model]\nthickness = 0.01\n[[material]]\nE = 210e9\nnu = 0.3\ndensity = 7800\n"
+      "[mesh]\nkind = \"rectangle\"\nsize = [0.2, 0.02]\ncells = [20, 2]\n"
+      "[[support]]\nset = \"left\"\nfix = [\"u\", \"v\", \"phi\"]\n"
+      "[[load]]\nset = \"right\"\nfy = 100.0\n"
+      "[[probe]]\nname = \"tip\"\nset = \"right\"\nquantity = \"v\"\n"
+      "[analysis]\ntype = \"dynamic\"\nend_time = 1e-4\ndt = 1e-7\n"
+      "[output]\ncsv_interval = 9\nvtu_interval = 40\n",
+      "plate.toml");
+  Problem a = build_problem(d), b = build_problem(d), c = build_problem(d);
+  ASSERT_EQ(run_dynamic(a, (dir / "whole").string(), {}).status, "completed");
+  const StepObserver stop_at = [](const ExplicitDynamics& sim) {
+    if (sim.step_count() == 333) request_interrupt(SIGINT);
+  };
+  const DynamicRunResult r = run_dynamic(b, (dir / "parts").string(), {}, stop_at);
+  request_interrupt(0);
+  EXPECT_EQ(r.status, "interrupted");
+  EXPECT_EQ(run_dynamic(c, {(dir / "parts").string(), OutputMode::resume}, {}).status, "completed");
+  expect_same_outputs(dir / "whole", dir / "parts");
+  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Block, Checkpoint, ::testing::ValuesIn(materials),

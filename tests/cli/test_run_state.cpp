@@ -76,8 +76,8 @@ class RunState : public ::testing::Test {
   }
   std::string deck() const { return quoted((root_ / "block.toml").string()); }
 
-  // `lsma run` started in the background into `out`; sends `signal` once the run has
-  // written its first checkpoint and `rows` rows after it; returns the exit status
+  // `lsma run` started in the background into `out`; sends `signal` (twice at once, but
+  // SIGKILL) once the run has written its first checkpoint and 40 rows; returns the exit status
   // (128 + signal for a process the signal killed, as sh reports it).
   int run_and_signal(const fs::path& out, int signal) const {
     const pid_t pid = ::fork();
@@ -98,6 +98,9 @@ class RunState : public ::testing::Test {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     ::kill(pid, signal);
+    // A signal delivered twice at once (timeout(1) signals the command, then its process
+    // group) is one request: the run still ends after its step, with its checkpoint.
+    if (signal != SIGKILL) ::kill(pid, signal);
     ::waitpid(pid, &status, 0);
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }

@@ -1,7 +1,8 @@
 // SIGINT and SIGTERM during a dynamic run: the handler only notes the signal; the run loop
 // (run/dynamic_run.cpp) reads the note after every step and ends the run there, with a
-// checkpoint and status "interrupted". A second signal of the same kind kills at once (the
-// handler gives the signal its default action back), for a run that does not react.
+// checkpoint and status "interrupted". A second signal 2 s or more after the first ends the
+// program at once (the signal's default action), for a run that does not react; one sooner
+// is the same request delivered twice (timeout(1) signals the command and its process group).
 #pragma once
 
 namespace lsma {

@@ -88,7 +88,7 @@ void StateWriter::add(std::string_view name, char type, const void* data, std::s
   records_.push_back(type);
   append_scalar<std::uint64_t>(records_, count);
   const std::size_t size = type_size(type), at = records_.size();
-  records_.append(static_cast<const char*>(data), size * count);
+  if (count > 0) records_.append(static_cast<const char*>(data), size * count);
   to_little_endian(records_.data() + at, size, count);
   ++count_;
 }
@@ -158,6 +158,7 @@ const StateReader::Record& StateReader::find(std::string_view name, char type,
 }
 
 void StateReader::copy(const Record& r, void* out) const {
+  if (r.count == 0) return;  // out may be an empty vector's null data()
   const std::size_t size = type_size(r.type);
   std::memcpy(out, bytes_.data() + r.offset, size * r.count);
   to_little_endian(static_cast<char*>(out), size, r.count);

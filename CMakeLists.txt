@@ -67,6 +67,28 @@ include(GNUInstallDirs)
 install(TARGETS lsma RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY examples scripts DESTINATION ${CMAKE_INSTALL_DATADIR}/lsma)
 
+# The Python module (python/, docs/python.md): on by default where pybind11 is found (Debian
+# pybind11-dev), for /usr/bin/python3. Off under the sanitizers: an extension built with ASan
+# only loads into a python that has its runtime preloaded.
+if(NOT LSMA_SANITIZE)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+option(LSMA_PYTHON "Build the Python module lsma (needs pybind11)" ${pybind11_FOUND})
+if(LSMA_PYTHON AND LSMA_SANITIZE)
+  message(STATUS "LSMA_SANITIZE: the Python module is not built")
+  set(LSMA_PYTHON OFF)
+endif()
+if(LSMA_PYTHON)
+  if(NOT pybind11_FOUND)
+    find_package(pybind11 CONFIG REQUIRED)
+  endif()
+  add_subdirectory(python)
+endif()
+
 if(LSMA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

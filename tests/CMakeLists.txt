@@ -107,3 +107,13 @@ if(LSMA_GMSH_EXE)
 endif()
 gtest_discover_tests(lsma_example_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS examples ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive" TIMEOUT 900)
+
+# The Python module (python/, docs/python.md) against the CLI: tests/python/test_lsma.py, with
+# /usr/bin/python3 (the interpreter the module is built for). Label "python"; not listed when
+# the module is not built (LSMA_PYTHON off, or the sanitizer build).
+if(TARGET lsma_python)
+  add_test(NAME python.module COMMAND ${Python_EXECUTABLE}
+                                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_lsma.py)
+  set_tests_properties(python.module PROPERTIES LABELS python TIMEOUT 120 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LSMA_EXE=$<TARGET_FILE:lsma>;LSMA_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+endif()

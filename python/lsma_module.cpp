@@ -1,0 +1,21 @@
+// The Python module `lsma` (docs/python.md): decks (deck_binding.hpp) and runs
+// (simulation_binding.hpp). lsma's errors are Python exceptions of the same names:
+// InputError (a ValueError: the deck, mesh or option is wrong, the message as `lsma run`
+// prints it), SolveError and RunFailure (RuntimeErrors); an InternalError stays a bug report.
+#include <pybind11/pybind11.h>
+
+#include "deck_binding.hpp"
+#include "lsma/core/error.hpp"
+#include "simulation_binding.hpp"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(lsma, m) {
+  m.doc() = "lsma: the lattice-spring model of Wang et al. (2020) from Python (docs/python.md)";
+  m.attr("__version__") = LSMA_VERSION;
+  py::register_exception<lsma::InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<lsma::SolveError>(m, "SolveError", PyExc_RuntimeError);
+  py::register_exception<lsma::RunFailure>(m, "RunFailure", PyExc_RuntimeError);
+  lsma::python::bind_deck(m);
+  lsma::python::bind_simulation(m);
+}

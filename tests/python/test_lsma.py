@@ -40,8 +40,14 @@ class DeckTest(unittest.TestCase):
         self.assertEqual(d.analysis, "static")
         self.assertEqual(d.title, "Cantilever 400x4 lattice points, LSMA")
         self.assertEqual(d.source, CANTILEVER)
-        # The same tables as a dict (Python's own TOML reader): the same resolved deck.
-        self.assertEqual(lsma.Deck.from_dict(toml_dict(CANTILEVER)).resolved(), d.resolved())
+        # The same tables as a dict (Python's own TOML reader): the same resolved deck; the
+        # step load's inline time table becomes a [load.time] table of the dict's TOML.
+        for path in [CANTILEVER, STEP_LOAD]:
+            self.assertEqual(lsma.Deck.from_dict(toml_dict(path)).resolved(),
+                             lsma.Deck.load(path).resolved(), path)
+        s = lsma.Deck.from_dict(toml_dict(STEP_LOAD))
+        self.assertEqual(s.analysis, "dynamic")
+        self.assertEqual(s.resolved()["load"][0]["time"], {"kind": "step", "t0": 0.0})
 
     def test_dict_messages_name_the_key_path(self):
         src = toml_dict(CANTILEVER)

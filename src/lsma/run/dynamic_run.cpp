@@ -295,7 +295,6 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
                          static_cast<std::uint32_t>(in.get_long("run.breaks_crc")));
   } else if (files) {
     prepare_output_dir(out_dir, output.mode);
-    if (series) fs::create_directories(dir / "frames");
     csv.emplace((dir / "timeseries.csv").string());
     csv->add(time_series_header(p.deck.probes));
     if (fracture) {

@@ -58,9 +58,11 @@ class PySimulation {
   }
 
   Problem& problem() { return *problem_; }
+  const Problem& problem() const { return *problem_; }
   const std::array<std::vector<double>, 3>& velocity() const { return velocity_; }
   const py::object& summary() const { return summary_; }
   const py::object& breaks() const { return breaks_; }
+  const std::vector<BreakEvent>& break_events() const { return break_events_; }
 
   py::object run(const std::optional<std::string>& out, const py::object& progress,
                  bool overwrite) {
@@ -133,6 +135,7 @@ class PySimulation {
       r = run_dynamic(*problem_, out ? RunOutput(*out, mode) : RunOutput(), report, keep_velocity);
     }
     breaks_ = make_breaks(r.breaks);
+    break_events_ = r.breaks;
     if (out) {
       std::ifstream in(*out + "/summary.json");
       summary_ = to_python(nlohmann::json::parse(in));
@@ -210,6 +213,7 @@ class PySimulation {
 
   std::unique_ptr<Problem> problem_;
   std::array<std::vector<double>, 3> velocity_;
+  std::vector<BreakEvent> break_events_;
   bool ran_ = false;
   py::object summary_ = py::none(), breaks_ = py::none();
 };
@@ -231,6 +235,12 @@ py::array view(const std::vector<T>& v, const py::object& owner) {
 PySimulation& self(const py::object& o) { return o.cast<PySimulation&>(); }
 
 }  // namespace
+
+std::optional<SimulationState> simulation_state(const py::handle& obj) {
+  if (!py::isinstance<PySimulation>(obj)) return std::nullopt;
+  const PySimulation& sim = obj.cast<const PySimulation&>();
+  return SimulationState{&sim.problem(), sim.break_events()};
+}
 
 void bind_simulation(py::module_& m) {
   py::class_<PySimulation>(m, "Simulation", R"(A deck's problem and one run of it.

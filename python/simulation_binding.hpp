@@ -9,8 +9,22 @@
 
 #include <pybind11/pybind11.h>
 
+#include <optional>
+#include <vector>
+
+#include "lsma/fracture/break_event.hpp"
+#include "lsma/run/problem.hpp"
+
 namespace lsma::python {
 
 void bind_simulation(pybind11::module_& m);
+
+/// What the module's functions that read a run (lsma.crack) see of an lsma.Simulation: its
+/// problem (mesh, lattice, deck) and its break log so far. nullopt when obj is not one.
+struct SimulationState {
+  const Problem* problem = nullptr;
+  std::vector<BreakEvent> breaks;
+};
+std::optional<SimulationState> simulation_state(const pybind11::handle& obj);
 
 }  // namespace lsma::python

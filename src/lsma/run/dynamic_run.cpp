@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 
 #include "lsma/core/error.hpp"
@@ -196,25 +197,85 @@ nlohmann::json run_summary(const Problem& p, const DynamicRunResult& r, const Ex
   return j;
 }
 
-DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const ProgressFn& progress,
-                             const StepObserver& observer, const BreakStop& break_stop) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const AnalysisSpec& an = p.deck.analysis;
-  const std::string& out_dir = output.dir;
-  const bool files = !out_dir.empty();
-  const bool resume = files && output.mode == OutputMode::resume;
-  if (files) check_output_dir(out_dir, output.mode);  // before the work of the setup
+struct DynamicRun::Impl {
+  Impl(Problem& problem, const RunOutput& output, const StepObserver& step_observer,
+       const BreakStop& study_break_stop);
+
+  // The steps of the run, each documented where it is defined.
+  void start();
+  bool step_rules(long k);
+  void probe_rules(const std::vector<ProbeValue>& values);
+  void output_row(long step);
+  void flush_files();
+  void write_summary();
+  void write_checkpoint();
+  void write_state(const std::string& triangles, const std::string& springs);
+  void write_indexes();
+  void write_frame(long step);
+  std::vector<ProbeValue> probes_now() const;
+  void finish();
+
+  Problem& p;
+  const AnalysisSpec& an;
+  const OutputSpec& out;
+  const std::vector<StopSpec>& stops;
+  const RunOutput output;
+  const StepObserver observer;
+  const BreakStop break_stop;
+  const std::chrono::steady_clock::time_point t_start;
+  const bool files, resume, series;
+  const fs::path dir;
+
+  std::optional<Fracture> fracture;
+  RigidWalls walls;
+  std::optional<ExplicitDynamics> made;
+  ExplicitDynamics* sim = nullptr;
+  DynamicRunResult r;
+  long total = 0;
+  LoopState ls;
+  RunGuard guard;
+  std::optional<StreamedFile> csv, breaks_csv;
+  FrameTriangles frame_tris;
+  bool read_forces = false;
+  mutable std::array<std::vector<double>, 3> reactions;
+  std::vector<char> holds;
+  bool probe_stops = false;
+  bool study_stop = false;  // break_stop hit
+  bool keep_series = false;
+  std::vector<double> series_rows;
+
+  bool started = false, ended = false;
+  long first = 0;
+  std::chrono::steady_clock::time_point t_report, t_loop;
+};
+
+DynamicRun::Impl::Impl(Problem& problem, const RunOutput& run_output,
+                       const StepObserver& step_observer, const BreakStop& study_break_stop)
+    : p(problem),
+      an(problem.deck.analysis),
+      out(problem.deck.output),
+      stops(problem.deck.stops),
+      output(run_output),
+      observer(step_observer),
+      break_stop(study_break_stop),
+      t_start(std::chrono::steady_clock::now()),
+      files(!run_output.dir.empty()),
+      resume(files && run_output.mode == OutputMode::resume),
+      series(files && out.vtu && out.vtu_interval > 0),
+      dir(run_output.dir),
+      walls(problem.walls),
+      guard(problem.lattice) {
+  if (files) check_output_dir(output.dir, output.mode);  // before the work of the setup
   // A continuation reads its checkpoint before anything is built: a missing or corrupt one
   // is refused at once.
   std::optional<StateReader> checkpoint;
-  if (resume) checkpoint.emplace(read_checkpoint(out_dir));
+  if (resume) checkpoint.emplace(read_checkpoint(output.dir));
 
   DynamicsOptions options;
   options.dt = an.dynamic.dt;
   options.mass_damping = an.dynamic.mass_damping;
   // Fracture: the break pass, and spring forces measured in node frames turned by phi, which
   // stay free of spurious forces under rotations after springs break (docs/fracture.md).
-  std::optional<Fracture> fracture;
   if (p.deck.fracture) {
     add_element_blocks(p.mesh, p.fe, p.lattice);
     fracture.emplace(p.lattice, p.mesh, fracture_options(p));
@@ -224,9 +285,7 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
   }
   // The integrator refuses a dt above the stable limit and nodes without mass: both are
   // deck errors, reported at the deck's [analysis] (or its dt).
-  RigidWalls walls(p.walls);
   if (!walls.empty()) options.walls = &walls;
-  std::optional<ExplicitDynamics> made;
   try {
     options.dt_safety = an.dynamic.dt_safety;  // the integrator forms dt from its own bound
     made.emplace(p.lattice, p.timed_loads, p.motions, options);
@@ -236,30 +295,24 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
                                                                     : "analysis: ") +
                                  e.what());
   }
-  ExplicitDynamics& sim = *made;
+  sim = &*made;
 
-  DynamicRunResult r;
-  r.dt = sim.dt();
-  r.dt_limit = sim.bound().dt_limit;
+  r.dt = sim->dt();
+  r.dt_limit = sim->bound().dt_limit;
+  r.status = "running";
   // The step count, refused beyond max_steps (also where dt came from the stable limit).
-  const long total = dynamic_step_count(an, r.dt);
-  const OutputSpec& out = p.deck.output;
-  const bool series = files && out.vtu && out.vtu_interval > 0;
-  const auto& stops = p.deck.stops;
-  const fs::path dir(out_dir);
+  total = dynamic_step_count(an, r.dt);
 
   // The run loop's state, and for a continuation everything restored from the checkpoint
   // (the integrator and the fracture were built as the first run built them, from the intact
   // lattice at rest: their constant parts are the same, their state is overwritten).
-  LoopState ls;
-  RunGuard guard(p.lattice);  // non-finite or runaway values end the run (run/run_guard.hpp)
+  // Non-finite or runaway values end the run (run/run_guard.hpp).
   ls.peak.assign(stops.size(), 0.0);
   ls.rows_below.assign(stops.size(), 0);
-  std::optional<StreamedFile> csv, breaks_csv;
   if (checkpoint) {
     const StateReader& in = *checkpoint;
     restore_lattice(in, p.deck, p.lattice);
-    sim.restore_state(in);
+    sim->restore_state(in);
     if (fracture) fracture->restore_state(in);
     if (!walls.empty()) walls.restore_state(in);
     r.ledger_check.restore_state(in);
@@ -273,18 +326,18 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
     in.get("run.rows_below", ls.rows_below, static_cast<long>(stops.size()));
     in.get("run.frame_steps", ls.frame_steps);
     in.get("run.frame_times", ls.frame_times, static_cast<long>(ls.frame_steps.size()));
-    if (ls.step != sim.step_count())
+    if (ls.step != sim->step_count())
       throw InputError(in.source() + ": the checkpoint's run step and integrator step differ");
     r.resumed_from = ls.step;
     if (total < ls.step)
       throw InputError(an.pos, "key 'analysis.end_time': " + std::to_string(an.dynamic.end_time) +
                                    " s is before the checkpoint's time " +
-                                   std::to_string(sim.time()) + " s (step " +
+                                   std::to_string(sim->time()) + " s (step " +
                                    std::to_string(ls.step) + "): nothing to continue");
     // The folder back to the checkpoint: the files cut back to what they held then, the
     // frames written after it removed.
-    remove_stale_temporaries(out_dir);
-    remove_frames_after(out_dir, ls.step);
+    remove_stale_temporaries(output.dir);
+    remove_frames_after(output.dir, ls.step);
     for (const char* f : {"lattice.vtu", "springs.vtu"}) fs::remove(dir / f);
     csv.emplace((dir / "timeseries.csv").string(),
                 static_cast<std::uint64_t>(in.get_long("run.timeseries_bytes")),
@@ -294,7 +347,7 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
                          static_cast<std::uint64_t>(in.get_long("run.breaks_bytes")),
                          static_cast<std::uint32_t>(in.get_long("run.breaks_crc")));
   } else if (files) {
-    prepare_output_dir(out_dir, output.mode);
+    prepare_output_dir(output.dir, output.mode);
     csv.emplace((dir / "timeseries.csv").string());
     csv->add(time_series_header(p.deck.probes));
     if (fracture) {
@@ -304,208 +357,271 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
   }
   if (series) fs::create_directories(dir / "frames");
 
-  const auto& nd = p.lattice.nodes;
   // A state's two VTU files (output/vtu_writer.hpp): the triangles with their fields and the
   // nodes' velocities, strains measured in the triangles' co-rotated frames where the forces
   // are objective (fracture: node frames); and the springs.
-  const FrameTriangles frame_tris = files && out.vtu ? frame_triangles(p) : FrameTriangles{};
-  auto write_state = [&](const std::string& triangles, const std::string& springs) {
-    const LatticeFrame f{.lattice = &p.lattice,
-                         .triangles = &frame_tris,
-                         .u = nd.u.data(),
-                         .v = nd.v.data(),
-                         .phi = nd.phi.data(),
-                         .vu = sim.velocity(0).data(),
-                         .vv = sim.velocity(1).data(),
-                         .vphi = sim.velocity(2).data(),
-                         .corotated = fracture.has_value(),
-                         .triangle_weight = fracture ? &fracture->triangle_weights() : nullptr};
-    write_file_atomically((dir / triangles).string(),
-                          lattice_vtu(f, out.vtu_format, out.vtu_precision));
-    write_file_atomically((dir / springs).string(),
-                          springs_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data(),
-                                      out.vtu_format, out.vtu_precision));
-  };
-  auto write_indexes = [&] {
-    std::vector<std::pair<double, std::string>> lattice_frames, spring_frames;
-    for (std::size_t f = 0; f < ls.frame_steps.size(); ++f) {
-      lattice_frames.emplace_back(ls.frame_times[f], frame_name("lattice", ls.frame_steps[f]));
-      spring_frames.emplace_back(ls.frame_times[f], frame_name("springs", ls.frame_steps[f]));
-    }
-    write_file_atomically((dir / "lattice.pvd").string(), pvd_index(lattice_frames));
-    write_file_atomically((dir / "springs.pvd").string(), pvd_index(spring_frames));
-  };
-  auto write_frame = [&](long step) {
-    write_state(frame_name("lattice", step), frame_name("springs", step));
-    ls.frame_steps.push_back(step);
-    ls.frame_times.push_back(sim.time());
-    write_indexes();
-  };
-
+  if (files && out.vtu) frame_tris = frame_triangles(p);
   // Force probes read the integrator's forces: f_int and the driven DOFs' reactions.
-  const bool read_forces = probes_read_forces(p.deck);
-  std::array<std::vector<double>, 3> reactions;
-  auto probes_now = [&]() {
-    if (!read_forces) return evaluate_probes(p);
-    sim.reactions(reactions);
-    const ProbeForces f{
-        {sim.internal_force(0).data(), sim.internal_force(1).data(), sim.internal_force(2).data()},
-        {reactions[0].data(), reactions[1].data(), reactions[2].data()},
-        sim.walls()};
-    return evaluate_probes(p, &f);
-  };
-
-  // [[stop]] (docs/deck.md): after every step each rule is checked, in deck order; a probe
-  // rule reads its probe at the rows of timeseries.csv (every csv_interval steps, the row of
-  // step 0 included). The first rule that holds ends the run after the step.
-  std::vector<char> holds(stops.size(), 0);
-  const bool probe_stops = std::any_of(stops.begin(), stops.end(), [](const StopSpec& s) {
+  read_forces = probes_read_forces(p.deck);
+  holds.assign(stops.size(), 0);
+  probe_stops = std::any_of(stops.begin(), stops.end(), [](const StopSpec& s) {
     return s.criterion == StopCriterion::probe_peak;
   });
-  bool study_stop = false;  // break_stop hit
-  // The rules that hold after step k, except the probe rules; true if any does.
-  auto step_rules = [&](long k) {
-    std::fill(holds.begin(), holds.end(), 0);
-    if (fracture)
-      for (const auto& log = fracture->log(); ls.logged < static_cast<long>(log.size());
-           ++ls.logged) {
-        const BreakEvent& ev = log[ls.logged];
-        if (ev.mode != BreakMode::released) ++ls.broken;
-        for (std::size_t s = 0; s < stops.size(); ++s) {
-          const auto& b = p.stop_boxes[s];
-          if (stops[s].criterion == StopCriterion::break_in && ev.x >= b[0] && ev.x <= b[2] &&
-              ev.y >= b[1] && ev.y <= b[3])
-            holds[s] = 1;
-        }
-        if (break_stop.hit && break_stop.hit(ev.x, ev.y)) study_stop = true;
-      }
-    bool any = false;
-    for (std::size_t s = 0; s < stops.size(); ++s) {
-      if (stops[s].criterion == StopCriterion::broken_at_least)
-        holds[s] = ls.broken >= stops[s].broken_at_least;
-      // The step at_time falls in, counted as end_time's: ceil(at_time / dt).
-      if (stops[s].criterion == StopCriterion::at_time)
-        holds[s] = k >= static_cast<long>(std::ceil(stops[s].at_time / r.dt - 1e-9));
-      any = any || holds[s];
-    }
-    return any || study_stop;
-  };
-  // The probe rules at a row.
-  auto probe_rules = [&](const std::vector<ProbeValue>& values) {
-    for (std::size_t s = 0; s < stops.size(); ++s) {
-      if (stops[s].criterion != StopCriterion::probe_peak) continue;
-      const double x = std::abs(values[stops[s].probe_index].value);
-      ls.peak[s] = std::max(ls.peak[s], x);
-      ls.rows_below[s] =
-          x < stops[s].below_fraction_of_peak * ls.peak[s] ? ls.rows_below[s] + 1 : 0;
-      holds[s] = ls.rows_below[s] >= stops[s].rows_below;
-    }
-  };
+}
 
-  // The streamed files, up to date: the rows gathered and the break log's new entries.
-  auto flush_files = [&] {
-    if (breaks_csv) {
-      const auto& log = fracture->log();
-      const std::vector<BreakEvent> fresh(log.begin() + ls.breaks_written, log.end());
-      if (!fresh.empty()) {
-        const std::string text = break_log_csv(fresh);
-        breaks_csv->add(std::string_view(text).substr(text.find('\n') + 1));  // no header
+void DynamicRun::Impl::write_state(const std::string& triangles, const std::string& springs) {
+  const auto& nd = p.lattice.nodes;
+  const LatticeFrame f{.lattice = &p.lattice,
+                       .triangles = &frame_tris,
+                       .u = nd.u.data(),
+                       .v = nd.v.data(),
+                       .phi = nd.phi.data(),
+                       .vu = sim->velocity(0).data(),
+                       .vv = sim->velocity(1).data(),
+                       .vphi = sim->velocity(2).data(),
+                       .corotated = fracture.has_value(),
+                       .triangle_weight = fracture ? &fracture->triangle_weights() : nullptr};
+  write_file_atomically((dir / triangles).string(),
+                        lattice_vtu(f, out.vtu_format, out.vtu_precision));
+  write_file_atomically((dir / springs).string(),
+                        springs_vtu(p.lattice, nd.u.data(), nd.v.data(), nd.phi.data(),
+                                    out.vtu_format, out.vtu_precision));
+}
+
+void DynamicRun::Impl::write_indexes() {
+  std::vector<std::pair<double, std::string>> lattice_frames, spring_frames;
+  for (std::size_t f = 0; f < ls.frame_steps.size(); ++f) {
+    lattice_frames.emplace_back(ls.frame_times[f], frame_name("lattice", ls.frame_steps[f]));
+    spring_frames.emplace_back(ls.frame_times[f], frame_name("springs", ls.frame_steps[f]));
+  }
+  write_file_atomically((dir / "lattice.pvd").string(), pvd_index(lattice_frames));
+  write_file_atomically((dir / "springs.pvd").string(), pvd_index(spring_frames));
+}
+
+void DynamicRun::Impl::write_frame(long step) {
+  write_state(frame_name("lattice", step), frame_name("springs", step));
+  ls.frame_steps.push_back(step);
+  ls.frame_times.push_back(sim->time());
+  write_indexes();
+}
+
+std::vector<ProbeValue> DynamicRun::Impl::probes_now() const {
+  if (!read_forces) return evaluate_probes(p);
+  sim->reactions(reactions);
+  const ProbeForces f{
+      {sim->internal_force(0).data(), sim->internal_force(1).data(), sim->internal_force(2).data()},
+      {reactions[0].data(), reactions[1].data(), reactions[2].data()},
+      sim->walls()};
+  return evaluate_probes(p, &f);
+}
+
+// [[stop]] (docs/deck.md): after every step each rule is checked, in deck order; a probe
+// rule reads its probe at the rows of timeseries.csv (every csv_interval steps, the row of
+// step 0 included). The first rule that holds ends the run after the step.
+// The rules that hold after step k, except the probe rules; true if any does.
+bool DynamicRun::Impl::step_rules(long k) {
+  std::fill(holds.begin(), holds.end(), 0);
+  if (fracture)
+    for (const auto& log = fracture->log(); ls.logged < static_cast<long>(log.size());
+         ++ls.logged) {
+      const BreakEvent& ev = log[ls.logged];
+      if (ev.mode != BreakMode::released) ++ls.broken;
+      for (std::size_t s = 0; s < stops.size(); ++s) {
+        const auto& b = p.stop_boxes[s];
+        if (stops[s].criterion == StopCriterion::break_in && ev.x >= b[0] && ev.x <= b[2] &&
+            ev.y >= b[1] && ev.y <= b[3])
+          holds[s] = 1;
       }
-      ls.breaks_written = static_cast<long>(log.size());
-      breaks_csv->flush();
+      if (break_stop.hit && break_stop.hit(ev.x, ev.y)) study_stop = true;
     }
-    if (csv) csv->flush();
-  };
-  auto write_summary = [&] {
-    r.steps = sim.step_count();
-    r.end_time = sim.time();
-    r.energy = sim.energy();
-    r.probes = probes_now();
-    r.frames = static_cast<long>(ls.frame_steps.size());
-    r.seconds = seconds_since(t_start);
-    write_file_atomically(
-        (dir / "summary.json").string(),
-        run_summary(p, r, sim, fracture ? &*fracture : nullptr, walls).dump(2) + "\n");
-  };
-  // The checkpoint after step ls.step (run/checkpoint.hpp): the files flushed first, so that
-  // the sizes it records are theirs.
-  auto write_checkpoint = [&] {
+  bool any = false;
+  for (std::size_t s = 0; s < stops.size(); ++s) {
+    if (stops[s].criterion == StopCriterion::broken_at_least)
+      holds[s] = ls.broken >= stops[s].broken_at_least;
+    // The step at_time falls in, counted as end_time's: ceil(at_time / dt).
+    if (stops[s].criterion == StopCriterion::at_time)
+      holds[s] = k >= static_cast<long>(std::ceil(stops[s].at_time / r.dt - 1e-9));
+    any = any || holds[s];
+  }
+  return any || study_stop;
+}
+
+// The probe rules at a row.
+void DynamicRun::Impl::probe_rules(const std::vector<ProbeValue>& values) {
+  for (std::size_t s = 0; s < stops.size(); ++s) {
+    if (stops[s].criterion != StopCriterion::probe_peak) continue;
+    const double x = std::abs(values[stops[s].probe_index].value);
+    ls.peak[s] = std::max(ls.peak[s], x);
+    ls.rows_below[s] = x < stops[s].below_fraction_of_peak * ls.peak[s] ? ls.rows_below[s] + 1 : 0;
+    holds[s] = ls.rows_below[s] >= stops[s].rows_below;
+  }
+}
+
+// The streamed files, up to date: the rows gathered and the break log's new entries.
+void DynamicRun::Impl::flush_files() {
+  if (breaks_csv) {
+    const auto& log = fracture->log();
+    const std::vector<BreakEvent> fresh(log.begin() + ls.breaks_written, log.end());
+    if (!fresh.empty()) {
+      const std::string text = break_log_csv(fresh);
+      breaks_csv->add(std::string_view(text).substr(text.find('\n') + 1));  // no header
+    }
+    ls.breaks_written = static_cast<long>(log.size());
+    breaks_csv->flush();
+  }
+  if (csv) csv->flush();
+}
+
+void DynamicRun::Impl::write_summary() {
+  r.steps = sim->step_count();
+  r.end_time = sim->time();
+  r.energy = sim->energy();
+  r.probes = probes_now();
+  r.frames = static_cast<long>(ls.frame_steps.size());
+  r.seconds = seconds_since(t_start);
+  write_file_atomically(
+      (dir / "summary.json").string(),
+      run_summary(p, r, *sim, fracture ? &*fracture : nullptr, walls).dump(2) + "\n");
+}
+
+// The checkpoint after step ls.step (run/checkpoint.hpp): the files flushed first, so that
+// the sizes it records are theirs.
+void DynamicRun::Impl::write_checkpoint() {
+  flush_files();
+  StateWriter w;
+  save_run_identity(w, p.deck, p.lattice);
+  sim->save_state(w);
+  if (fracture) fracture->save_state(w);
+  if (!walls.empty()) walls.save_state(w);
+  r.ledger_check.save_state(w);
+  w.put("run.step", ls.step);
+  w.put("run.logged", ls.logged);
+  w.put("run.broken", ls.broken);
+  w.put("run.breaks_written", ls.breaks_written);
+  w.put("run.balance_ratio", ls.balance_ratio);
+  w.put("run.guard_max_work", guard.max_work());
+  w.put("run.peak", ls.peak);
+  w.put("run.rows_below", ls.rows_below);
+  w.put("run.frame_steps", ls.frame_steps);
+  w.put("run.frame_times", ls.frame_times);
+  w.put("run.timeseries_bytes", static_cast<long>(csv->bytes()));
+  w.put("run.timeseries_crc", static_cast<long>(csv->crc()));
+  w.put("run.breaks_bytes", breaks_csv ? static_cast<long>(breaks_csv->bytes()) : 0L);
+  w.put("run.breaks_crc", breaks_csv ? static_cast<long>(breaks_csv->crc()) : 0L);
+  write_file_atomically((dir / checkpoint_file_name).string(), w.bytes());
+}
+
+// The ledger's invariants at every output step (the rows of timeseries.csv), also for a
+// study's run that writes no files.
+// A guard's trip stops the run before the step's frame is written: the frames kept are the
+// last good ones, and timeseries.csv ends at the last good row.
+void DynamicRun::Impl::output_row(long step) {
+  const auto& nd = p.lattice.nodes;
+  const EnergyLedger e = sim->energy();
+  if (auto trip = guard.check(step, e, nd.u.data(), nd.v.data(),
+                              p.lattice.has_rotation() ? nd.phi.data() : nullptr,
+                              sim->velocity(0).data(), sim->velocity(1).data(),
+                              p.lattice.has_rotation() ? sim->velocity(2).data() : nullptr))
+    throw RunFailure(trip->message());
+  r.ledger_check.observe(e);
+  if (r.ledger_check.scale() > 0) ls.balance_ratio = std::abs(e.balance()) / r.ledger_check.scale();
+  if (!csv && !probe_stops && !keep_series) return;
+  const std::vector<ProbeValue> values = probes_now();
+  if (csv) {
+    csv->add(time_series_row(step, e, values));
     flush_files();
-    StateWriter w;
-    save_run_identity(w, p.deck, p.lattice);
-    sim.save_state(w);
-    if (fracture) fracture->save_state(w);
-    if (!walls.empty()) walls.save_state(w);
-    r.ledger_check.save_state(w);
-    w.put("run.step", ls.step);
-    w.put("run.logged", ls.logged);
-    w.put("run.broken", ls.broken);
-    w.put("run.breaks_written", ls.breaks_written);
-    w.put("run.balance_ratio", ls.balance_ratio);
-    w.put("run.guard_max_work", guard.max_work());
-    w.put("run.peak", ls.peak);
-    w.put("run.rows_below", ls.rows_below);
-    w.put("run.frame_steps", ls.frame_steps);
-    w.put("run.frame_times", ls.frame_times);
-    w.put("run.timeseries_bytes", static_cast<long>(csv->bytes()));
-    w.put("run.timeseries_crc", static_cast<long>(csv->crc()));
-    w.put("run.breaks_bytes", breaks_csv ? static_cast<long>(breaks_csv->bytes()) : 0L);
-    w.put("run.breaks_crc", breaks_csv ? static_cast<long>(breaks_csv->crc()) : 0L);
-    write_file_atomically((dir / checkpoint_file_name).string(), w.bytes());
-  };
+  }
+  if (keep_series) {
+    for (double x :
+         {e.time, static_cast<double>(step), e.kinetic_translational, e.kinetic_rotational,
+          e.elastic, e.external_work, e.damping_dissipation, e.fracture_dissipation,
+          e.softening_dissipation, e.contact_energy, e.friction_dissipation, e.wall_kinetic,
+          e.wall_spring, e.wall_work, e.balance()})
+      series_rows.push_back(x);
+    for (const ProbeValue& v : values) series_rows.push_back(v.value);
+  }
+  probe_rules(values);
+}
 
-  // The ledger's invariants at every output step (the rows of timeseries.csv), also for a
-  // study's run that writes no files.
-  // A guard's trip stops the run before the step's frame is written: the frames kept are the
-  // last good ones, and timeseries.csv ends at the last good row.
-  auto output_row = [&](long step) {
-    const EnergyLedger e = sim.energy();
-    if (auto trip = guard.check(step, e, nd.u.data(), nd.v.data(),
-                                p.lattice.has_rotation() ? nd.phi.data() : nullptr,
-                                sim.velocity(0).data(), sim.velocity(1).data(),
-                                p.lattice.has_rotation() ? sim.velocity(2).data() : nullptr))
-      throw RunFailure(trip->message());
-    r.ledger_check.observe(e);
-    if (r.ledger_check.scale() > 0)
-      ls.balance_ratio = std::abs(e.balance()) / r.ledger_check.scale();
-    if (!csv && !probe_stops) return;
-    const std::vector<ProbeValue> values = probes_now();
-    if (csv) {
-      csv->add(time_series_row(step, e, values));
-      flush_files();
-    }
-    probe_rules(values);
-  };
+// The first row and frame (not for a continuation: its folder has them), and summary.json
+// "running".
+void DynamicRun::Impl::start() {
+  started = true;
+  t_report = t_loop = std::chrono::steady_clock::now();
+  first = ls.step;
+  if (!resume) {
+    output_row(0);
+    if (series) write_frame(0);
+  }
+  if (files) write_summary();
+}
 
-  long k = ls.step;
-  auto t_report = std::chrono::steady_clock::now();
-  const auto t_loop = t_report;
-  const long first = k;
-  try {
-    if (!resume) {
-      output_row(0);
-      if (series) write_frame(0);
-    }
+// The run has ended: an interrupted one leaves a checkpoint, a completed one its final
+// files.
+void DynamicRun::Impl::finish() {
+  ended = true;
+  p.times.solve = seconds_since(t_loop);
+  const long k = ls.step;
+  if (r.status == "interrupted") {
     if (files) {
-      r.status = "running";
+      write_checkpoint();
       write_summary();
     }
-    for (bool last = k >= total; !last;) {
-      sim.step();
+    r.steps = k;
+    r.end_time = sim->time();
+    r.energy = sim->energy();
+    r.probes = probes_now();
+    if (fracture) r.breaks = fracture->log();
+    return;
+  }
+  r.status = "completed";
+  r.reason = r.stopped_by == "end_time" ? "reached end_time" : "stop rule " + r.stopped_by;
+  r.steps = k;
+  r.end_time = sim->time();
+  r.energy = sim->energy();
+  r.probes = probes_now();
+  r.frames = static_cast<long>(ls.frame_steps.size());
+  if (fracture) r.breaks = fracture->log();
+  r.seconds = seconds_since(t_start);
+  if (!files) return;  // a study's run: the caller reads the result
+  if (out.vtu && !series) write_state("lattice.vtu", "springs.vtu");
+  flush_files();
+  write_summary();
+}
+
+DynamicRun::DynamicRun(Problem& problem, const RunOutput& out, const StepObserver& observer,
+                       const BreakStop& break_stop)
+    : impl_(std::make_unique<Impl>(problem, out, observer, break_stop)) {}
+
+DynamicRun::~DynamicRun() = default;
+
+bool DynamicRun::advance(long steps, const ProgressFn& progress) {
+  Impl& m = *impl_;
+  if (m.ended) return true;
+  DynamicRunResult& r = m.r;
+  try {
+    if (!m.started) m.start();
+    long& k = m.ls.step;
+    const long until = steps >= m.total - k ? m.total : k + std::max(0L, steps);
+    if (k >= m.total) {  // nothing to step: a run that ends where it starts
+      m.finish();
+      return true;
+    }
+    for (bool last = false; !last && k < until;) {
+      m.sim->step();
       ++k;
-      ls.step = k;
-      if (observer) observer(sim);
-      const bool stop_now = step_rules(k);
-      if (k % out.csv_interval == 0 || stop_now || k == total) output_row(k);
-      const auto rule = std::find(holds.begin(), holds.end(), 1);
-      if (rule != holds.end()) {
-        r.stop_rule = static_cast<int>(rule - holds.begin());
-        r.stopped_by = stops[r.stop_rule].name;
-      } else if (study_stop) {
-        r.stopped_by = break_stop.name;
+      if (m.observer) m.observer(*m.sim);
+      const bool stop_now = m.step_rules(k);
+      if (k % m.out.csv_interval == 0 || stop_now || k == m.total) m.output_row(k);
+      const auto rule = std::find(m.holds.begin(), m.holds.end(), 1);
+      if (rule != m.holds.end()) {
+        r.stop_rule = static_cast<int>(rule - m.holds.begin());
+        r.stopped_by = m.stops[r.stop_rule].name;
+      } else if (m.study_stop) {
+        r.stopped_by = m.break_stop.name;
       }
-      last = r.stop_rule >= 0 || study_stop || k == total;
-      if (series && (k % out.vtu_interval == 0 || last)) write_frame(k);
+      last = r.stop_rule >= 0 || m.study_stop || k == m.total;
+      if (m.series && (k % m.out.vtu_interval == 0 || last)) m.write_frame(k);
       // SIGINT / SIGTERM (run/interrupt.hpp): the run ends here, resumable.
       if (!last && interrupt_signal() != 0) {
         r.signal = interrupt_signal();
@@ -514,58 +630,65 @@ DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const Progress
                    "after step " + std::to_string(k) + " with a checkpoint (lsma run --resume)";
         r.stopped_by = "interrupt";
         last = true;
-      } else if (files && out.checkpoint_interval > 0 && k % out.checkpoint_interval == 0 &&
+      } else if (m.files && m.out.checkpoint_interval > 0 && k % m.out.checkpoint_interval == 0 &&
                  !last) {
-        write_checkpoint();
-        write_summary();  // still "running": it names the checkpoint's step
+        m.write_checkpoint();
+        m.write_summary();  // still "running": it names the checkpoint's step
       }
-      if (progress && (seconds_since(t_report) > 0.5 || last)) {
-        t_report = std::chrono::steady_clock::now();
-        const double rate = (k - first) / std::max(1e-9, seconds_since(t_loop));
-        progress({k, total, rate, (total - k) / std::max(rate, 1e-9), fracture ? ls.broken : -1,
-                  ls.balance_ratio, last});
+      if (progress && (seconds_since(m.t_report) > 0.5 || last)) {
+        m.t_report = std::chrono::steady_clock::now();
+        const double rate = (k - m.first) / std::max(1e-9, seconds_since(m.t_loop));
+        progress({k, m.total, rate, (m.total - k) / std::max(rate, 1e-9),
+                  m.fracture ? m.ls.broken : -1, m.ls.balance_ratio, last});
       }
+      if (last) m.finish();
     }
   } catch (const std::exception& e) {
     // The folder says what happened: the files up to the last step, summary.json "failed".
-    if (files) {
-      r.status = "failed";
-      r.reason = e.what();
+    m.ended = true;
+    r.status = "failed";
+    r.reason = e.what();
+    if (m.files) {
       try {
-        flush_files();
-        write_summary();
+        m.flush_files();
+        m.write_summary();
       } catch (...) {  // the first error is the one to report
       }
     }
     throw;
   }
-  p.times.solve = seconds_since(t_loop);
-  if (r.status == "interrupted") {
-    if (files) {
-      write_checkpoint();
-      write_summary();
-    }
-    r.steps = k;
-    r.end_time = sim.time();
-    r.energy = sim.energy();
-    r.probes = probes_now();
-    if (fracture) r.breaks = fracture->log();
-    return r;
+  return m.ended;
+}
+
+bool DynamicRun::ended() const { return impl_->ended; }
+const DynamicRunResult& DynamicRun::result() const { return impl_->r; }
+long DynamicRun::step() const { return impl_->ls.step; }
+long DynamicRun::total_steps() const { return impl_->total; }
+long DynamicRun::output_interval() const { return impl_->out.csv_interval; }
+const ExplicitDynamics& DynamicRun::integrator() const { return *impl_->sim; }
+const Fracture* DynamicRun::fracture() const {
+  return impl_->fracture ? &*impl_->fracture : nullptr;
+}
+EnergyLedger DynamicRun::energy() const { return impl_->sim->energy(); }
+std::vector<ProbeValue> DynamicRun::probes() const { return impl_->probes_now(); }
+void DynamicRun::record_series(bool on) { impl_->keep_series = on; }
+const std::vector<double>& DynamicRun::series() const { return impl_->series_rows; }
+std::vector<std::string> DynamicRun::series_columns() const {
+  std::vector<std::string> names;
+  std::string header = time_series_header(impl_->p.deck.probes);
+  header.pop_back();  // the newline
+  for (std::size_t a = 0, b; a <= header.size(); a = b + 1) {
+    b = std::min(header.find(',', a), header.size());
+    names.push_back(header.substr(a, b - a));
   }
-  r.status = "completed";
-  r.reason = r.stopped_by == "end_time" ? "reached end_time" : "stop rule " + r.stopped_by;
-  r.steps = k;
-  r.end_time = sim.time();
-  r.energy = sim.energy();
-  r.probes = probes_now();
-  r.frames = static_cast<long>(ls.frame_steps.size());
-  if (fracture) r.breaks = fracture->log();
-  r.seconds = seconds_since(t_start);
-  if (!files) return r;  // a study's run: the caller reads the result
-  if (out.vtu && !series) write_state("lattice.vtu", "springs.vtu");
-  flush_files();
-  write_summary();
-  return r;
+  return names;
+}
+
+DynamicRunResult run_dynamic(Problem& p, const RunOutput& output, const ProgressFn& progress,
+                             const StepObserver& observer, const BreakStop& break_stop) {
+  DynamicRun run(p, output, observer, break_stop);
+  run.advance(std::numeric_limits<long>::max(), progress);
+  return run.result();
 }
 
 }  // namespace lsma

@@ -22,7 +22,9 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "lsma/dynamics/explicit_dynamics.hpp"
 #include "lsma/dynamics/ledger_check.hpp"
@@ -32,6 +34,8 @@
 #include "lsma/run/problem.hpp"
 
 namespace lsma {
+
+class Fracture;
 
 struct ProgressInfo {
   long step = 0, total_steps = 0;
@@ -85,6 +89,48 @@ struct DynamicRunResult {
   std::vector<BreakEvent> breaks;  // with [fracture]: the break log, as breaks.csv holds it
   long frames = 0;
   double seconds = 0;
+};
+
+/// A dynamic analysis that advances by as many steps as it is asked, for a caller that looks
+/// at the state between (the Python module's Simulation.step). The constructor sets the run
+/// up (the integrator, the fracture, the folder; a continuation's checkpoint restored);
+/// advance() steps it, writing the folder's files as run_dynamic does, and ends the run at
+/// end_time, a stop rule or an interrupt, writing the final files. Advancing in pieces gives
+/// the files and results of one run_dynamic call, bit for bit.
+class DynamicRun {
+ public:
+  /// Throws InputError for what run_dynamic refuses; nothing is written then.
+  DynamicRun(Problem& problem, const RunOutput& out, const StepObserver& observer = {},
+             const BreakStop& break_stop = {});
+  ~DynamicRun();
+  DynamicRun(const DynamicRun&) = delete;
+  DynamicRun& operator=(const DynamicRun&) = delete;
+
+  /// Runs up to `steps` more steps, fewer when the run ends first; returns ended(). An error
+  /// (a guard's RunFailure, a failed write) ends the run as "failed" and is rethrown.
+  bool advance(long steps, const ProgressFn& progress = {});
+  bool ended() const;
+  /// The result: complete once ended(); before, the status "running" with the counts so far.
+  const DynamicRunResult& result() const;
+
+  long step() const;         // steps taken (a continuation: counted from the start)
+  long total_steps() const;  // the step at end_time
+  /// The rows of timeseries.csv are written every this many steps (and at the end).
+  long output_interval() const;
+  const ExplicitDynamics& integrator() const;
+  const Fracture* fracture() const;  // nullptr without [fracture]
+  /// The energy ledger and the probes now.
+  EnergyLedger energy() const;
+  std::vector<ProbeValue> probes() const;
+  /// With record_series: every row of timeseries.csv, also without files: the header's
+  /// columns (time_series_columns) then the probes, one row after another.
+  void record_series(bool on);
+  const std::vector<double>& series() const;
+  std::vector<std::string> series_columns() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Runs the problem's dynamic analysis. With out.mode resume, continues the run in out.dir

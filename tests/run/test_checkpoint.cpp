@@ -159,6 +159,58 @@ TEST_P(Checkpoint, AnInterruptedRunContinuedOnOtherThreadCountsWritesTheUninterr
   EXPECT_EQ(nlohmann::json::parse(read_text(parts / "summary.json"))["resumed_from_step"], at);
 }
 
+// DynamicRun advanced in pieces of odd sizes (the Python module's Simulation.step) is the run
+// of one run_dynamic call: the same files byte for byte, the same result; and the rows it
+// records in memory are the rows of timeseries.csv, printed alike.
+TEST_P(Checkpoint, AdvancingInPiecesWritesTheFilesOfOneRunAndRecordsItsRows) {
+  const fs::path whole = dir_ / "whole", pieces = dir_ / "pieces";
+  const DynamicRunResult a = run(whole, OutputMode::fresh, 1);
+  ASSERT_EQ(a.status, "completed");
+  omp_set_num_threads(2);
+  Problem p = build_problem(deck());
+  DynamicRun b(p, {pieces.string(), OutputMode::fresh});
+  b.record_series(true);
+  EXPECT_EQ(b.result().status, "running");
+  const long sizes[] = {0, 1, 6, 13, 250, 7, 999};
+  long calls = 0;
+  for (bool ended = false; !ended; ++calls) {
+    const long before = b.step(), n = sizes[calls % std::size(sizes)];
+    ended = b.advance(n);
+    if (!ended) EXPECT_EQ(b.step(), before + n);
+    EXPECT_EQ(b.integrator().step_count(), b.step());
+  }
+  EXPECT_GT(calls, 10);
+  EXPECT_TRUE(b.advance(5));  // an ended run stays where it ended
+  EXPECT_EQ(b.step(), a.steps);
+  const DynamicRunResult& r = b.result();
+  EXPECT_EQ(r.status, "completed");
+  EXPECT_EQ(r.stopped_by, a.stopped_by);
+  EXPECT_EQ(r.breaks.size(), a.breaks.size());
+  EXPECT_EQ(r.energy.total(), a.energy.total());
+  expect_same_outputs(whole, pieces);
+
+  // The recorded rows, printed as timeseries.csv prints them (%.9e; the balance %.3e).
+  const std::vector<std::string> cols = b.series_columns();
+  ASSERT_EQ(cols.size(), 16u);  // the ledger's 15 columns and the probe
+  EXPECT_EQ(cols.front(), "time");
+  EXPECT_EQ(cols.back(), "load");
+  const std::vector<double>& rows = b.series();
+  ASSERT_EQ(rows.size() % cols.size(), 0u);
+  std::string text;
+  for (const auto& c : cols) text += c + (&c == &cols.back() ? "\n" : ",");
+  char buf[64];
+  for (std::size_t at = 0; at < rows.size(); at += cols.size())
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      if (c == 1)
+        std::snprintf(buf, sizeof buf, "%ld", static_cast<long>(rows[at + c]));
+      else
+        std::snprintf(buf, sizeof buf, c == 14 ? "%.3e" : "%.9e", rows[at + c]);
+      text += buf;
+      text += c + 1 == cols.size() ? "\n" : ",";
+    }
+  EXPECT_TRUE(text == read_text(whole / "timeseries.csv")) << "the recorded rows differ";
+}
+
 // A run that went on past its last checkpoint (killed, or completed) and is continued from
 // it: the continuation cuts timeseries.csv and breaks.csv back to the checkpoint, removes
 // the later frames and writes them again, the same.

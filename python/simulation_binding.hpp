@@ -1,10 +1,12 @@
 // lsma.Simulation: a deck's problem (run/problem.hpp) and one run of it. run() is `lsma run`:
 // the dynamic loop (run/dynamic_run.hpp) or the static analysis (run/static_run.hpp), with
-// the files of DIR when out is given, returning the summary as a dict. The state is read as
-// numpy arrays that are views of the lattice's vectors (no copies), kept alive by the
-// Simulation. The GIL is released while it runs; SIGINT and SIGTERM are lsma's during a
-// dynamic run (run/interrupt.hpp: it ends after its step, with a checkpoint when it writes
-// files) and Python's again afterwards, when an interrupted run raises KeyboardInterrupt.
+// the files of DIR when out is given, returning the summary as a dict. step(n) advances a
+// dynamic run (a DynamicRun) by n steps, calling back at the rows of the time series; the
+// pieces make the files and results of one run. The state is read as numpy arrays that are
+// views of the lattice's vectors (no copies), kept alive by the Simulation. The GIL is
+// released while it steps; SIGINT and SIGTERM are lsma's while it steps (run/interrupt.hpp:
+// the run ends after its step, with a checkpoint when it writes files) and Python's again
+// afterwards, when an interrupted run raises KeyboardInterrupt.
 #pragma once
 
 #include <pybind11/pybind11.h>

@@ -23,6 +23,7 @@ EXE = os.environ["LSMA_EXE"]
 SRC = os.environ["LSMA_SOURCE_DIR"]
 CANTILEVER = os.path.join(SRC, "examples", "cantilever", "cantilever.toml")
 STEP_LOAD = os.path.join(SRC, "examples", "step_load", "step_load.toml")
+CT = os.path.join(SRC, "examples", "compact_tension", "ct.toml")
 
 
 def cli(*args):
@@ -179,6 +180,143 @@ class RunTest(unittest.TestCase):
         with self.assertRaises(KeyboardInterrupt):
             os.kill(os.getpid(), signal.SIGINT)
             time.sleep(1)
+
+
+def read_bytes(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+def folder_files(top):
+    return sorted(os.path.relpath(os.path.join(d, f), top)
+                  for d, _, fs in os.walk(top) for f in fs if f != "summary.json")
+
+
+class StepTest(unittest.TestCase):
+    def test_stepping_in_pieces_writes_the_cli_files(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = cli("run", CT, "--out", os.path.join(tmp, "cli"), "--quiet")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(tmp, "cli", "summary.json")) as f:
+                want = json.load(f)
+            sim = lsma.Simulation(lsma.Deck.load(CT))
+            out = os.path.join(tmp, "py")
+            seen = []
+            self.assertFalse(sim.step(1, out=out))
+            with self.assertRaises(lsma.InputError):  # the folder is the first call's
+                sim.step(1, out=os.path.join(tmp, "elsewhere"))
+            pieces = [7, 0, 50, 333, 1]
+            calls = 0
+            while not sim.step(pieces[calls % len(pieces)],
+                               callback=lambda s: seen.append((s.step_count, s.time))):
+                calls += 1
+            self.assertTrue(sim.done)
+            self.assertEqual(sim.summary["status"], "completed")
+            self.assertEqual(sim.step_count, want["dynamics"]["steps"])
+            self.assertTrue(sim.step(10))  # an ended run stays ended
+            self.assertEqual(folder_files(out), folder_files(os.path.join(tmp, "cli")))
+            for name in folder_files(out):
+                self.assertEqual(read_bytes(os.path.join(out, name)),
+                                 read_bytes(os.path.join(tmp, "cli", name)), name)
+            for key in ["energy", "probes", "fracture", "status"]:
+                self.assertEqual(sim.summary[key], want[key], key)
+            # The callback ran at every row of timeseries.csv after the first call's step
+            # (csv_interval 50, and the last step, the stop rule's).
+            rows = np.loadtxt(os.path.join(out, "timeseries.csv"), delimiter=",", skiprows=1)
+            steps = [int(s) for s in rows[:, 1]]
+            self.assertEqual([s for s, _ in seen], steps[1:])
+            # The recorded time series, printed as the CSV prints it, is the CSV.
+            ts = sim.timeseries
+            with open(os.path.join(out, "timeseries.csv")) as f:
+                header = f.readline().strip().split(",")
+                text = f.read()
+            self.assertEqual(list(ts), header)
+            mine = "".join(",".join(
+                str(int(ts[c][r])) if c == "step" else
+                ("%.3e" if c == "energy_balance" else "%.9e") % ts[c][r]
+                for c in header) + "\n" for r in range(len(ts["time"])))
+            self.assertEqual(mine, text)
+
+    def test_state_between_steps(self):
+        sim = lsma.Simulation(lsma.Deck.load(CT))
+        self.assertIsNone(sim.energy)
+        self.assertEqual(sim.step_count, 0)
+        while not sim.step(200):
+            # Kinetic energy from the velocity and mass views is the ledger's.
+            vu, vv, vp = sim.velocity
+            e = sim.energy
+            ke = 0.5 * np.sum(sim.mass * (vu * vu + vv * vv))
+            self.assertAlmostEqual(ke / e["kinetic_translational"], 1.0, delta=1e-9)
+            self.assertAlmostEqual(e["time"], sim.time, delta=0)
+            # The sleeve moves as the deck drives it: u = v (t - t1/2) after the ramp (t1 =
+            # 100 us, v = 0.304 m/s), v t^2 / (2 t1) during it.
+            t = sim.time
+            u = 0.304 * (t - 50e-6) if t > 100e-6 else 0.304 * t * t / 200e-6
+            self.assertAlmostEqual(sim.probes["sleeve_u"] / u, 1.0, delta=1e-9)
+        # The springs' strains, against the same strains formed here from the arrays.
+        st = sim.spring_strains()
+        i, j = sim.spring_nodes
+        dx, dy = sim.x0[j] - sim.x0[i], sim.y0[j] - sim.y0[i]
+        L = np.hypot(dx, dy)
+        du, dv = sim.u[j] - sim.u[i], sim.v[j] - sim.v[i]
+        normal = (du * dx + dv * dy) / L / L
+        shear = (-du * dy + dv * dx) / L / L - 0.5 * (sim.phi[i] + sim.phi[j])
+        scale = np.max(np.abs(normal))
+        self.assertLess(np.max(np.abs(st["normal"] - normal)), 1e-12 * scale)
+        self.assertLess(np.max(np.abs(st["shear"] - shear)), 1e-12 * scale)
+        # The breaking criterion: every intact spring below its critical strain, every spring
+        # broken by it logged at or above its threshold ("released": a spring left with no
+        # triangle, which carries nothing, docs/fracture.md).
+        self.assertEqual(st["measure"], "normal")
+        intact = ~sim.broken
+        self.assertTrue(np.all(st["criterion"][intact] < st["critical"][intact]))
+        b = sim.breaks
+        self.assertGreater(len(b), 10)
+        by_strain = b[b["mode"] == "normal"]
+        self.assertGreater(len(by_strain), 10)
+        self.assertTrue(np.all(by_strain["strain"] >= by_strain["threshold"]))
+        self.assertTrue(np.all(sim.broken[b["spring"]]))
+        self.assertEqual(int(np.sum(sim.broken)), len(b))
+
+    def test_refusals(self):
+        with self.assertRaises(lsma.InputError) as e:
+            lsma.Simulation(lsma.Deck.load(CANTILEVER)).step(10)
+        self.assertIn("not dynamic", str(e.exception))
+        with self.assertRaises(lsma.InputError):
+            lsma.Simulation(lsma.Deck.load(CT)).step(-1)
+        with self.assertRaises(lsma.InputError):
+            lsma.Simulation(lsma.Deck.load(CT)).step(1, resume=True)  # no folder
+        with tempfile.TemporaryDirectory() as tmp:
+            with self.assertRaises(lsma.InputError):  # no checkpoint there
+                lsma.Simulation(lsma.Deck.load(CT)).step(1, out=tmp, resume=True)
+        sim = lsma.Simulation(lsma.Deck.load(CT))
+        sim.step(5)
+        with self.assertRaises(ZeroDivisionError):  # a callback's error, raised at once
+            sim.step(100, callback=lambda s: 1 / 0)
+        self.assertFalse(sim.done)
+        self.assertEqual(sim.step_count, 50)  # it stopped at the row that raised
+        sim.run(progress=False)
+        self.assertTrue(sim.done)
+        with self.assertRaises(RuntimeError):
+            sim.run()
+
+    def test_resume_from_python(self):
+        deck = lsma.Deck.load(STEP_LOAD, ["analysis.end_time=1.0"])
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "out")
+            sim = lsma.Simulation(deck)
+            timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+            timer.start()
+            with self.assertRaises(KeyboardInterrupt):
+                while not sim.step(1000, out=out):
+                    pass
+            timer.join()
+            self.assertEqual(sim.summary["status"], "interrupted")
+            at = sim.step_count
+            short = lsma.Deck.load(STEP_LOAD, ["analysis.end_time=1.0"])
+            again = lsma.Simulation(short)
+            self.assertFalse(again.step(10, out=out, resume=True))
+            self.assertEqual(again.step_count, at + 10)
 
 
 if __name__ == "__main__":

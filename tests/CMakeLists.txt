@@ -116,4 +116,10 @@ if(TARGET lsma_python)
                                       ${CMAKE_CURRENT_SOURCE_DIR}/python/test_lsma.py)
   set_tests_properties(python.module PROPERTIES LABELS python TIMEOUT 120 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LSMA_EXE=$<TARGET_FILE:lsma>;LSMA_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  # The example decks through Python and through the CLI, file for file
+  # (tests/python/test_cli_parity.py; docs/python.md "Same results as the CLI"). About 20 s.
+  add_test(NAME python.cli_parity COMMAND ${Python_EXECUTABLE}
+                                          ${CMAKE_CURRENT_SOURCE_DIR}/python/test_cli_parity.py)
+  set_tests_properties(python.cli_parity PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LSMA_EXE=$<TARGET_FILE:lsma>;LSMA_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 endif()

@@ -122,4 +122,17 @@ if(TARGET lsma_python)
                                           ${CMAKE_CURRENT_SOURCE_DIR}/python/test_cli_parity.py)
   set_tests_properties(python.cli_parity PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LSMA_EXE=$<TARGET_FILE:lsma>;LSMA_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  # examples/python/weibull_ct.py run as its header says (8 seeds) and its outputs checked
+  # (tests/python/test_weibull_example.py). About 15 s. It draws with matplotlib: without it
+  # the test is not listed, saying so.
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import matplotlib"
+                  RESULT_VARIABLE lsma_python_matplotlib OUTPUT_QUIET ERROR_QUIET)
+  if(lsma_python_matplotlib EQUAL 0)
+    add_test(NAME python.example_weibull_ct COMMAND ${Python_EXECUTABLE}
+             ${CMAKE_CURRENT_SOURCE_DIR}/python/test_weibull_example.py)
+    set_tests_properties(python.example_weibull_ct PROPERTIES LABELS "python;examples" TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LSMA_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  else()
+    message(STATUS "matplotlib not found for ${Python_EXECUTABLE}: python.example_weibull_ct is not listed")
+  endif()
 endif()

@@ -26,10 +26,9 @@ smaller m (m = 2 to 3, CoV 35-50 %) is a rock or a poorly mixed material, not th
 
 Peak force: a probe `sleeve_force`, the reaction_x of the loaded sleeve (the force that the
 prescribed motion exerts on the specimen along x, docs/deck.md [[probe]]), added to the
-deck's probes; the peak is the largest value of its time series (timeseries.csv, every 10
-steps here). The module returns the probes' final values only (docs/python.md, "Not yet":
-their time series as arrays), so each run writes its files and the script reads the series
-back; the breaks come from sim.breaks.
+deck's probes; the peak is the largest value of its time series (sim.timeseries, the rows of
+timeseries.csv, every 10 steps here); the breaks come from sim.breaks. Each run also writes
+its files (DIR/runs/NAME), to be looked at or plotted again.
 
 Crack deviation: the rows of the break log whose reference midpoint lies beyond the notch tip
 (y < y_tip = 0.136 m, the notch runs down from the top edge along x = 0.1 m), all of them
@@ -116,7 +115,7 @@ def run_one(name, modulus, seed, runs_dir):
     t = time.perf_counter()
     summary = sim.run(out=out, progress=False, overwrite=True)
     seconds = time.perf_counter() - t
-    ts = np.genfromtxt(os.path.join(out, "timeseries.csv"), delimiter=",", names=True)
+    ts = sim.timeseries  # the rows of timeseries.csv, recorded in memory: {column: array}
     k = int(np.argmax(ts["sleeve_force"]))
     breaks = sim.breaks
     deviation, fitted = crack_deviation(breaks)

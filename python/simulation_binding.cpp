@@ -311,7 +311,7 @@ class PySimulation {
       std::ifstream in(*out_ + "/summary.json");
       summary_ = to_python(nlohmann::json::parse(in));
     } else {
-      summary_ = result_dict(r);
+      summary_ = to_python(run_->summary());  // summary.json's content, without the file
     }
   }
 
@@ -329,27 +329,6 @@ class PySimulation {
     summary_ = to_python(summary);
     breaks_ = make_breaks({});
     return summary_;
-  }
-
-  // What summary.json says of a dynamic run, for a run without files: its keys, where
-  // summary.json has them, with the same values.
-  py::dict result_dict(const DynamicRunResult& r) const {
-    py::dict energy = energy_dict(r.energy);
-    energy.attr("pop")("time");
-    energy["checks_ok"] = r.ledger_check.ok();
-    py::dict dynamics(py::arg("dt") = r.dt, py::arg("dt_limit") = r.dt_limit,
-                      py::arg("end_time") = r.end_time, py::arg("frames") = r.frames,
-                      py::arg("steps") = r.steps,
-                      py::arg("stop_rule") = r.stop_rule < 0 ? py::object(py::none())
-                                                             : py::object(py::int_(r.stop_rule)),
-                      py::arg("stopped_by") = r.stopped_by);
-    const Lattice& lat = problem_->lattice;
-    return py::dict(py::arg("status") = r.status, py::arg("reason") = r.reason,
-                    py::arg("signal") = r.signal, py::arg("nodes") = lat.n_nodes(),
-                    py::arg("springs") = lat.n_springs(), py::arg("dynamics") = dynamics,
-                    py::arg("energy") = energy, py::arg("probes") = probes_dict(r.probes),
-                    py::arg("broken") = r.breaks.size(),
-                    py::arg("timings_seconds") = py::dict(py::arg("total_run") = r.seconds));
   }
 
   // The break log as a numpy structured array, the columns of breaks.csv.

@@ -230,28 +230,12 @@ class CliParityTest(unittest.TestCase):
                     self.assertEqual(without_timings(got)[0], without_timings(want)[0])
                     self.assertEqual(sim.breaks.shape, (0,))
                     continue
-                # A dynamic run: the run's figures (docs/python.md, "Runs"), all ==.
-                self.assertEqual(got["status"], want["status"])
-                self.assertEqual(got["reason"], want["reason"])
-                self.assertEqual(got["nodes"], want["nodes"])
-                self.assertEqual(got["springs"], want["springs"])
-                self.assertEqual(got["probes"], want["probes"])
-                for k in ["dt", "dt_limit", "end_time", "steps", "stopped_by"]:
-                    self.assertEqual(got["dynamics"][k], want["dynamics"][k], k)
-                self.assertEqual(got["dynamics"]["frames"], 0)  # none written without files
-                # stop_rule: the index of the rule in the deck's [[stop]] array; the file
-                # names the rule itself.
-                rule = got["dynamics"]["stop_rule"]
-                if rule is None:
-                    self.assertIsNone(want["dynamics"]["stop_rule"])
-                else:
-                    self.assertEqual(want["resolved_deck"]["stop"][rule],
-                                     want["dynamics"]["stop_rule"])
-                for k, v in want["energy"].items():
-                    if k == "checks":
-                        self.assertEqual(got["energy"]["checks_ok"], v["ok"])
-                    else:
-                        self.assertEqual(got["energy"][k], v, k)
+                # A dynamic run: summary.json's dict too, but for the frames (none written
+                # without files) and the timings.
+                g, w = without_timings(got)[0], without_timings(want)[0]
+                self.assertEqual(g["dynamics"].pop("frames"), 0)
+                self.assertGreater(w["dynamics"].pop("frames"), 0)
+                self.assertEqual(g, w)
                 # The break log: sim.breaks against breaks.csv. Integers exactly; the reals
                 # as the CSV prints them (%.9g, fracture/break_log.cpp), text for text.
                 rows = []
@@ -263,7 +247,6 @@ class CliParityTest(unittest.TestCase):
                     self.assertGreater(len(rows), 0)
                 else:
                     self.assertFalse(os.path.exists(csv))
-                self.assertEqual(got["broken"], len(rows))  # broken and released rows
                 self.assertEqual(len(sim.breaks), len(rows))
                 for row, e in zip(rows, sim.breaks):
                     self.assertEqual(int(row[1]), int(e["step"]))

@@ -148,7 +148,7 @@ class RunTest(unittest.TestCase):
             self.assertEqual(res["probes"], want["probes"])
             self.assertEqual(res["dynamics"]["steps"], want["dynamics"]["steps"])
             for k, v in res["dynamics"].items():
-                if k != "frames":  # none written without files
+                if k not in ("frames", "steps_per_second"):  # no files; a timing
                     self.assertEqual(v, want["dynamics"][k], k)
             for k, v in want["energy"].items():
                 if k != "checks":

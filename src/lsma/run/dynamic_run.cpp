@@ -207,6 +207,7 @@ struct DynamicRun::Impl {
   void probe_rules(const std::vector<ProbeValue>& values);
   void output_row(long step);
   void flush_files();
+  nlohmann::json summary_json(bool refresh);
   void write_summary();
   void write_checkpoint();
   void write_state(const std::string& triangles, const std::string& springs);
@@ -472,16 +473,22 @@ void DynamicRun::Impl::flush_files() {
   if (csv) csv->flush();
 }
 
+// The summary, its counts, energies and probes brought up to date first when `refresh`
+// (always for summary.json; the figures of an ended run are final).
+nlohmann::json DynamicRun::Impl::summary_json(bool refresh) {
+  if (refresh) {
+    r.steps = sim->step_count();
+    r.end_time = sim->time();
+    r.energy = sim->energy();
+    r.probes = probes_now();
+    r.frames = static_cast<long>(ls.frame_steps.size());
+    r.seconds = seconds_since(t_start);
+  }
+  return run_summary(p, r, *sim, fracture ? &*fracture : nullptr, walls);
+}
+
 void DynamicRun::Impl::write_summary() {
-  r.steps = sim->step_count();
-  r.end_time = sim->time();
-  r.energy = sim->energy();
-  r.probes = probes_now();
-  r.frames = static_cast<long>(ls.frame_steps.size());
-  r.seconds = seconds_since(t_start);
-  write_file_atomically(
-      (dir / "summary.json").string(),
-      run_summary(p, r, *sim, fracture ? &*fracture : nullptr, walls).dump(2) + "\n");
+  write_file_atomically((dir / "summary.json").string(), summary_json(true).dump(2) + "\n");
 }
 
 // The checkpoint after step ls.step (run/checkpoint.hpp): the files flushed first, so that
@@ -662,6 +669,7 @@ bool DynamicRun::advance(long steps, const ProgressFn& progress) {
 
 bool DynamicRun::ended() const { return impl_->ended; }
 const DynamicRunResult& DynamicRun::result() const { return impl_->r; }
+nlohmann::json DynamicRun::summary() const { return impl_->summary_json(!impl_->ended); }
 long DynamicRun::step() const { return impl_->ls.step; }
 long DynamicRun::total_steps() const { return impl_->total; }
 long DynamicRun::output_interval() const { return impl_->out.csv_interval; }

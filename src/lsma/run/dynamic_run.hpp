@@ -23,6 +23,7 @@
 
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -112,6 +113,9 @@ class DynamicRun {
   bool ended() const;
   /// The result: complete once ended(); before, the status "running" with the counts so far.
   const DynamicRunResult& result() const;
+  /// What summary.json says of the run now: at its end the summary a run with files writes,
+  /// also for a run without them (only the "frames" count and the timings tell them apart).
+  nlohmann::json summary() const;
 
   long step() const;         // steps taken (a continuation: counted from the start)
   long total_steps() const;  // the step at end_time

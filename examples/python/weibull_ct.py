@@ -62,12 +62,6 @@ def parse_args():
 
 
 ARGS = parse_args()
-# The thread count and the wait policy are read by libgomp once, when `import lsma` loads it:
-# set them first. Passive waiting as `lsma run` has it (docs/deck.md, "Running: threads"):
-# spinning idle threads beside a busy process slow a run many times over.
-if ARGS.threads is not None:
-    os.environ["OMP_NUM_THREADS"] = str(ARGS.threads)
-os.environ.setdefault("OMP_WAIT_POLICY", "passive")
 
 import matplotlib  # noqa: E402
 
@@ -75,7 +69,10 @@ matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-import lsma  # noqa: E402
+import lsma  # noqa: E402  (it makes idle OpenMP threads wait passively, as `lsma run`)
+
+if ARGS.threads is not None:
+    lsma.set_threads(ARGS.threads)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CT = os.path.normpath(os.path.join(HERE, "..", "compact_tension", "ct.toml"))

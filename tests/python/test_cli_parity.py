@@ -18,11 +18,10 @@ import sys
 import tempfile
 import unittest
 
-# summary.json records the OpenMP wait policy (run/run_control.hpp). The CLI makes it passive
-# unless the user set one, by executing itself again with OMP_WAIT_POLICY=passive; libgomp
-# reads the variable once, when it is loaded, so the module (a library in someone else's
-# process) cannot. The same policy for both: set here, before `import lsma` loads libgomp,
-# and inherited by the CLI's processes. (CTest sets it already.)
+# summary.json records the OpenMP wait policy (run/run_control.hpp). The CLI and the package
+# each make it passive by default, marking it as their default; set here, before the import,
+# the same user-given policy holds for the module and the CLI's processes, and summary.json
+# says the same in both. (CTest sets it already; test_lsma.py checks the defaults.)
 os.environ.setdefault("OMP_WAIT_POLICY", "passive")
 
 import lsma  # noqa: E402  (after the environment above)

@@ -9,6 +9,7 @@ import json
 import os
 import signal
 import subprocess
+import sys
 import tempfile
 import threading
 import time
@@ -317,6 +318,41 @@ class StepTest(unittest.TestCase):
             again = lsma.Simulation(short)
             self.assertFalse(again.step(10, out=out, resume=True))
             self.assertEqual(again.step_count, at + 10)
+
+
+class ThreadsTest(unittest.TestCase):
+    def test_wait_policy_and_threads_as_the_cli(self):
+        # A clean environment: lsma run waits passively by default (it re-executes itself with
+        # OMP_WAIT_POLICY=passive); the package sets it before loading the OpenMP runtime.
+        env = {k: v for k, v in os.environ.items()
+               if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT", "LSMA_WAIT_POLICY",
+                            "OMP_NUM_THREADS")}
+        with tempfile.TemporaryDirectory() as tmp:
+            r = subprocess.run([EXE, "run", CANTILEVER, "--out", os.path.join(tmp, "cli"),
+                                "--quiet", "--threads", "2"], env=env, capture_output=True,
+                               text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(tmp, "cli", "summary.json")) as f:
+                want = json.load(f)
+            code = ("import json, lsma; lsma.set_threads(2); "
+                    "s = lsma.Simulation(lsma.Deck.load(%r)).run(); "
+                    "print(json.dumps([s['wait_policy'], s['threads'], lsma.threads()]))"
+                    % CANTILEVER)
+            p = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                               text=True)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            policy, threads, now = json.loads(p.stdout)
+            self.assertEqual(policy, want["wait_policy"])
+            self.assertIn("lsma's default", policy)
+            self.assertEqual(threads, want["threads"])
+            self.assertEqual(now, 2)
+            # A policy the user set is theirs.
+            env["OMP_WAIT_POLICY"] = "active"
+            p = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                               text=True)
+            self.assertEqual(json.loads(p.stdout)[0], "OMP_WAIT_POLICY=active")
+        with self.assertRaises(lsma.InputError):
+            lsma.set_threads(0)
 
 
 if __name__ == "__main__":

@@ -22,6 +22,25 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(CHOLMOD REQUIRED)
 # zlib (Debian zlib1g-dev): the VTU files' binary arrays are zlib-compressed (output/vtk_xml.hpp).
 find_package(ZLIB REQUIRED)
+# Distributed runs (docs/parallel.md): MPI (Debian libopenmpi-dev) and the METIS partitioner
+# (libmetis-dev, cmake/FindMETIS.cmake). On by default where both are found; OFF builds the
+# one-process program exactly as without them.
+find_package(MPI COMPONENTS CXX QUIET)
+find_package(METIS QUIET)
+if(MPI_CXX_FOUND AND METIS_FOUND)
+  set(lsma_mpi_default ON)
+else()
+  set(lsma_mpi_default OFF)
+endif()
+option(LSMA_MPI "Build the distributed parts (needs MPI and METIS)" ${lsma_mpi_default})
+if(LSMA_MPI)
+  find_package(MPI COMPONENTS CXX REQUIRED)
+  find_package(METIS REQUIRED)
+  message(STATUS "LSMA_MPI: MPI ${MPI_CXX_VERSION} (${MPIEXEC_EXECUTABLE}), METIS ${METIS_LIBRARY}")
+else()
+  message(STATUS "LSMA_MPI off: one-process build (MPI found: ${MPI_CXX_FOUND}, METIS found: "
+                 "${METIS_FOUND})")
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No floating-point contraction: g++ fuses a * b + c into one FMA wherever the target has FMA

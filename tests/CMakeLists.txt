@@ -117,3 +117,21 @@ if(TARGET lsma_python)
   set_tests_properties(python.module PROPERTIES LABELS python TIMEOUT 120 ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LSMA_EXE=$<TARGET_FILE:lsma>;LSMA_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 endif()
+
+# Distributed runs (docs/parallel.md), with LSMA_MPI: the partition's invariants in lsma_tests
+# (MPI-free), and the halo exchange under mpirun on 2 and 3 ranks (a few seconds each).
+# Open MPI refuses to run as root without its two variables, and --oversubscribe lets 3 ranks
+# share 2 cores.
+if(LSMA_MPI)
+  target_sources(lsma_tests PRIVATE parallel/test_partition.cpp)
+  add_executable(lsma_halo_tests parallel/test_halo_exchange.cpp)
+  target_link_libraries(lsma_halo_tests PRIVATE lsma_lib MPI::MPI_CXX GTest::gtest)
+  target_compile_definitions(lsma_halo_tests PRIVATE LSMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  foreach(np 2 3)
+    add_test(NAME parallel.halo_exchange_np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
+                     ${MPIEXEC_PREFLAGS} $<TARGET_FILE:lsma_halo_tests> ${MPIEXEC_POSTFLAGS})
+    set_tests_properties(parallel.halo_exchange_np${np} PROPERTIES LABELS mpi TIMEOUT 30
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+  endforeach()
+endif()

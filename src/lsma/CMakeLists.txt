@@ -3,3 +3,7 @@
 foreach(dir core fem mesh lattice forces mapping bc statics dynamics fracture io output run)
   add_subdirectory(${dir})
 endforeach()
+# Distributed runs (docs/parallel.md): only with LSMA_MPI (top-level CMakeLists.txt).
+if(LSMA_MPI)
+  add_subdirectory(parallel)
+endif()

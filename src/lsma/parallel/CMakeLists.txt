@@ -1,0 +1,10 @@
+# The partition and the halo exchange (docs/parallel.md). Compiled with MPI's and METIS's flags
+# as an object library whose objects go into lsma_lib: no other source's compile line changes,
+# and lsma_lib links MPI and METIS for them.
+add_library(lsma_parallel OBJECT partition.cpp halo_exchange.cpp)
+target_include_directories(lsma_parallel PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(lsma_parallel PUBLIC MPI::MPI_CXX METIS::METIS)
+# lsma_lib is position independent where the Python module links it (python/CMakeLists.txt).
+set_target_properties(lsma_parallel PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_sources(lsma_lib PRIVATE $<TARGET_OBJECTS:lsma_parallel>)
+target_link_libraries(lsma_lib PUBLIC $<LINK_ONLY:MPI::MPI_CXX> $<LINK_ONLY:METIS::METIS>)

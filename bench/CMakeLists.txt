@@ -19,3 +19,10 @@ set_target_properties(lsma_bench_sequentially_linear PROPERTIES RUNTIME_OUTPUT_D
 add_executable(lsma_bench_threads bench_threads.cpp)
 target_link_libraries(lsma_bench_threads PRIVATE lsma_lib benchmark::benchmark)
 set_target_properties(lsma_bench_threads PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+# MPI latency and bandwidth (docs/performance.md), with LSMA_MPI: a plain MPI program.
+if(LSMA_MPI)
+  add_executable(lsma_bench_mpi_pingpong bench_mpi_pingpong.cpp)
+  target_link_libraries(lsma_bench_mpi_pingpong PRIVATE MPI::MPI_CXX)
+  set_target_properties(lsma_bench_mpi_pingpong PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+    ${CMAKE_BINARY_DIR}/bench)
+endif()

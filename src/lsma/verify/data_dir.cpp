@@ -1,5 +1,7 @@
 #include "lsma/verify/data_dir.hpp"
 
+#include <dlfcn.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
@@ -29,13 +31,27 @@ std::string data_dir() {
   }
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);  // Linux: the running binary
-  std::vector<fs::path> tried;
+  std::vector<fs::path> candidates;
   if (!ec) {
     const fs::path bin = exe.parent_path();
-    for (const fs::path& candidate : {bin / "share" / "lsma", bin / ".." / "share" / "lsma"}) {
-      if (holds_data(candidate)) return fs::weakly_canonical(candidate).string();
-      tried.push_back(candidate);
+    candidates = {bin / "share" / "lsma", bin / ".." / "share" / "lsma"};
+  }
+  // Inside the Python module the running binary is python3: the places beside the module
+  // (the shared object holding this function), build/python/ -> build/share/lsma and
+  // <prefix>/lib/python3/dist-packages/ -> <prefix>/share/lsma.
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&data_dir), &info) != 0 && info.dli_fname) {
+    const fs::path lib = fs::absolute(info.dli_fname, ec);
+    if (!ec && fs::weakly_canonical(lib, ec) != fs::weakly_canonical(exe, ec)) {
+      const fs::path dir = lib.parent_path();
+      candidates.push_back(dir / ".." / "share" / "lsma");
+      candidates.push_back(dir / ".." / ".." / ".." / "share" / "lsma");
     }
+  }
+  std::vector<fs::path> tried;
+  for (const fs::path& candidate : candidates) {
+    if (holds_data(candidate)) return fs::weakly_canonical(candidate).string();
+    tried.push_back(candidate);
   }
   std::string places;
   for (const auto& p : tried) places += (places.empty() ? "" : ", ") + p.string();

@@ -63,6 +63,45 @@ double rayleigh_speed(double E, double nu, double density, bool plane_strain) {
   return 0.5 * (lo + hi) * std::sqrt(cs2);
 }
 
+CrackReport crack_analysis(const Problem& p, const std::vector<BreakEvent>& events,
+                           TrackerOptions options, const std::string& deck_label) {
+  const TriMesh& mesh = p.mesh;
+  const Lattice& lat = p.lattice;
+  // The Rayleigh speed: given, or of the material the first break lies in.
+  std::string rayleigh_from = "option";
+  if (std::isnan(options.rayleigh_speed)) {
+    int region = mesh.n_tris() > 0 ? mesh.tri_region[0] : 0;
+    if (!events.empty()) {
+      const int a = lat.springs.i[events.front().spring], b = lat.springs.j[events.front().spring];
+      for (int e = 0; e < mesh.n_tris(); ++e) {
+        const auto& t = mesh.tri[e];
+        const bool has_a = t[0] == a || t[1] == a || t[2] == a;
+        const bool has_b = t[0] == b || t[1] == b || t[2] == b;
+        if (has_a && has_b) {
+          region = mesh.tri_region[e];
+          break;
+        }
+      }
+    }
+    const Material& m = p.fe.region_material.at(region);
+    if (!(m.E > 0 && m.density > 0))
+      throw InputError(deck_label + ": material `" + m.name +
+                       "` has no density: give --rayleigh-speed");
+    options.rayleigh_speed = rayleigh_speed(m.E, m.nu, m.density, p.fe.plane == PlaneState::strain);
+    rayleigh_from = "material " + (m.name.empty() ? mesh.region_names.at(region) : m.name);
+  }
+
+  CrackReport r;
+  r.track = track_crack(mesh, lat, events, options);
+  r.json = r.track.to_json();
+  r.json["rayleigh_speed_from"] = rayleigh_from;
+  r.json["run"] = {
+      {"breaks", static_cast<int>(events.size())},
+      {"notch_tip", options.notch_tip ? nlohmann::json(*options.notch_tip) : nlohmann::json()},
+      {"direction_given", options.direction.has_value()}};
+  return r;
+}
+
 CrackReport crack_report(const std::string& dir, TrackerOptions options) {
   const fs::path d(dir);
   if (!fs::is_directory(d))
@@ -94,7 +133,6 @@ CrackReport crack_report(const std::string& dir, TrackerOptions options) {
     }
   }
   const Problem p = build_problem(read_deck(deck_file, overrides));
-  const TriMesh& mesh = p.mesh;
   const Lattice& lat = p.lattice;
   const int nodes = count_of(summary, "nodes", summary_path.string());
   const int springs = count_of(summary, "springs", summary_path.string());
@@ -129,40 +167,9 @@ CrackReport crack_report(const std::string& dir, TrackerOptions options) {
                            " of the deck's lattice (the deck or its mesh changed since the run)");
   }
 
-  // The Rayleigh speed: given, or of the material the first break lies in.
-  std::string rayleigh_from = "option";
-  if (std::isnan(options.rayleigh_speed)) {
-    int region = mesh.n_tris() > 0 ? mesh.tri_region[0] : 0;
-    if (!events.empty()) {
-      const int a = lat.springs.i[events.front().spring], b = lat.springs.j[events.front().spring];
-      for (int e = 0; e < mesh.n_tris(); ++e) {
-        const auto& t = mesh.tri[e];
-        const bool has_a = t[0] == a || t[1] == a || t[2] == a;
-        const bool has_b = t[0] == b || t[1] == b || t[2] == b;
-        if (has_a && has_b) {
-          region = mesh.tri_region[e];
-          break;
-        }
-      }
-    }
-    const Material& m = p.fe.region_material.at(region);
-    if (!(m.E > 0 && m.density > 0))
-      throw InputError(deck_file + ": material `" + m.name +
-                       "` has no density: give --rayleigh-speed");
-    options.rayleigh_speed = rayleigh_speed(m.E, m.nu, m.density, p.fe.plane == PlaneState::strain);
-    rayleigh_from = "material " + (m.name.empty() ? mesh.region_names.at(region) : m.name);
-  }
-
-  CrackReport r;
-  r.track = track_crack(mesh, lat, events, options);
-  r.json = r.track.to_json();
-  r.json["rayleigh_speed_from"] = rayleigh_from;
-  r.json["run"] = {
-      {"dir", valid_utf8(dir)},  // a path: any bytes (io/utf8.hpp)
-      {"deck_file", deck_file},
-      {"breaks", static_cast<int>(events.size())},
-      {"notch_tip", options.notch_tip ? nlohmann::json(*options.notch_tip) : nlohmann::json()},
-      {"direction_given", options.direction.has_value()}};
+  CrackReport r = crack_analysis(p, events, options, deck_file);
+  r.json["run"]["dir"] = valid_utf8(dir);  // a path: any bytes (io/utf8.hpp)
+  r.json["run"]["deck_file"] = deck_file;
   write_file_atomically((d / "crack.json").string(), r.json.dump(1) + "\n");
   return r;
 }

@@ -6,10 +6,14 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "lsma/fracture/break_event.hpp"
 #include "lsma/fracture/crack_tracker.hpp"
 
 namespace lsma {
+
+struct Problem;
 
 struct CrackReport {
   CrackTrack track;
@@ -23,6 +27,13 @@ struct CrackReport {
 /// file:line:col), a deck whose lattice is not the run's (counts, or a row's midpoint that is
 /// not its spring's), a material without a Rayleigh speed, or bad options.
 CrackReport crack_report(const std::string& dir, TrackerOptions options);
+
+/// What crack_report does once it has the run (and lsma.crack on a Simulation, from memory):
+/// the Rayleigh speed as there, track_crack on p's mesh and lattice, and crack.json's content,
+/// whose "run" block holds breaks, notch_tip and direction_given (crack_report adds dir and
+/// deck_file). `deck_label` names the deck in the message of a material without density.
+CrackReport crack_analysis(const Problem& p, const std::vector<BreakEvent>& events,
+                           TrackerOptions options, const std::string& deck_label);
 
 /// The Rayleigh wave speed of an isotropic material in plane stress or plane strain [m/s]:
 /// the root xi = c_R / c_s in (0, 1) of (2 - xi^2)^2 = 4 sqrt(1 - xi^2 c_s^2 / c_p^2)

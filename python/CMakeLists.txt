@@ -3,12 +3,13 @@
 # A shared module links the static library, whose objects must then be position independent;
 # -fno-semantic-interposition keeps the calls inside the library as direct (and inlinable) as
 # the executable's position-independent code has them.
-set_target_properties(lsma_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(lsma_lib lsma_studies PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(lsma_lib PRIVATE -fno-semantic-interposition)
+target_compile_options(lsma_studies PRIVATE -fno-semantic-interposition)
 
 pybind11_add_module(lsma_python MODULE lsma_module.cpp deck_binding.cpp simulation_binding.cpp
-                    json_object.cpp)
-target_link_libraries(lsma_python PRIVATE lsma_lib)
+                    json_object.cpp verify_binding.cpp crack_binding.cpp)
+target_link_libraries(lsma_python PRIVATE lsma_studies)
 set_target_properties(lsma_python PROPERTIES OUTPUT_NAME lsma
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 

@@ -1,12 +1,15 @@
-// The Python module `lsma` (docs/python.md): decks (deck_binding.hpp) and runs
-// (simulation_binding.hpp). lsma's errors are Python exceptions of the same names:
+// The Python module `lsma` (docs/python.md): decks (deck_binding.hpp), runs
+// (simulation_binding.hpp), the studies (verify_binding.hpp) and the crack tracker
+// (crack_binding.hpp). lsma's errors are Python exceptions of the same names:
 // InputError (a ValueError: the deck, mesh or option is wrong, the message as `lsma run`
 // prints it), SolveError and RunFailure (RuntimeErrors); an InternalError stays a bug report.
 #include <pybind11/pybind11.h>
 
+#include "crack_binding.hpp"
 #include "deck_binding.hpp"
 #include "lsma/core/error.hpp"
 #include "simulation_binding.hpp"
+#include "verify_binding.hpp"
 
 namespace py = pybind11;
 
@@ -18,4 +21,6 @@ PYBIND11_MODULE(lsma, m) {
   py::register_exception<lsma::RunFailure>(m, "RunFailure", PyExc_RuntimeError);
   lsma::python::bind_deck(m);
   lsma::python::bind_simulation(m);
+  lsma::python::bind_verify(m);
+  lsma::python::bind_crack(m);
 }

@@ -135,4 +135,10 @@ if(TARGET lsma_python)
   else()
     message(STATUS "matplotlib not found for ${Python_EXECUTABLE}: python.example_weibull_ct is not listed")
   endif()
+  # lsma.verify, lsma.studies and lsma.crack against `lsma verify` and `lsma crack`
+  # (tests/python/test_studies.py): the cheap studies only, and one short CT run.
+  add_test(NAME python.studies COMMAND ${Python_EXECUTABLE}
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/python/test_studies.py)
+  set_tests_properties(python.studies PROPERTIES LABELS python TIMEOUT 180 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LSMA_EXE=$<TARGET_FILE:lsma>;LSMA_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 endif()

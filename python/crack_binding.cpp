@@ -119,8 +119,10 @@ py::object crack(const py::object& source, const py::object& notch_tip, const py
   if (const auto state = simulation_state(source)) {
     // In memory: the Simulation's problem (its reference mesh and lattice; the tracker reads
     // no displacement) and its break log, as crack_report has them from DIR.
-    if (source.attr("summary").is_none())
-      throw InputError(std::string("lsma.crack: the Simulation has not run (call run() first)"));
+    // Its break log is the run's once the run has ended (run(), or step() until done).
+    if (!source.attr("done").cast<bool>())
+      throw InputError(std::string(
+          "lsma.crack: the Simulation has not run to its end (call run(), or step() until done)"));
     const Problem& p = *state->problem;
     if (p.deck.analysis.kind != AnalysisSpec::Kind::dynamic || !p.deck.fracture)
       throw InputError("lsma.crack: " + p.deck.path +

@@ -248,8 +248,14 @@ class CrackTest(unittest.TestCase):
         fresh = lsma.Simulation(lsma.Deck.load(CT, CT_SET))
         with self.assertRaises(lsma.InputError) as e:
             lsma.crack(fresh)
-        self.assertEqual(str(e.exception),
-                         "lsma.crack: the Simulation has not run (call run() first)")
+        message = ("lsma.crack: the Simulation has not run to its end (call run(), or step() "
+                   "until done)")
+        self.assertEqual(str(e.exception), message)
+        fresh.step(10)  # part of the run: not yet its break log
+        self.assertFalse(fresh.done)
+        with self.assertRaises(lsma.InputError) as e:
+            lsma.crack(fresh)
+        self.assertEqual(str(e.exception), message)
         static = lsma.Simulation(lsma.Deck.load(CANTILEVER))
         static.run(progress=False)
         with self.assertRaises(lsma.InputError) as e:

@@ -447,6 +447,19 @@ critical (each spring's critical strain; inf where it never breaks).)")
       .def_property_readonly(
           "n_springs", [](const py::object& o) { return self(o).problem().lattice.n_springs(); })
       .def_property_readonly(
+          "positions",
+          [](const py::object& o) {
+            const NodeArrays& nd = self(o).problem().lattice.nodes;
+            py::array_t<double> a({static_cast<py::ssize_t>(nd.x0.size()), py::ssize_t{2}});
+            auto x = a.mutable_unchecked<2>();
+            for (std::size_t k = 0; k < nd.x0.size(); ++k) {
+              x(k, 0) = nd.x0[k] + nd.u[k];
+              x(k, 1) = nd.y0[k] + nd.v[k];
+            }
+            return a;
+          },
+          "Current positions (x0 + u, y0 + v) [m], shape (n, 2) (a copy, formed when read).")
+      .def_property_readonly(
           "x0", [](const py::object& o) { return view(self(o).problem().lattice.nodes.x0, o); },
           "Reference x of the lattice points [m], shape (n,).")
       .def_property_readonly(

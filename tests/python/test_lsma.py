@@ -254,6 +254,10 @@ class StepTest(unittest.TestCase):
             t = sim.time
             u = 0.304 * (t - 50e-6) if t > 100e-6 else 0.304 * t * t / 200e-6
             self.assertAlmostEqual(sim.probes["sleeve_u"] / u, 1.0, delta=1e-9)
+        pos = sim.positions
+        self.assertEqual(pos.shape, (sim.n_nodes, 2))
+        self.assertTrue(np.array_equal(pos[:, 0], sim.x0 + sim.u))
+        self.assertTrue(np.array_equal(pos[:, 1], sim.y0 + sim.v))
         # The springs' strains, against the same strains formed here from the arrays.
         st = sim.spring_strains()
         i, j = sim.spring_nodes

@@ -110,9 +110,11 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
     ASSERT_TRUE(fs::exists(b / n));
     EXPECT_TRUE(read_text(a / n) == read_text(b / n)) << "files differ";
   }
-  for (const auto& e : fs::recursive_directory_iterator(b))
-    if (e.is_regular_file() && e.path().filename() != checkpoint_file_name)
+  for (const auto& e : fs::recursive_directory_iterator(b)) {
+    if (e.is_regular_file() && e.path().filename() != checkpoint_file_name) {
       EXPECT_TRUE(fs::exists(a / fs::relative(e.path(), b))) << "extra file " << e.path();
+    }
+  }
   const auto sa = nlohmann::json::parse(read_text(a / "summary.json"));
   const auto sb = nlohmann::json::parse(read_text(b / "summary.json"));
   for (const char* key : {"energy", "probes", "fracture", "walls", "status"}) {

@@ -28,6 +28,7 @@
 #include "lsma/run/problem.hpp"
 #include "lsma/run/run_control.hpp"
 #include "lsma/run/static_run.hpp"
+#include "lsma/run/thread_tuner.hpp"
 #include "lsma/verify/plot_script.hpp"
 #include "lsma/verify/studies.hpp"
 
@@ -308,6 +309,12 @@ int main(int argc, char** argv) {
       "OpenMP threads (default: OMP_NUM_THREADS, else one per core); idle threads wait "
       "passively unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set";
   auto* run_threads = run->add_option("--threads", threads, threads_help);
+  bool fixed_threads = false;
+  const std::string fixed_help =
+      "step on all the threads always; by default a dynamic run measures, as it goes, whether "
+      "one thread steps faster than all and uses the faster (the same results either way: "
+      "docs/deck.md, \"Running\")";
+  run->add_flag("--fixed-threads", fixed_threads, fixed_help);
   std::vector<std::string> overrides;
   run->add_option("--set", overrides,
                   "section.key=VALUE (repeatable): a deck value as if written in the deck, VALUE "
@@ -329,6 +336,7 @@ int main(int argc, char** argv) {
   verify->add_option("--out", verify_out, "output directory")->capture_default_str();
   verify->add_flag("--quiet,-q", quiet, "no progress lines");
   auto* verify_threads = verify->add_option("--threads", threads, threads_help);
+  verify->add_flag("--fixed-threads", fixed_threads, fixed_help);
 
   CrackArgs crack_args;
   auto* crack = app.add_subcommand(
@@ -372,6 +380,7 @@ int main(int argc, char** argv) {
   try {
     if (run_threads->count() + verify_threads->count() > 0)
       omp_set_num_threads(lsma::parse_threads(threads));
+    lsma::set_thread_tuning(!fixed_threads);
     if (*crack) return cmd_crack(crack_args);
     if (*run) {
       if (run_out->count() + run_resume->count() == 0)

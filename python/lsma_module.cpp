@@ -11,6 +11,7 @@
 #include "crack_binding.hpp"
 #include "deck_binding.hpp"
 #include "lsma/core/error.hpp"
+#include "lsma/run/thread_tuner.hpp"
 #include "simulation_binding.hpp"
 #include "verify_binding.hpp"
 
@@ -21,14 +22,18 @@ PYBIND11_MODULE(_lsma, m) {
   // `lsma run --threads N`: the OpenMP threads of the runs that follow.
   m.def(
       "set_threads",
-      [](int n) {
+      [](int n, bool tune) {
         if (n < 1 || n > omp_get_thread_limit())
           throw lsma::InputError("lsma.set_threads: " + std::to_string(n) +
                                  " is not an integer >= 1 and <= the OpenMP thread limit " +
                                  std::to_string(omp_get_thread_limit()));
         omp_set_num_threads(n);
+        lsma::set_thread_tuning(tune);
       },
-      py::arg("n"), "The OpenMP threads of the runs that follow (as `lsma run --threads N`).");
+      py::arg("n"), py::arg("tune") = true,
+      "The OpenMP threads of the runs that follow (as `lsma run --threads N`); tune=False: "
+      "always all of them (`--fixed-threads`), else a dynamic run uses one thread while one "
+      "steps faster (run/thread_tuner.hpp; the same results either way).");
   m.def(
       "threads", [] { return omp_get_max_threads(); },
       "The OpenMP threads a run uses (OMP_NUM_THREADS, or set_threads, or one per core).");

@@ -21,6 +21,7 @@ add_executable(lsma_tests
   run/test_stop_rules.cpp
   run/test_checkpoint.cpp
   run/test_run_guard.cpp
+  run/test_thread_tuner.cpp
   io/test_deck_errors.cpp
   io/test_deck_overrides.cpp
   io/test_utf8.cpp

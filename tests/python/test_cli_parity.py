@@ -268,7 +268,7 @@ class CliParityTest(unittest.TestCase):
                 cli_run(deck, c, "--threads", "2")
                 python_run_in_subprocess(deck, p, threads=2)
                 self.assertEqual(differences(c, p), [])
-                self.assertEqual(differences(a, c, ignore_keys=("threads",)), [])
+                self.assertEqual(differences(a, c, ignore_keys=("threads", "thread_tuning")), [])
                 with open(os.path.join(c, "summary.json")) as f:
                     self.assertEqual(json.load(f)["threads"], 2)
 

@@ -119,7 +119,9 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
   const auto sb = nlohmann::json::parse(read_text(b / "summary.json"));
   for (const char* key : {"energy", "probes", "fracture", "walls", "status"}) {
     EXPECT_EQ(sa.contains(key), sb.contains(key)) << key;
-    if (sa.contains(key) && sb.contains(key)) EXPECT_EQ(sa.at(key), sb.at(key)) << key;
+    if (sa.contains(key) && sb.contains(key)) {
+      EXPECT_EQ(sa.at(key), sb.at(key)) << key;
+    }
   }
   ASSERT_TRUE(sa.contains("energy"));
   for (const char* key : {"steps", "end_time", "stopped_by", "frames", "dt"})
@@ -178,7 +180,9 @@ TEST_P(Checkpoint, AdvancingInPiecesWritesTheFilesOfOneRunAndRecordsItsRows) {
   for (bool ended = false; !ended; ++calls) {
     const long before = b.step(), n = sizes[calls % std::size(sizes)];
     ended = b.advance(n);
-    if (!ended) EXPECT_EQ(b.step(), before + n);
+    if (!ended) {
+      EXPECT_EQ(b.step(), before + n);
+    }
     EXPECT_EQ(b.integrator().step_count(), b.step());
   }
   EXPECT_GT(calls, 10);

@@ -1,5 +1,7 @@
 #include "lsma/run/dynamic_run.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -22,6 +24,7 @@
 #include "lsma/run/interrupt.hpp"
 #include "lsma/run/run_guard.hpp"
 #include "lsma/run/streamed_file.hpp"
+#include "lsma/run/thread_tuner.hpp"
 #include "lsma/run/vtu_frame.hpp"
 
 namespace lsma {
@@ -188,10 +191,17 @@ nlohmann::json run_summary(const Problem& p, const DynamicRunResult& r, const Ex
                             {"displacement", walls.displacement(w)},
                             {"velocity", walls.velocity(w)}});
   }
+  // N, not the count of the step the summary is written after (run/thread_tuner.hpp).
+  if (r.threads > 0) j["threads"] = r.threads;
+  j["thread_tuning"] = r.thread_tuning;
   j["timings_seconds"] = {{"mesh", p.times.mesh},
                           {"mapping", p.times.mapping},
                           {"steps", p.times.solve},
                           {"total_run", r.seconds}};
+  if (r.thread_tuning) {
+    j["timings_seconds"]["steps_on_one_thread"] = r.seconds_one_thread;
+    j["timings_seconds"]["steps_on_all_threads"] = r.seconds_all_threads;
+  }
   j["probes"] = nlohmann::json::object();
   for (const auto& pr : r.probes) j["probes"][pr.name] = pr.value;
   return j;
@@ -208,6 +218,12 @@ struct DynamicRun::Impl {
   void output_row(long step);
   void flush_files();
   nlohmann::json summary_json(bool refresh);
+  void note_threads() {
+    r.threads = tuner.max_threads();
+    r.thread_tuning = tuner.active();
+    r.seconds_one_thread = tuner.seconds_one();
+    r.seconds_all_threads = tuner.seconds_max();
+  }
   void write_summary();
   void write_checkpoint();
   void write_state(const std::string& triangles, const std::string& springs);
@@ -244,6 +260,8 @@ struct DynamicRun::Impl {
   bool study_stop = false;  // break_stop hit
   bool keep_series = false;
   std::vector<double> series_rows;
+
+  ThreadTuner tuner{omp_get_max_threads(), tuner_clock()};  // the thread count, step by step
 
   bool started = false, ended = false;
   long first = 0;
@@ -483,6 +501,7 @@ nlohmann::json DynamicRun::Impl::summary_json(bool refresh) {
     r.probes = probes_now();
     r.frames = static_cast<long>(ls.frame_steps.size());
     r.seconds = seconds_since(t_start);
+    note_threads();
   }
   return run_summary(p, r, *sim, fracture ? &*fracture : nullptr, walls);
 }
@@ -568,6 +587,7 @@ void DynamicRun::Impl::start() {
 void DynamicRun::Impl::finish() {
   ended = true;
   p.times.solve = seconds_since(t_loop);
+  note_threads();
   const long k = ls.step;
   if (r.status == "interrupted") {
     if (files) {
@@ -615,7 +635,9 @@ bool DynamicRun::advance(long steps, const ProgressFn& progress) {
       return true;
     }
     for (bool last = false; !last && k < until;) {
+      m.tuner.before_step();
       m.sim->step();
+      m.tuner.after_step();
       ++k;
       if (m.observer) m.observer(*m.sim);
       const bool stop_now = m.step_rules(k);
@@ -651,6 +673,7 @@ bool DynamicRun::advance(long steps, const ProgressFn& progress) {
       if (last) m.finish();
     }
   } catch (const std::exception& e) {
+    m.tuner.pause();
     // The folder says what happened: the files up to the last step, summary.json "failed".
     m.ended = true;
     r.status = "failed";
@@ -664,6 +687,7 @@ bool DynamicRun::advance(long steps, const ProgressFn& progress) {
     }
     throw;
   }
+  m.tuner.pause();
   return m.ended;
 }
 

@@ -90,6 +90,11 @@ struct DynamicRunResult {
   std::vector<BreakEvent> breaks;  // with [fracture]: the break log, as breaks.csv holds it
   long frames = 0;
   double seconds = 0;
+  // The thread count chosen as the run went (run/thread_tuner.hpp): whether it was, and the
+  // wall-clock seconds of the steps on one thread and on all (0 and 0 when it was not).
+  int threads = 0;  // N, the OpenMP threads the run started with
+  bool thread_tuning = false;
+  double seconds_one_thread = 0, seconds_all_threads = 0;
 };
 
 /// A dynamic analysis that advances by as many steps as it is asked, for a caller that looks

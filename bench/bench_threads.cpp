@@ -6,7 +6,10 @@
 //     on the same lattice (the results are bit-identical for any thread count, so the two
 //     halves integrate one trajectory); S child processes spin (a busy loop) meanwhile, one
 //     per core they occupy, started before and killed after the timed loop.
-//   counters: ms_per_step_1t, ms_per_step_2t (wall time per step) and ratio_2t_over_1t.
+//     Then as many steps on 2 threads tuned as a run tunes them (run/thread_tuner.hpp: the
+//     tuner, kept from iteration to iteration, chooses 1 or 2 threads as it measures).
+//   counters: ms_per_step_1t, ms_per_step_2t, ms_per_step_tuned (wall time per step),
+//     ratio_2t_over_1t and ratio_tuned_over_1t.
 //
 // The two thread counts alternate inside every iteration, so that a change of the machine's
 // load (other processes come and go) falls on both alike. Like `lsma`, the program starts by
@@ -28,6 +31,7 @@
 #include "bench_util.hpp"
 #include "lsma/dynamics/explicit_dynamics.hpp"
 #include "lsma/run/run_control.hpp"
+#include "lsma/run/thread_tuner.hpp"
 
 namespace {
 
@@ -65,25 +69,42 @@ double seconds_of(lsma::ExplicitDynamics& sim, int threads) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The steps of a run with 2 threads that tunes its count; the OpenMP count back to 2 after.
+double seconds_tuned(lsma::ExplicitDynamics& sim, lsma::ThreadTuner& tuner) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) {
+    tuner.before_step();
+    sim.step();
+    tuner.after_step();
+  }
+  tuner.pause();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 void BM_ThreadsBesideSpinner(benchmark::State& state) {
   lsma::Lattice lat = lsma_bench::lattice(lsma::ElementModel::lsma, state.range(0));
   lsma::ExplicitDynamics sim(lat, {}, {}, lsma::DynamicsOptions{});
   seconds_of(sim, 2);  // warm-up: both teams exist
   seconds_of(sim, 1);
   const Spinners spinners(static_cast<int>(state.range(1)));
-  double one = 0, two = 0;
+  omp_set_num_threads(2);
+  lsma::ThreadTuner tuner(2);
+  double one = 0, two = 0, tuned = 0;
   for (auto _ : state) {
-    const double s1 = seconds_of(sim, 1), s2 = seconds_of(sim, 2);
+    const double s1 = seconds_of(sim, 1), s2 = seconds_of(sim, 2), st = seconds_tuned(sim, tuner);
     one += s1;
     two += s2;
-    state.SetIterationTime(s1 + s2);
+    tuned += st;
+    state.SetIterationTime(s1 + s2 + st);
     benchmark::ClobberMemory();
   }
   const double n = static_cast<double>(state.iterations()) * steps;
   state.counters["nodes"] = lat.n_nodes();
   state.counters["ms_per_step_1t"] = 1e3 * one / n;
   state.counters["ms_per_step_2t"] = 1e3 * two / n;
+  state.counters["ms_per_step_tuned"] = 1e3 * tuned / n;
   state.counters["ratio_2t_over_1t"] = two / one;
+  state.counters["ratio_tuned_over_1t"] = tuned / one;
 }
 
 }  // namespace
@@ -106,7 +127,7 @@ int main(int argc, char** argv) {
           ->Args({nodes, spinners})
           ->ArgNames({"nodes", "spinners"})
           ->UseManualTime()
-          ->MinTime(2.0)
+          ->MinTime(6.0)  // the tuner's trials and holds: some thousand steps
           ->Unit(benchmark::kMillisecond);
   return lsma_bench::run_benchmarks(args);
 }

@@ -36,7 +36,7 @@ bool thread_tuning() { return tuning; }
 ThreadTuner::ThreadTuner(int max_threads, Clock clock)
     : clock_(clock ? std::move(clock) : Clock(steady_seconds)),
       max_(std::max(1, max_threads)),
-      active_(tuning && max_ > 1),
+      active_(tuning && max_ > 1 && !omp_in_parallel()),  // nested: one thread anyway
       current_(max_),
       applied_(omp_get_max_threads()) {
   if (active_) start_trial();

@@ -26,7 +26,8 @@
 
 namespace lsma {
 
-/// Off (every step on the run's N threads, nothing measured) when thread tuning is off
+/// Off (every step on the run's N threads, nothing measured) inside a parallel region (a
+/// study's cases, run one per thread: nested regions are serial), when thread tuning is off
 /// (set_thread_tuning, `lsma run --fixed-threads`) or N is 1.
 class ThreadTuner {
  public:

@@ -80,6 +80,9 @@ add_custom_target(lsma_data ALL
 # The command-line program, built to build/lsma.
 add_executable(lsma apps/lsma_main.cpp)
 target_link_libraries(lsma PRIVATE lsma_studies CLI11::CLI11)
+if(LSMA_MPI)  # mpirun -np N lsma run DECK: the distributed run (parallel/distributed_run.hpp)
+  target_compile_definitions(lsma PRIVATE LSMA_MPI=1)
+endif()
 set_target_properties(lsma PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_dependencies(lsma lsma_data)
 include(GNUInstallDirs)

@@ -30,8 +30,18 @@
 #include "lsma/run/static_run.hpp"
 #include "lsma/verify/plot_script.hpp"
 #include "lsma/verify/studies.hpp"
+#ifdef LSMA_MPI
+#include "lsma/parallel/distributed_run.hpp"
+#include "lsma/parallel/mpi_session.hpp"
+#endif
 
 namespace {
+
+// Under mpirun with more than one rank, `lsma run` of a dynamic deck is the distributed run
+// (parallel/distributed_run.hpp): rank 0 writes the folder and prints, the other ranks are
+// silent. Everything else (and every run of a build without LSMA_MPI) is one process.
+int mpi_rank = 0, mpi_ranks = 1;
+bool distributed() { return mpi_ranks > 1; }
 
 // Progress of a dynamic run on stderr (stdout keeps the result): rewritten in place (`\r`)
 // on a terminal; anywhere else (a file, a pipe, a captured log) whole lines, one when a tenth
@@ -68,10 +78,28 @@ lsma::ProgressFn progress_printer() {
 
 int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::string& out_dir,
                     lsma::OutputMode mode, bool quiet) {
+  const lsma::ProgressFn progress = quiet ? lsma::ProgressFn{} : progress_printer();
+#ifdef LSMA_MPI
+  if (distributed()) {
+    const auto r = lsma::run_dynamic_distributed(p, {out_dir, mode}, progress);
+    if (mpi_rank != 0) return 0;
+    if (!r.ledger_check.ok())
+      std::fprintf(stderr, "warning: %s", r.ledger_check.violations_text().c_str());
+    if (!quiet) {
+      std::printf(
+          "%s: %d nodes, %d springs, %d ranks, %ld steps of %.4g s to t = %.4g s, stopped by "
+          "%s, energy balance %.2e J\n",
+          deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), mpi_ranks, r.steps, r.dt,
+          r.end_time, r.stopped_by.c_str(), r.energy.balance());
+      for (const auto& pr : r.probes) std::printf("  %-24s %.9g\n", pr.name.c_str(), pr.value);
+      std::printf("wrote %s/summary.json, timeseries.csv\n", out_dir.c_str());
+    }
+    return 0;
+  }
+#endif
   // Ctrl-C and SIGTERM end the run after its step, with a checkpoint (run/interrupt.hpp).
   lsma::install_interrupt_handlers();
-  const auto r =
-      lsma::run_dynamic(p, {out_dir, mode}, quiet ? lsma::ProgressFn{} : progress_printer());
+  const auto r = lsma::run_dynamic(p, {out_dir, mode}, progress);
   if (r.status == "interrupted") {
     std::fprintf(stderr, "%s: %s\n", out_dir.c_str(), r.reason.c_str());
     return 128 + r.signal;  // the shell's convention for a process ended by a signal
@@ -101,9 +129,21 @@ int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::s
 
 int cmd_run(const std::string& deck_path, const std::string& out_dir, lsma::OutputMode mode,
             bool quiet, const std::vector<std::string>& overrides) {
-  // The folder's rule first (run/output_dir.hpp): a refused --out costs no setup.
+  // The folder's rule first (run/output_dir.hpp): a refused --out costs no setup. Distributed:
+  // rank 0 looks, and every rank hears its verdict.
+#ifdef LSMA_MPI
+  lsma::agree_on_root([&] {
+    lsma::check_output_dir(out_dir, mode);
+    return 0;
+  });
+#else
   lsma::check_output_dir(out_dir, mode);
+#endif
   lsma::Problem p = lsma::build_problem(lsma::read_deck(deck_path, overrides));
+  if (distributed() && p.deck.analysis.kind != lsma::AnalysisSpec::Kind::dynamic)
+    throw lsma::InputError(lsma::SourcePos{deck_path, 0, 0},
+                           "a static analysis does not run distributed yet (issue 17, work in "
+                           "progress): run it in one process (without mpirun)");
   if (p.deck.analysis.kind == lsma::AnalysisSpec::Kind::dynamic)
     return cmd_run_dynamic(p, deck_path, out_dir, mode, quiet);
   if (mode == lsma::OutputMode::resume)
@@ -277,6 +317,12 @@ int cmd_crack(const CrackArgs& a) {
 int main(int argc, char** argv) {
   // First, before any OpenMP call: the runtime reads its wait policy when it starts.
   lsma::passive_wait_by_default(argv);
+#ifdef LSMA_MPI
+  // MPI only when an MPI launcher started the program (parallel/mpi_session.hpp).
+  lsma::MpiSession mpi(&argc, &argv);
+  mpi_rank = mpi.rank();
+  mpi_ranks = mpi.size();
+#endif
   CLI::App app{"lsma: lattice spring model with angle springs (Wang et al., TAFM 2020)"};
   app.set_version_flag("--version", std::string("lsma ") + LSMA_VERSION);
   app.require_subcommand(1);
@@ -372,6 +418,12 @@ int main(int argc, char** argv) {
   try {
     if (run_threads->count() + verify_threads->count() > 0)
       omp_set_num_threads(lsma::parse_threads(threads));
+    if (distributed() && !*run)
+      throw lsma::InputError(std::string("lsma ") +
+                             (*crack   ? "crack"
+                              : *audit ? "audit"
+                                       : "verify") +
+                             " runs in one process: start it without mpirun");
     if (*crack) return cmd_crack(crack_args);
     if (*run) {
       if (run_out->count() + run_resume->count() == 0)
@@ -397,6 +449,25 @@ int main(int argc, char** argv) {
   } catch (...) {
     // 2 input, 3 unsolvable, 4 internal (InternalError or anything else): core/error.hpp.
     const lsma::ErrorReport r = lsma::report_error(std::current_exception());
+#ifdef LSMA_MPI
+    // Distributed: rank 0 reports what it shares with the others (an input error, which every
+    // rank meets alike, or a failure it told them of); an error of one rank alone is reported
+    // by that rank and ends the job, which the other ranks would otherwise wait for.
+    if (distributed()) {
+      try {
+        throw;
+      } catch (const lsma::RankZeroFailed& e) {
+        return e.exit_code;
+      } catch (const lsma::InputError&) {
+        if (mpi_rank != 0) return r.exit_code;
+      } catch (const lsma::RunFailure&) {
+        if (mpi_rank != 0) return r.exit_code;
+      } catch (...) {
+        std::cerr << "rank " << mpi_rank << ": " << r.message << std::endl;
+        lsma::MpiSession::abort_all(r.exit_code);
+      }
+    }
+#endif
     std::cerr << r.message << std::endl;
     return r.exit_code;
   }

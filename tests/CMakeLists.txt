@@ -153,4 +153,33 @@ if(LSMA_MPI)
     set_tests_properties(parallel.halo_exchange_np${np} PROPERTIES LABELS mpi TIMEOUT 30
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
   endforeach()
+  # The distributed run of the step-load deck against one process, byte for byte
+  # (parallel/distributed_run.cmake), shortened to a few hundred steps, with a frame every 100
+  # steps compared too; on 2 ranks also every refusal of what does not run distributed yet.
+  set(step_load_sets "analysis.end_time=1.5e-4;output.vtu_interval=100")
+  set(step_load_refusals
+      "analysis.mass_damping=10.0|key 'analysis.mass_damping': mass damping does not run distributed"
+      "output.checkpoint_interval=100|key 'output.checkpoint_interval': a checkpoint does not run distributed"
+      "fracture={}|material.1.critical_strain=1e-3|[fracture] does not run distributed"
+      "analysis={type = \"static\"}|a static analysis does not run distributed")
+  # The same deck loaded along its top edge (41 points of two ranks or three): the external
+  # work then adds terms of several ranks in every step, whose order shows in summary.json.
+  set(step_load_top_sets "${step_load_sets};load.1.set=\"top\"")
+  foreach(np 2 3)
+    foreach(variant step_load step_load_top)
+      if(np EQUAL 2 AND variant STREQUAL "step_load")
+        set(refuse "${step_load_refusals}")
+      else()
+        set(refuse "")
+      endif()
+      add_test(NAME parallel.${variant}_np${np}
+               COMMAND ${CMAKE_COMMAND} -DLSMA=$<TARGET_FILE:lsma> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                       -DNP=${np} -DDECK=${PROJECT_SOURCE_DIR}/examples/step_load/step_load.toml
+                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_${variant}_np${np}
+                       "-DSETS=${${variant}_sets}" "-DREFUSE=${refuse}"
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
+      set_tests_properties(parallel.${variant}_np${np} PROPERTIES LABELS mpi TIMEOUT 40
+        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+    endforeach()
+  endforeach()
 endif()

@@ -27,7 +27,9 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
       frame_kernel_(options.frame),
       elements_(&lat.elements),
       fracture_(options.fracture),
-      walls_(options.walls) {
+      walls_(options.walls),
+      after_positions_(options.after_positions),
+      work_terms_(options.work_terms) {
   LSMA_REQUIRE(!(fracture_ && force_model_ == SpringForceModel::element_corotated),
                "dynamics: fracture works with the linear or node-frame spring forces, not element "
                "co-rotation");
@@ -53,26 +55,7 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
     walls_ = nullptr;
     bound_ = stable_time_step(lat);
   }
-  LSMA_REQUIRE(!(options.dt < 0), "dynamics: dt must be > 0 (0: the default)");
-  LSMA_REQUIRE(!(options.dt > 0 && options.dt_safety > 0) && options.dt_safety <= 1.0,
-               "dynamics: give dt or dt_safety (in (0, 1]), not both");
-  if (options.dt > bound_.dt_limit) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf,
-                  "dynamics: dt = %.6g s exceeds the stable limit %.6g s (Gershgorin bound on "
-                  "lambda_max(M^-1 K), set by %s %d, DOF %s)",
-                  options.dt, bound_.dt_limit,
-                  bound_.critical_node < 0 ? "a free rigid wall, point" : "lattice point",
-                  bound_.critical_node,
-                  bound_.critical_dof < 0    ? "x, y"
-                  : bound_.critical_dof == 2 ? "phi"
-                  : bound_.critical_dof == 1 ? "v"
-                                             : "u");
-    throw InputError(buf);
-  }
-  dt_ = options.dt > 0
-            ? options.dt
-            : (options.dt_safety > 0 ? options.dt_safety : default_dt_safety) * bound_.dt_limit;
+  dt_ = time_step(bound_, options);
   x_ = {lat.nodes.u.data(), lat.nodes.v.data(), lat.nodes.phi.data()};
   m_ = {lat.nodes.mass.data(), lat.nodes.mass.data(), lat.nodes.inertia.data()};
   lean_ = alpha_ == 0 && !fracture_ && !options.full_beeman_state;
@@ -92,26 +75,22 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
   inv_m_ = {inv_mass_.data(), inv_mass_.data(), inv_inertia_.data()};
   damping_partial_.assign(3 * static_cast<std::size_t>(node_blocks(n)), 0.0);
   is_driven_.assign(3 * static_cast<std::size_t>(n), 0);
+  // Each driven DOF in driven_dofs() order, with the last motion that names it (a later motion
+  // of the same DOF replaces the earlier one); phi is no DOF of cst.
+  std::vector<int> driven_index(3 * static_cast<std::size_t>(n), -1);
+  for (const auto& [a, dof] : driven_dofs(n, nd_, motions_)) {
+    const std::size_t g = 3 * static_cast<std::size_t>(a) + dof;
+    is_driven_[g] = 1;
+    driven_index[g] = static_cast<int>(driven_.size());
+    driven_.push_back({a, dof, -1, x_[dof][a]});
+  }
   for (int k = 0; k < static_cast<int>(motions_.size()); ++k)
-    for (int a : motions_[k].nodes) {
-      const int dof = motions_[k].dof;
-      if (dof >= nd_) continue;  // phi is no DOF of cst
-      const std::size_t g = 3 * static_cast<std::size_t>(a) + dof;
-      if (is_driven_[g]) {  // a later motion of the same DOF replaces the earlier one
-        for (auto& d : driven_)
-          if (d.node == a && d.dof == dof) d.motion = k;
-        continue;
-      }
-      is_driven_[g] = 1;
-      driven_.push_back({a, dof, k, x_[dof][a]});
-    }
+    for (int a : motions_[k].nodes)
+      if (motions_[k].dof < nd_)
+        driven_[driven_index[3 * static_cast<std::size_t>(a) + motions_[k].dof]].motion = k;
   reaction_.assign(driven_.size(), 0.0);
   old_driven_.assign(driven_.size(), 0.0);
-  std::vector<char> loaded(3 * static_cast<std::size_t>(n), 0);
-  for (const auto& l : loads_)
-    for (int a : l.node)
-      for (int k = 0; k < nd_; ++k)
-        if (!loaded[3 * static_cast<std::size_t>(a) + k]++) loaded_.emplace_back(a, k);
+  loaded_ = loaded_dofs(n, nd_, loads_);
   old_loaded_.assign(loaded_.size(), 0.0);
   load_now_.assign(loaded_.size(), 0.0);
   load_new_.assign(loaded_.size(), 0.0);
@@ -123,6 +102,51 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
           if (!pushed[2 * static_cast<std::size_t>(a) + k]++) wall_dofs_.emplace_back(a, k);
   }
   start();
+}
+
+double ExplicitDynamics::time_step(const TimeStepBound& bound, const DynamicsOptions& options) {
+  LSMA_REQUIRE(!(options.dt < 0), "dynamics: dt must be > 0 (0: the default)");
+  LSMA_REQUIRE(!(options.dt > 0 && options.dt_safety > 0) && options.dt_safety <= 1.0,
+               "dynamics: give dt or dt_safety (in (0, 1]), not both");
+  if (options.dt > bound.dt_limit) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "dynamics: dt = %.6g s exceeds the stable limit %.6g s (Gershgorin bound on "
+                  "lambda_max(M^-1 K), set by %s %d, DOF %s)",
+                  options.dt, bound.dt_limit,
+                  bound.critical_node < 0 ? "a free rigid wall, point" : "lattice point",
+                  bound.critical_node,
+                  bound.critical_dof < 0    ? "x, y"
+                  : bound.critical_dof == 2 ? "phi"
+                  : bound.critical_dof == 1 ? "v"
+                                            : "u");
+    throw InputError(buf);
+  }
+  return options.dt > 0
+             ? options.dt
+             : (options.dt_safety > 0 ? options.dt_safety : default_dt_safety) * bound.dt_limit;
+}
+
+std::vector<std::pair<int, int>> ExplicitDynamics::driven_dofs(
+    int n, int nd, const std::vector<PrescribedMotion>& motions) {
+  std::vector<std::pair<int, int>> out;
+  std::vector<char> seen(3 * static_cast<std::size_t>(n), 0);
+  for (const auto& m : motions)
+    for (int a : m.nodes)
+      if (m.dof < nd && !seen[3 * static_cast<std::size_t>(a) + m.dof]++)
+        out.emplace_back(a, m.dof);
+  return out;
+}
+
+std::vector<std::pair<int, int>> ExplicitDynamics::loaded_dofs(
+    int n, int nd, const std::vector<TimedLoad>& loads) {
+  std::vector<std::pair<int, int>> out;
+  std::vector<char> loaded(3 * static_cast<std::size_t>(n), 0);
+  for (const auto& l : loads)
+    for (int a : l.node)
+      for (int k = 0; k < nd; ++k)
+        if (!loaded[3 * static_cast<std::size_t>(a) + k]++) out.emplace_back(a, k);
+  return out;
 }
 
 void ExplicitDynamics::set_velocity(int node, int dof, double value) {
@@ -415,6 +439,7 @@ void ExplicitDynamics::step() {
   }
   for (const auto& d : driven_) x_[d.dof][d.node] = prescribed_value(d, t_new);
   if (walls_) walls_->move(t_new);
+  if (after_positions_) after_positions_();
 
   // 2. forces at t + dt. Springs strained past their threshold break at t + dt, after the
   // step's motion: the velocity update and the supports' work over the step use the forces
@@ -529,7 +554,9 @@ void ExplicitDynamics::step() {
                              : (x_[d.dof][d.node] - old_driven_[r]) / dt;
     vel_[d.dof][d.node] = v_new;
     const double r_new = reaction(d, (v_new - v_old) / dt);
-    work += 0.5 * (reaction_[r] + r_new) * (x_[d.dof][d.node] - old_driven_[r]);
+    const double term = 0.5 * (reaction_[r] + r_new) * (x_[d.dof][d.node] - old_driven_[r]);
+    work += term;
+    if (work_terms_) work_terms_->push_back(term);
     reaction_[r] = r_new;
   }
   if (local_change) {
@@ -548,7 +575,9 @@ void ExplicitDynamics::step() {
   // Loads: trapezoid (f_old + f_new)/2 . (x_new - x_old).
   for (std::size_t r = 0; r < loaded_.size(); ++r) {
     const int a = loaded_[r].first, k = loaded_[r].second;
-    work += 0.5 * (load_now_[r] + load_new_[r]) * (x_[k][a] - old_loaded_[r]);
+    const double term = 0.5 * (load_now_[r] + load_new_[r]) * (x_[k][a] - old_loaded_[r]);
+    work += term;
+    if (work_terms_) work_terms_->push_back(term);
   }
   std::swap(load_now_, load_new_);
   external_work_ += work;
@@ -570,6 +599,23 @@ void ExplicitDynamics::step() {
   ++steps_;
 }
 
+std::array<double, 2> kinetic_energies(int n, int nd, const double* m, const double* J,
+                                       const double* vu, const double* vv, const double* vphi) {
+  std::array<double, 2> k{};
+  k[0] = 0.5 * deterministic_sum(n, [&](int a) { return m[a] * (vu[a] * vu[a] + vv[a] * vv[a]); });
+  if (nd == 3) k[1] = 0.5 * deterministic_sum(n, [&](int a) { return J[a] * vphi[a] * vphi[a]; });
+  return k;
+}
+
+double linear_elastic_energy(int n, int nd, const double* fu, const double* fv, const double* fphi,
+                             const double* u, const double* v, const double* phi) {
+  return -0.5 * deterministic_sum(n, [&](int a) {
+    double s = fu[a] * u[a] + fv[a] * v[a];
+    if (nd == 3) s += fphi[a] * phi[a];
+    return s;
+  });
+}
+
 // Linear springs: U = 1/2 d^T K d = -1/2 sum f_int . d, with the contact forces of broken
 // springs taken out of f_int and their own energy added. Objective forces (node frames,
 // element co-rotation): the energy of the co-rotated intact triangles, plus contact.
@@ -580,12 +626,8 @@ double ExplicitDynamics::elastic_energy() const {
     if (fracture_) u += fracture_->contact().energy_at(lat_, x_[0], x_[1]);
     return u;
   }
-  const int n = lat_.n_nodes();
-  double u = -0.5 * deterministic_sum(n, [&](int a) {
-    double s = fint_[0][a] * x_[0][a] + fint_[1][a] * x_[1][a];
-    if (nd_ == 3) s += fint_[2][a] * x_[2][a];
-    return s;
-  });
+  double u = linear_elastic_energy(lat_.n_nodes(), nd_, fint_[0].data(), fint_[1].data(),
+                                   fint_[2].data(), x_[0], x_[1], x_[2]);
   if (fracture_) {
     const auto& c = fracture_->contact();
     if (c.active() > 0) u += 0.5 * c.dot_displacement(lat_, x_[0], x_[1]) + c.energy();
@@ -600,12 +642,10 @@ EnergyLedger ExplicitDynamics::energy() const {
   e.time = time_;
   const double* m = lat_.nodes.mass.data();
   const double* J = lat_.nodes.inertia.data();
-  e.kinetic_translational = 0.5 * deterministic_sum(n, [&](int a) {
-                              return m[a] * (vel_[0][a] * vel_[0][a] + vel_[1][a] * vel_[1][a]);
-                            });
-  if (nd_ == 3)
-    e.kinetic_rotational =
-        0.5 * deterministic_sum(n, [&](int a) { return J[a] * vel_[2][a] * vel_[2][a]; });
+  const auto kinetic =
+      kinetic_energies(n, nd_, m, J, vel_[0].data(), vel_[1].data(), vel_[2].data());
+  e.kinetic_translational = kinetic[0];
+  e.kinetic_rotational = kinetic[1];
   e.elastic = elastic_energy();
   e.external_work = external_work_;
   e.fracture_dissipation = fracture_dissipation_;

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -60,6 +61,14 @@ struct DynamicsOptions {
   /// Keep Beeman's state (v, a, a_prev) also where the lean form would do (no damping, no
   /// fracture); tests compare the two forms.
   bool full_beeman_state = false;
+  /// Called in every step after the positions (the driven DOFs' included) and before the
+  /// forces at them: a distributed run's halo exchange writes its ghosts' positions here
+  /// (parallel/distributed_run.hpp). Empty: nothing is called.
+  std::function<void()> after_positions;
+  /// When set, every step appends the terms of its external work, in the order it adds them
+  /// (the driven DOFs in driven_dofs() order, then the loaded DOFs in loaded_dofs() order), so
+  /// that a distributed run can add the terms of all ranks in one process's order. Not owned.
+  std::vector<double>* work_terms = nullptr;
 };
 
 /// Energies at one time [J]. balance = kinetic + elastic + damping + fracture - external -
@@ -99,6 +108,15 @@ struct EnergyLedger {
   }
 };
 
+/// The ledger's kinetic energies of n nodes, {1/2 sum m (u'^2 + v'^2), 1/2 sum J phi'^2} (the
+/// second 0 for nd = 2), and the linear springs' elastic energy -1/2 sum f_int . d, each summed
+/// in deterministic_sum's order (core/deterministic_sum.hpp). ExplicitDynamics::energy() takes
+/// them so; a distributed run takes them so over the arrays gathered from its ranks.
+std::array<double, 2> kinetic_energies(int n, int nd, const double* m, const double* J,
+                                       const double* vu, const double* vv, const double* vphi);
+double linear_elastic_energy(int n, int nd, const double* fu, const double* fv, const double* fphi,
+                             const double* u, const double* v, const double* phi);
+
 class ExplicitDynamics {
  public:
   /// Takes the lattice's current u, v, phi as the initial state, at rest (set_velocity
@@ -126,6 +144,20 @@ class ExplicitDynamics {
   void reactions(std::array<std::vector<double>, 3>& out) const;
   /// The rigid walls (null without them): their forces on the body and their motion.
   const RigidWalls* walls() const { return walls_; }
+
+  /// The (node, DOF) pairs the motions drive, in the order step() adds their work: each pair
+  /// once, where a motion first names it (a later motion of the same DOF takes it over in
+  /// place); phi is left out where it is no DOF (nd = 2). Restricting the motions to a subset
+  /// of the nodes, in the same order, restricts this list in the same order.
+  static std::vector<std::pair<int, int>> driven_dofs(int n, int nd,
+                                                      const std::vector<PrescribedMotion>& motions);
+  /// The (node, DOF) pairs the loads act on, in the order step() adds their work.
+  static std::vector<std::pair<int, int>> loaded_dofs(int n, int nd,
+                                                      const std::vector<TimedLoad>& loads);
+  /// The time step the options ask for on a lattice with the bound `bound`: options.dt, or
+  /// dt_safety (default_dt_safety) times the limit. Throws InputError if options.dt exceeds
+  /// the limit or the options are contradictory.
+  static double time_step(const TimeStepBound& bound, const DynamicsOptions& options);
 
   /// What a continuation needs (core/state_archive.hpp, records "dynamics.*"): time, step
   /// count, Beeman's arrays, the forces, the supports' reactions and the ledger's sums.
@@ -176,6 +208,8 @@ class ExplicitDynamics {
   RigidWalls* walls_ = nullptr;
   std::vector<std::pair<int, int>> wall_dofs_;  // (node, dof) that some wall may push
   bool triangle_energy_ = false;  // elastic energy from the co-rotated triangles (see .cpp)
+  std::function<void()> after_positions_;
+  std::vector<double>* work_terms_ = nullptr;
   std::array<double*, 3> x_{};
   std::array<const double*, 3> m_{};
   std::vector<double> inv_mass_, inv_inertia_;  // 1/m and 1/J, set up once

@@ -34,6 +34,36 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The frames a continuation does not keep: those written after the checkpoint's step.
+void remove_frames_after(const std::string& dir, long step) {
+  std::error_code ec;
+  const fs::path frames = fs::path(dir) / "frames";
+  if (!fs::is_directory(frames, ec)) return;
+  for (const auto& entry : fs::directory_iterator(frames, ec)) {
+    const std::string name = entry.path().filename().string();
+    long k = -1;
+    if (std::sscanf(name.c_str(), "lattice_%ld.vtu", &k) == 1 ||
+        std::sscanf(name.c_str(), "springs_%ld.vtu", &k) == 1)
+      if (k > step) fs::remove(entry.path(), ec);
+  }
+}
+
+// What the run loop carries from step to step besides the integrator and the fracture: the
+// stop rules' memory, the frames written, how far the break log has been streamed.
+struct LoopState {
+  long step = 0;
+  long logged = 0;          // break log entries the stop rules have seen
+  long broken = 0;          // springs broken by their strain
+  long breaks_written = 0;  // break log entries in breaks.csv
+  double balance_ratio = 0;
+  std::vector<double> peak;       // probe rules: max |value| over the rows
+  std::vector<long> rows_below;   // probe rules: consecutive rows below
+  std::vector<long> frame_steps;  // the frames written
+  std::vector<double> frame_times;
+};
+
+}  // namespace
+
 std::string time_series_header(const std::vector<ProbeSpec>& probes) {
   std::string h =
       "time,step,kinetic_translational,kinetic_rotational,elastic,external_work,"
@@ -76,43 +106,13 @@ std::string frame_name(const char* kind, long step) {
   return name;
 }
 
-// The frames a continuation does not keep: those written after the checkpoint's step.
-void remove_frames_after(const std::string& dir, long step) {
-  std::error_code ec;
-  const fs::path frames = fs::path(dir) / "frames";
-  if (!fs::is_directory(frames, ec)) return;
-  for (const auto& entry : fs::directory_iterator(frames, ec)) {
-    const std::string name = entry.path().filename().string();
-    long k = -1;
-    if (std::sscanf(name.c_str(), "lattice_%ld.vtu", &k) == 1 ||
-        std::sscanf(name.c_str(), "springs_%ld.vtu", &k) == 1)
-      if (k > step) fs::remove(entry.path(), ec);
-  }
-}
-
-// What the run loop carries from step to step besides the integrator and the fracture: the
-// stop rules' memory, the frames written, how far the break log has been streamed.
-struct LoopState {
-  long step = 0;
-  long logged = 0;          // break log entries the stop rules have seen
-  long broken = 0;          // springs broken by their strain
-  long breaks_written = 0;  // break log entries in breaks.csv
-  double balance_ratio = 0;
-  std::vector<double> peak;       // probe rules: max |value| over the rows
-  std::vector<long> rows_below;   // probe rules: consecutive rows below
-  std::vector<long> frame_steps;  // the frames written
-  std::vector<double> frame_times;
-};
-
-}  // namespace
-
-// The summary of a run: at its end, and while it runs (status "running").
 nlohmann::json run_summary(const Problem& p, const DynamicRunResult& r, const ExplicitDynamics& sim,
-                           const Fracture* fracture, const RigidWalls& walls) {
+                           const Fracture* fracture, const RigidWalls& walls, int ranks) {
   const auto& stops = p.deck.stops;
   nlohmann::json j = summary_header(p);
   j["status"] = r.status;
   j["reason"] = r.reason;
+  j["ranks"] = ranks;  // MPI ranks (parallel/distributed_run.hpp); 1: one process
   j["resumed_from_step"] = r.resumed_from >= 0 ? nlohmann::json(r.resumed_from) : nlohmann::json();
   j["dynamics"] = {{"integrator", "Beeman"},
                    {"dt", r.dt},

@@ -25,6 +25,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lsma/dynamics/explicit_dynamics.hpp"
@@ -136,6 +137,18 @@ class DynamicRun {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The pieces of the run's files that a distributed run (parallel/distributed_run.hpp) writes
+// alike: timeseries.csv's header and rows, a PVD index, a frame's file name, summary.json.
+std::string time_series_header(const std::vector<ProbeSpec>& probes);
+std::string time_series_row(long step, const EnergyLedger& e,
+                            const std::vector<ProbeValue>& probes);
+std::string pvd_index(const std::vector<std::pair<double, std::string>>& frames);
+std::string frame_name(const char* kind, long step);
+/// summary.json of a dynamic run (at its end, or while it runs: status "running"), with the
+/// number of MPI ranks that ran it under "ranks".
+nlohmann::json run_summary(const Problem& p, const DynamicRunResult& r, const ExplicitDynamics& sim,
+                           const Fracture* fracture, const RigidWalls& walls, int ranks = 1);
 
 /// Runs the problem's dynamic analysis. With out.mode resume, continues the run in out.dir
 /// from its checkpoint (refused, InputError, if the checkpoint is missing, corrupt or of

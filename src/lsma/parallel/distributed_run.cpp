@@ -1,0 +1,456 @@
+#include "lsma/parallel/distributed_run.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lsma/core/error.hpp"
+#include "lsma/dynamics/stable_time_step.hpp"
+#include "lsma/io/atomic_file.hpp"
+#include "lsma/output/vtu_writer.hpp"
+#include "lsma/parallel/halo_exchange.hpp"
+#include "lsma/parallel/local_lattice.hpp"
+#include "lsma/parallel/mpi_session.hpp"
+#include "lsma/parallel/partition.hpp"
+#include "lsma/run/run_guard.hpp"
+#include "lsma/run/streamed_file.hpp"
+#include "lsma/run/vtu_frame.hpp"
+
+namespace lsma {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string not_yet(const std::string& what) {
+  return what + " does not run distributed yet (issue 17, work in progress): run the deck in one " +
+         "process (without mpirun, or mpirun -np 1)";
+}
+
+// What the distributed step does not do yet, refused before any work (alike on every rank).
+void refuse_unsupported(const Problem& p, const RunOutput& output) {
+  const Deck& d = p.deck;
+  if (d.fracture) throw InputError(d.fracture->pos, not_yet("[fracture]"));
+  if (!d.walls.empty()) throw InputError(d.walls.front().pos, not_yet("[[wall]]"));
+  if (d.analysis.dynamic.mass_damping > 0)
+    throw InputError(d.analysis.dynamic.mass_damping_pos,
+                     "key 'analysis.mass_damping': " + not_yet("mass damping"));
+  if (d.output.checkpoint_interval > 0)
+    throw InputError(SourcePos{d.path, 0, 0},
+                     "key 'output.checkpoint_interval': " + not_yet("a checkpoint"));
+  if (output.mode == OutputMode::resume)
+    throw InputError(output.dir + ": --resume " + not_yet("a continuation"));
+}
+
+// Rank 0's view of every rank: its owned points (increasing global id) and the positions of
+// its external-work terms in the one-process order.
+struct RankLayout {
+  std::vector<std::vector<int>> owned;  // per rank
+  std::vector<int> counts, displs;      // of the gathers of owned values, per array
+};
+
+// The positions, in `order`, of the (local node, dof) pairs `local` (local numbering, mapped to
+// global by `global_id`).
+std::vector<int> positions_in(const std::vector<std::pair<int, int>>& order,
+                              const std::vector<std::pair<int, int>>& local,
+                              const std::vector<int>& global_id, int n, int offset) {
+  std::vector<int> where(3 * static_cast<std::size_t>(n), -1);
+  for (std::size_t r = 0; r < order.size(); ++r)
+    where[3 * static_cast<std::size_t>(order[r].first) + order[r].second] = static_cast<int>(r);
+  std::vector<int> out;
+  for (const auto& [a, k] : local) {
+    const int r = where[3 * static_cast<std::size_t>(global_id[a]) + k];
+    LSMA_REQUIRE(r >= 0, "distributed run: a local driven or loaded DOF the whole problem lacks");
+    out.push_back(offset + r);
+  }
+  return out;
+}
+
+}  // namespace
+
+DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
+                                         const ProgressFn& progress) {
+  const auto t_start = std::chrono::steady_clock::now();
+  MPI_Comm comm = MPI_COMM_WORLD;
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  const bool root = rank == 0;
+  const AnalysisSpec& an = p.deck.analysis;
+  const OutputSpec& out = p.deck.output;
+  const std::vector<StopSpec>& stops = p.deck.stops;
+  refuse_unsupported(p, output);
+  const int n = p.lattice.n_nodes(), nd = p.lattice.dofs_per_node;
+  if (ranks > n)
+    throw InputError(p.deck.mesh.pos, "mpirun -np " + std::to_string(ranks) + ": more ranks than " +
+                                          std::to_string(n) + " lattice points");
+
+  // The time step of the whole lattice, as one process forms it (every rank alike).
+  DynamicsOptions options;
+  options.dt = an.dynamic.dt;
+  options.dt_safety = an.dynamic.dt_safety;
+  TimeStepBound bound;
+  double dt = 0;
+  try {
+    bound = stable_time_step(p.lattice);
+    dt = ExplicitDynamics::time_step(bound, options);
+  } catch (const InputError& e) {
+    throw InputError(an.pos, std::string(an.dynamic.dt > 0          ? "key 'analysis.dt': "
+                                         : an.dynamic.dt_safety > 0 ? "key 'analysis.dt_safety': "
+                                                                    : "analysis: ") +
+                                 e.what());
+  }
+  const long total = dynamic_step_count(an, dt);
+
+  // The partition (the same on every rank) and this rank's piece.
+  const auto& sp = p.lattice.springs;
+  const std::vector<int> part = partition_points(point_graph(n, sp.i, sp.j), ranks);
+  const RankPart mine =
+      rank_part(point_graph(n, sp.i, sp.j, p.mesh.tri), sp.i, sp.j, p.mesh.tri, part, ranks, rank);
+  Lattice lat = local_lattice(p.lattice, mine);
+  std::vector<TimedLoad> loads = local_loads(p.timed_loads, mine);
+  std::vector<PrescribedMotion> motions = local_motions(p.motions, mine);
+  const int n_local = lat.n_nodes();
+  std::vector<int> owned_local;
+  for (int a : mine.owned) owned_local.push_back(mine.local_index(a));
+
+  HaloExchange halo(comm, halo_pattern(mine, true));
+  const std::array<double*, 3> positions = {lat.nodes.u.data(), lat.nodes.v.data(),
+                                            lat.nodes.phi.data()};
+  std::vector<double> terms;  // this rank's external-work terms since the last row
+  options.dt = dt;            // the whole lattice's: a local lattice's own bound is its ghosts'
+  options.dt_safety = 0;
+  options.after_positions = [&] { halo.exchange(positions); };
+  options.work_terms = &terms;
+  ExplicitDynamics sim(lat, loads, motions, options);
+
+  // The external work's terms: this rank's, by their place in the one-process order (driven
+  // DOFs, then loaded DOFs); rank 0 learns every rank's places once.
+  const auto global_driven = ExplicitDynamics::driven_dofs(n, nd, p.motions);
+  const auto global_loaded = ExplicitDynamics::loaded_dofs(n, nd, p.timed_loads);
+  const int n_terms = static_cast<int>(global_driven.size() + global_loaded.size());
+  std::vector<int> places = positions_in(
+      global_driven, ExplicitDynamics::driven_dofs(n_local, nd, motions), mine.local, n, 0);
+  {
+    const auto loaded =
+        positions_in(global_loaded, ExplicitDynamics::loaded_dofs(n_local, nd, loads), mine.local,
+                     n, static_cast<int>(global_driven.size()));
+    places.insert(places.end(), loaded.begin(), loaded.end());
+  }
+  const int my_terms = static_cast<int>(places.size());
+  std::vector<int> term_counts(ranks), term_places;
+  MPI_Gather(&my_terms, 1, MPI_INT, term_counts.data(), 1, MPI_INT, 0, comm);
+  std::vector<int> term_displs(ranks, 0);
+  for (int q = 1; q < ranks; ++q) term_displs[q] = term_displs[q - 1] + term_counts[q - 1];
+  if (root) {
+    LSMA_REQUIRE(term_displs[ranks - 1] + term_counts[ranks - 1] == n_terms,
+                 "distributed run: the ranks' work terms are not the problem's");
+    term_places.resize(n_terms);
+  }
+  MPI_Gatherv(places.data(), my_terms, MPI_INT, term_places.data(), term_counts.data(),
+              term_displs.data(), MPI_INT, 0, comm);
+
+  // The gathers of owned values: every rank's owned points, from the partition itself.
+  const bool read_forces = probes_read_forces(p.deck);
+  const int n_arrays = read_forces ? 12 : 9;  // u v phi, velocities, f_int (, reactions)
+  std::vector<std::vector<int>> owned_of(ranks);
+  std::vector<int> value_counts(ranks), value_displs(ranks, 0);
+  if (root) {
+    for (int a = 0; a < n; ++a) owned_of[part[a]].push_back(a);
+    for (int q = 0; q < ranks; ++q) {
+      value_counts[q] = n_arrays * static_cast<int>(owned_of[q].size());
+      if (q > 0) value_displs[q] = value_displs[q - 1] + value_counts[q - 1];
+    }
+  }
+  std::vector<double> send, received(root ? static_cast<std::size_t>(n_arrays) * n : 0);
+  // Rank 0's global arrays: u, v, phi in p.lattice.nodes (for the probes, the guard and the
+  // frames), the velocities, the internal forces and the reactions here.
+  std::array<std::vector<double>, 3> velocity, force, reaction;
+  for (auto* a : {&velocity, &force, &reaction})
+    for (auto& v : *a) v.assign(root ? n : 0, 0.0);
+  std::array<std::vector<double>, 3> local_reactions;
+  auto gather_state = [&] {
+    send.clear();
+    std::array<const double*, 12> arrays = {lat.nodes.u.data(),
+                                            lat.nodes.v.data(),
+                                            lat.nodes.phi.data(),
+                                            sim.velocity(0).data(),
+                                            sim.velocity(1).data(),
+                                            sim.velocity(2).data(),
+                                            sim.internal_force(0).data(),
+                                            sim.internal_force(1).data(),
+                                            sim.internal_force(2).data(),
+                                            nullptr,
+                                            nullptr,
+                                            nullptr};
+    if (read_forces) {
+      sim.reactions(local_reactions);
+      for (int k = 0; k < 3; ++k) arrays[9 + k] = local_reactions[k].data();
+    }
+    for (int c = 0; c < n_arrays; ++c)
+      for (int l : owned_local) send.push_back(arrays[c][l]);
+    MPI_Gatherv(send.data(), static_cast<int>(send.size()), MPI_DOUBLE, received.data(),
+                value_counts.data(), value_displs.data(), MPI_DOUBLE, 0, comm);
+    if (!root) return;
+    auto& nodes = p.lattice.nodes;
+    std::array<double*, 12> global = {nodes.u.data(),     nodes.v.data(),     nodes.phi.data(),
+                                      velocity[0].data(), velocity[1].data(), velocity[2].data(),
+                                      force[0].data(),    force[1].data(),    force[2].data(),
+                                      reaction[0].data(), reaction[1].data(), reaction[2].data()};
+    for (int q = 0; q < ranks; ++q) {
+      const double* in = received.data() + value_displs[q];
+      for (int c = 0; c < n_arrays; ++c)
+        for (int a : owned_of[q]) global[c][a] = *in++;
+    }
+  };
+
+  // The external work, step by step in one process's order: every rank's terms of the steps
+  // since the last row, gathered, placed and added as ExplicitDynamics::step adds them.
+  double external_work = 0;
+  std::vector<double> step_terms(root ? n_terms : 0), all_terms;
+  std::vector<int> gathered_counts(ranks), gathered_displs(ranks, 0);
+  auto gather_work = [&](long steps) {
+    if (n_terms == 0 || steps == 0) return;
+    LSMA_REQUIRE(static_cast<long>(terms.size()) == steps * my_terms,
+                 "distributed run: the steps' work terms do not add up");
+    if (root) {
+      for (int q = 0; q < ranks; ++q) {
+        gathered_counts[q] = static_cast<int>(steps * term_counts[q]);
+        if (q > 0) gathered_displs[q] = gathered_displs[q - 1] + gathered_counts[q - 1];
+      }
+      all_terms.resize(static_cast<std::size_t>(steps) * n_terms);
+    }
+    MPI_Gatherv(terms.data(), static_cast<int>(terms.size()), MPI_DOUBLE, all_terms.data(),
+                gathered_counts.data(), gathered_displs.data(), MPI_DOUBLE, 0, comm);
+    terms.clear();
+    if (!root) return;
+    for (long s = 0; s < steps; ++s) {
+      for (int q = 0; q < ranks; ++q) {
+        const double* in = all_terms.data() + gathered_displs[q] + s * term_counts[q];
+        const int* at = term_places.data() + term_displs[q];
+        for (int r = 0; r < term_counts[q]; ++r) step_terms[at[r]] = in[r];
+      }
+      double work = 0;
+      for (double t : step_terms) work += t;
+      external_work += work;
+    }
+  };
+
+  DynamicRunResult r;
+  r.dt = dt;
+  r.dt_limit = bound.dt_limit;
+  r.status = "running";
+  r.end_time = an.dynamic.end_time;
+  const bool files = !output.dir.empty();
+  const bool series = files && out.vtu && out.vtu_interval > 0;
+  const fs::path dir = output.dir;
+  RigidWalls walls;  // none (refused above)
+  std::optional<StreamedFile> csv;
+  std::optional<RunGuard> guard;
+  FrameTriangles frame_tris;
+  std::vector<long> frame_steps;
+  std::vector<double> frame_times, peak(stops.size(), 0.0);
+  std::vector<long> rows_below(stops.size(), 0);
+  double initial_total = 0, balance_ratio = 0;
+  EnergyLedger energy;
+  std::vector<ProbeValue> probe_values;
+  if (root) guard.emplace(p.lattice);
+
+  // The folder, on rank 0, only now that the run could be set up.
+  agree_on_root([&] {
+    if (files) {
+      prepare_output_dir(output.dir, output.mode);
+      csv.emplace((dir / "timeseries.csv").string());
+      csv->add(time_series_header(p.deck.probes));
+      if (series) fs::create_directories(dir / "frames");
+      if (out.vtu) frame_tris = frame_triangles(p);
+    }
+    return 0;
+  });
+
+  // Rank 0, on the gathered arrays: the ledger as ExplicitDynamics::energy() forms it.
+  auto ledger = [&] {
+    EnergyLedger e;
+    e.time = sim.time();
+    const auto& nodes = p.lattice.nodes;
+    const auto kinetic =
+        kinetic_energies(n, nd, nodes.mass.data(), nodes.inertia.data(), velocity[0].data(),
+                         velocity[1].data(), velocity[2].data());
+    e.kinetic_translational = kinetic[0];
+    e.kinetic_rotational = kinetic[1];
+    e.elastic = linear_elastic_energy(n, nd, force[0].data(), force[1].data(), force[2].data(),
+                                      nodes.u.data(), nodes.v.data(), nodes.phi.data());
+    e.external_work = external_work;
+    e.initial_total = initial_total;
+    return e;
+  };
+  auto probes_now = [&] {
+    if (!read_forces) return evaluate_probes(p);
+    const ProbeForces f{{force[0].data(), force[1].data(), force[2].data()},
+                        {reaction[0].data(), reaction[1].data(), reaction[2].data()},
+                        nullptr};
+    return evaluate_probes(p, &f);
+  };
+  auto write_state = [&](const std::string& triangles, const std::string& springs) {
+    const auto& nodes = p.lattice.nodes;
+    const LatticeFrame f{.lattice = &p.lattice,
+                         .triangles = &frame_tris,
+                         .u = nodes.u.data(),
+                         .v = nodes.v.data(),
+                         .phi = nodes.phi.data(),
+                         .vu = velocity[0].data(),
+                         .vv = velocity[1].data(),
+                         .vphi = velocity[2].data(),
+                         .corotated = false,
+                         .triangle_weight = nullptr};
+    write_file_atomically((dir / triangles).string(),
+                          lattice_vtu(f, out.vtu_format, out.vtu_precision));
+    write_file_atomically((dir / springs).string(),
+                          springs_vtu(p.lattice, nodes.u.data(), nodes.v.data(), nodes.phi.data(),
+                                      out.vtu_format, out.vtu_precision));
+  };
+  auto summary = [&] {
+    r.steps = sim.step_count();
+    r.end_time = sim.time();
+    r.energy = energy;
+    r.probes = probe_values;
+    r.frames = static_cast<long>(frame_steps.size());
+    r.seconds = seconds_since(t_start);
+    write_file_atomically((dir / "summary.json").string(),
+                          run_summary(p, r, sim, nullptr, walls, ranks).dump(2) + "\n");
+  };
+  // A row of timeseries.csv (rank 0): the ledger's checks, the guard, the probe rules. Returns
+  // the first probe rule that holds (-1: none).
+  auto row = [&](long step) {
+    energy = ledger();
+    if (step == 0) initial_total = energy.initial_total = energy.total();
+    const auto& nodes = p.lattice.nodes;
+    const bool rot = p.lattice.has_rotation();
+    if (auto trip = guard->check(step, energy, nodes.u.data(), nodes.v.data(),
+                                 rot ? nodes.phi.data() : nullptr, velocity[0].data(),
+                                 velocity[1].data(), rot ? velocity[2].data() : nullptr))
+      throw RunFailure(trip->message());
+    r.ledger_check.observe(energy);
+    if (r.ledger_check.scale() > 0)
+      balance_ratio = std::abs(energy.balance()) / r.ledger_check.scale();
+    probe_values = probes_now();
+    if (csv) {
+      csv->add(time_series_row(step, energy, probe_values));
+      csv->flush();
+    }
+    int rule = -1;
+    for (std::size_t s = 0; s < stops.size(); ++s) {
+      if (stops[s].criterion != StopCriterion::probe_peak) continue;
+      const double x = std::abs(probe_values[stops[s].probe_index].value);
+      peak[s] = std::max(peak[s], x);
+      rows_below[s] = x < stops[s].below_fraction_of_peak * peak[s] ? rows_below[s] + 1 : 0;
+      if (rows_below[s] >= stops[s].rows_below && rule < 0) rule = static_cast<int>(s);
+    }
+    return rule;
+  };
+  auto frame = [&](long step) {
+    write_state(frame_name("lattice", step), frame_name("springs", step));
+    frame_steps.push_back(step);
+    frame_times.push_back(sim.time());
+    std::vector<std::pair<double, std::string>> lattice_frames, spring_frames;
+    for (std::size_t f = 0; f < frame_steps.size(); ++f) {
+      lattice_frames.emplace_back(frame_times[f], frame_name("lattice", frame_steps[f]));
+      spring_frames.emplace_back(frame_times[f], frame_name("springs", frame_steps[f]));
+    }
+    write_file_atomically((dir / "lattice.pvd").string(), pvd_index(lattice_frames));
+    write_file_atomically((dir / "springs.pvd").string(), pvd_index(spring_frames));
+  };
+  // A failure on rank 0 leaves the folder as one process leaves it: the rows so far, summary
+  // "failed".
+  auto on_root = [&](const std::function<int()>& fn) {
+    return agree_on_root([&] {
+      try {
+        return fn();
+      } catch (const std::exception& e) {
+        r.status = "failed";
+        r.reason = e.what();
+        if (files) {
+          try {
+            if (csv) csv->flush();
+            summary();
+          } catch (...) {  // the first error is the one to report
+          }
+        }
+        throw;
+      }
+    });
+  };
+
+  const auto t_loop = std::chrono::steady_clock::now();
+  auto t_report = t_loop;
+  gather_state();
+  on_root([&] {
+    row(0);
+    if (series) frame(0);
+    if (files) summary();
+    return 0;
+  });
+  long k = 0, last_row = 0;
+  for (bool last = total == 0; !last;) {
+    sim.step();
+    ++k;
+    // The rules every rank decides alike (no fracture: no break counts).
+    int rule = -1;
+    for (std::size_t s = 0; s < stops.size() && rule < 0; ++s)
+      if ((stops[s].criterion == StopCriterion::broken_at_least && 0 >= stops[s].broken_at_least) ||
+          (stops[s].criterion == StopCriterion::at_time &&
+           k >= static_cast<long>(std::ceil(stops[s].at_time / dt - 1e-9))))
+        rule = static_cast<int>(s);
+    const bool is_row = k % out.csv_interval == 0 || rule >= 0 || k == total;
+    const bool is_frame_step = series && k % out.vtu_interval == 0;
+    if (is_row || is_frame_step) gather_state();
+    if (is_row) {
+      gather_work(k - last_row);
+      last_row = k;
+      // The first rule that holds, in deck order: those decided here, or a probe rule at the row.
+      const int probe_rule = on_root([&] { return row(k); });
+      if (probe_rule >= 0 && (rule < 0 || probe_rule < rule)) rule = probe_rule;
+    }
+    if (rule >= 0) {
+      r.stop_rule = rule;
+      r.stopped_by = stops[rule].name;
+    }
+    last = rule >= 0 || k == total;
+    if (series && (k % out.vtu_interval == 0 || last)) on_root([&] { return frame(k), 0; });
+    if (root && progress && (seconds_since(t_report) > 0.5 || last)) {
+      t_report = std::chrono::steady_clock::now();
+      const double rate = k / std::max(1e-9, seconds_since(t_loop));
+      progress({k, total, rate, (total - k) / std::max(rate, 1e-9), -1, balance_ratio, last});
+    }
+  }
+  p.times.solve = seconds_since(t_loop);
+  r.status = "completed";
+  r.reason = r.stopped_by == "end_time" ? "reached end_time" : "stop rule " + r.stopped_by;
+  r.steps = k;
+  r.end_time = sim.time();
+  on_root([&] {
+    r.energy = energy;
+    r.probes = probe_values;
+    r.frames = static_cast<long>(frame_steps.size());
+    r.seconds = seconds_since(t_start);
+    if (files) {
+      if (out.vtu && !series) write_state("lattice.vtu", "springs.vtu");
+      summary();
+    }
+    return 0;
+  });
+  return r;
+}
+
+}  // namespace lsma

@@ -1,0 +1,38 @@
+// The dynamic analysis on several MPI ranks (docs/parallel.md): `mpirun -np N lsma run DECK`
+// writes the files one process writes, bit for bit where they hold the run's numbers
+// (timeseries.csv, the frames), and summary.json with "ranks": N.
+//
+// Every rank builds the whole problem (replicated setup: the deck, the mesh, the lattice, the
+// stable time step of the whole lattice), cuts the same METIS partition from it, and steps
+// the unchanged ExplicitDynamics on its local lattice (parallel/local_lattice.hpp): its owned
+// points and their ghosts, the springs with an owned end, the loads and motions of its owned
+// points. After the positions of every step the halo exchange writes the ghosts' (u, v, phi)
+// (parallel/halo_exchange.hpp); each owned point's force is then the one-process force. No
+// force is ever sent.
+// The global sums are taken on rank 0 over gathered terms, in one process's order (docs/
+// parallel.md, "Global sums"): at each row of timeseries.csv (and each frame) the owned
+// values of u, v, phi, the velocities and the internal forces (and the supports' reactions
+// where a probe reads them) are gathered into global arrays, and the unchanged sums run over
+// them (kinetic_energies, linear_elastic_energy, evaluate_probes, the run guard, the frames).
+// The external work's terms of every step (ExplicitDynamics, work_terms) are gathered at the
+// rows too, and rank 0 adds them step by step in the one-process order of the driven and
+// loaded DOFs. Rank 0 alone writes the files; its verdict at each row (go on, a stop rule
+// holds, a failure) goes to every rank, so that all stop at the same step.
+//
+// Not distributed yet (issue 17, work in progress), refused with an InputError at the deck's
+// table: [fracture], [[wall]]s, mass damping, checkpoints (output.checkpoint_interval) and
+// --resume. The halo exchange runs whole before the forces (no overlap with the interior
+// forces yet). SIGINT/SIGTERM end the job through mpirun, without a checkpoint.
+#pragma once
+
+#include "lsma/run/dynamic_run.hpp"
+
+namespace lsma {
+
+/// Collective over MPI_COMM_WORLD: every rank calls it with the same problem and output. The
+/// result is complete on rank 0; the other ranks' result has the status, the counts and the
+/// time step only. Throws InputError (on every rank alike) for what a distributed run refuses.
+DynamicRunResult run_dynamic_distributed(Problem& problem, const RunOutput& out,
+                                         const ProgressFn& progress);
+
+}  // namespace lsma

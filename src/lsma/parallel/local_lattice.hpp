@@ -1,0 +1,35 @@
+// A rank's piece of the problem (docs/parallel.md, "How each node's force keeps its
+// one-process order"): the lattice of its owned points and ghosts, numbered in increasing
+// global id (RankPart::local), with the springs it evaluates (those with an owned end) in
+// increasing global id, and the loads and motions of its owned points. The numbering is
+// monotone, so an owned node's springs, in local spring order, are its global springs in global
+// order, and the unchanged force kernels give each owned node the one-process bits. The ghosts'
+// forces lack their other springs and are never used: the ghosts' positions are overwritten by
+// the halo exchange of every step.
+#pragma once
+
+#include <vector>
+
+#include "lsma/bc/histories.hpp"
+#include "lsma/lattice/lattice.hpp"
+#include "lsma/parallel/partition.hpp"
+
+namespace lsma {
+
+/// The local lattice: every node array of `global` at part.local, every spring array at
+/// part.springs (ends renumbered), the model's flags, and the adjacency built. The triangles'
+/// blocks (lattice.elements) are not cut: InternalError if `global` has them (fracture and
+/// element co-rotation do not run distributed yet).
+Lattice local_lattice(const Lattice& global, const RankPart& part);
+
+/// The loads of the owned points, in local numbering: each load keeps its time function and
+/// its entries at owned points, in their order (a load with none stays, empty).
+std::vector<TimedLoad> local_loads(const std::vector<TimedLoad>& global, const RankPart& part);
+
+/// The motions of the owned points, in local numbering, in the same way: each motion keeps its
+/// history and its owned nodes in their order. A ghost's driven DOF follows its history on its
+/// owner, which sends it with the other positions.
+std::vector<PrescribedMotion> local_motions(const std::vector<PrescribedMotion>& global,
+                                            const RankPart& part);
+
+}  // namespace lsma

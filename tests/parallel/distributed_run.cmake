@@ -1,0 +1,95 @@
+# The distributed run against one process (docs/parallel.md, deliverable 2 of issue 17): runs
+# DECK once as one process and once under `mpirun -np NP`, both with the --set options SETS
+# (a ;-list), and fails unless timeseries.csv and the final lattice.vtu / springs.vtu are the
+# same bytes, so are summary.json's final energies and probes, summary.json records "ranks" 1
+# and NP, and the series has more than its row of
+# step 0 (so that a run that stops at once cannot pass). Then every refusal of the distributed
+# run (REFUSE: a ;-list of "set-option|...|text of the message") must exit 2 with its message
+# and write nothing.
+# cmake -DLSMA=... -DMPIEXEC=... -DNP=... -DDECK=... -DOUT=... -DSETS=... -DREFUSE=... -P this
+foreach(v LSMA MPIEXEC NP DECK OUT)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "distributed_run.cmake: -D${v}= missing")
+  endif()
+endforeach()
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+set(set_args)
+foreach(s IN LISTS SETS)
+  list(APPEND set_args --set "${s}")
+endforeach()
+
+execute_process(COMMAND ${LSMA} run ${DECK} --out ${OUT}/one --quiet ${set_args}
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "one process: exit ${rc}: ${err}")
+endif()
+execute_process(COMMAND ${MPIEXEC} -np ${NP} --oversubscribe ${LSMA} run ${DECK}
+                        --out ${OUT}/np${NP} --quiet ${set_args}
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "mpirun -np ${NP}: exit ${rc}: ${err}")
+endif()
+
+foreach(f timeseries.csv lattice.vtu springs.vtu)
+  if(EXISTS ${OUT}/one/${f} OR EXISTS ${OUT}/np${NP}/${f})
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/one/${f} ${OUT}/np${NP}/${f}
+                    RESULT_VARIABLE same)
+    if(NOT same EQUAL 0)
+      message(FATAL_ERROR "${f}: mpirun -np ${NP} differs from one process (${OUT})")
+    endif()
+  endif()
+endforeach()
+file(STRINGS ${OUT}/one/timeseries.csv rows)
+list(LENGTH rows n_rows)
+if(n_rows LESS 3)
+  message(FATAL_ERROR "timeseries.csv has ${n_rows} lines: the run did not step")
+endif()
+# The final energies and probes in summary.json: the doubles with all their digits (the CSV
+# rows print 10), so that a sum taken in another order shows there.
+foreach(run one np${NP})
+  file(READ ${OUT}/${run}/summary.json json)
+  foreach(key energy probes)
+    string(JSON ${run}_${key} GET "${json}" ${key})
+  endforeach()
+endforeach()
+foreach(key energy probes)
+  if(NOT one_${key} STREQUAL np${NP}_${key})
+    message(FATAL_ERROR "summary.json ${key}: mpirun -np ${NP} gives ${np${NP}_${key}}, one "
+                        "process ${one_${key}}")
+  endif()
+endforeach()
+foreach(run one np${NP})
+  file(READ ${OUT}/${run}/summary.json json)
+  string(JSON ranks GET "${json}" ranks)
+  string(JSON status GET "${json}" status)
+  if(run STREQUAL "one")
+    set(want 1)
+  else()
+    set(want ${NP})
+  endif()
+  if(NOT ranks EQUAL want OR NOT status STREQUAL "completed")
+    message(FATAL_ERROR "${run}/summary.json: ranks ${ranks} (want ${want}), status ${status}")
+  endif()
+endforeach()
+
+set(k 0)
+foreach(case IN LISTS REFUSE)
+  string(REPLACE "|" ";" parts "${case}")
+  list(POP_BACK parts text)
+  set(options)
+  foreach(o IN LISTS parts)
+    list(APPEND options --set "${o}")
+  endforeach()
+  math(EXPR k "${k} + 1")
+  execute_process(COMMAND ${MPIEXEC} -np ${NP} --oversubscribe ${LSMA} run ${DECK}
+                          --out ${OUT}/refused${k} --quiet ${set_args} ${options}
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  string(FIND "${err}" "${text}" at)
+  if(NOT rc EQUAL 2 OR at LESS 0)
+    message(FATAL_ERROR "${options}: exit ${rc} (want 2), stderr `${err}` (want `${text}`)")
+  endif()
+  if(EXISTS ${OUT}/refused${k})
+    message(FATAL_ERROR "${options}: refused, yet ${OUT}/refused${k} was written")
+  endif()
+endforeach()

@@ -142,7 +142,7 @@ endif()
 # Open MPI refuses to run as root without its two variables, and --oversubscribe lets 3 ranks
 # share 2 cores.
 if(LSMA_MPI)
-  target_sources(lsma_tests PRIVATE parallel/test_partition.cpp)
+  target_sources(lsma_tests PRIVATE parallel/test_partition.cpp parallel/test_local_lattice.cpp)
   add_executable(lsma_halo_tests parallel/test_halo_exchange.cpp)
   target_link_libraries(lsma_halo_tests PRIVATE lsma_lib MPI::MPI_CXX GTest::gtest)
   target_compile_definitions(lsma_halo_tests PRIVATE LSMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

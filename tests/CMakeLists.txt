@@ -182,4 +182,13 @@ if(LSMA_MPI)
         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
     endforeach()
   endforeach()
+  # The P-wave deck: a tabulated displacement history drives one end (the work of driven DOFs
+  # on every rank), a row every step, a strip cut across by every partition.
+  add_test(NAME parallel.wave_p_np3
+           COMMAND ${CMAKE_COMMAND} -DLSMA=$<TARGET_FILE:lsma> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                   -DNP=3 -DDECK=${PROJECT_SOURCE_DIR}/examples/waves/wave_p.toml
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_wave_p_np3 "-DSETS=output.vtu=false"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
+  set_tests_properties(parallel.wave_p_np3 PROPERTIES LABELS mpi TIMEOUT 40
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
 endif()

@@ -63,7 +63,9 @@ struct DynamicsOptions {
   bool full_beeman_state = false;
   /// Called in every step after the positions (the driven DOFs' included) and before the
   /// forces at them: a distributed run's halo exchange writes its ghosts' positions here
-  /// (parallel/distributed_run.hpp). Empty: nothing is called.
+  /// (parallel/distributed_run.hpp). Not called at construction: the initial positions are
+  /// the lattice's own, on every rank alike, and a driven DOF starts where it is (d(0)).
+  /// Empty: nothing is called.
   std::function<void()> after_positions;
   /// When set, every step appends the terms of its external work, in the order it adds them
   /// (the driven DOFs in driven_dofs() order, then the loaded DOFs in loaded_dofs() order), so

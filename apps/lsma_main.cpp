@@ -40,7 +40,8 @@ namespace {
 // Under mpirun with more than one rank, `lsma run` of a dynamic deck is the distributed run
 // (parallel/distributed_run.hpp): rank 0 writes the folder and prints, the other ranks are
 // silent. Everything else (and every run of a build without LSMA_MPI) is one process.
-int mpi_rank = 0, mpi_ranks = 1;
+[[maybe_unused]] int mpi_rank = 0;  // used only with LSMA_MPI
+int mpi_ranks = 1;
 bool distributed() { return mpi_ranks > 1; }
 
 // Progress of a dynamic run on stderr (stdout keeps the result): rewritten in place (`\r`)

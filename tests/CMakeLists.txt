@@ -142,6 +142,11 @@ endif()
 # Open MPI refuses to run as root without its two variables, and --oversubscribe lets 3 ranks
 # share 2 cores.
 if(LSMA_MPI)
+  # Under the sanitizers, LeakSanitizer reports what Open MPI keeps past MPI_Finalize, from
+  # components it has unloaded by then (no stack to suppress by): leaks are not checked in the
+  # runs under mpirun; the MPI-free tests of parallel/ in lsma_tests still check them.
+  set(mpi_test_env
+      "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
   target_sources(lsma_tests PRIVATE parallel/test_partition.cpp parallel/test_local_lattice.cpp)
   add_executable(lsma_halo_tests parallel/test_halo_exchange.cpp)
   target_link_libraries(lsma_halo_tests PRIVATE lsma_lib MPI::MPI_CXX GTest::gtest)
@@ -151,7 +156,7 @@ if(LSMA_MPI)
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
                      ${MPIEXEC_PREFLAGS} $<TARGET_FILE:lsma_halo_tests> ${MPIEXEC_POSTFLAGS})
     set_tests_properties(parallel.halo_exchange_np${np} PROPERTIES LABELS mpi TIMEOUT 30
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+      ENVIRONMENT "${mpi_test_env}")
   endforeach()
   # The distributed run of the step-load deck against one process, byte for byte
   # (parallel/distributed_run.cmake), shortened to a few hundred steps, with a frame every 100
@@ -179,7 +184,7 @@ if(LSMA_MPI)
                        "-DSETS=${${variant}_sets}" "-DREFUSE=${refuse}"
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
       set_tests_properties(parallel.${variant}_np${np} PROPERTIES LABELS mpi TIMEOUT 40
-        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+        ENVIRONMENT "${mpi_test_env}")
     endforeach()
   endforeach()
   # The P-wave deck: a tabulated displacement history drives one end (the work of driven DOFs
@@ -190,5 +195,5 @@ if(LSMA_MPI)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_wave_p_np3 "-DSETS=output.vtu=false"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
   set_tests_properties(parallel.wave_p_np3 PROPERTIES LABELS mpi TIMEOUT 40
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+    ENVIRONMENT "${mpi_test_env}")
 endif()

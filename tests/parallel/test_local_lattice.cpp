@@ -17,6 +17,8 @@
 #include "lsma/dynamics/explicit_dynamics.hpp"
 #include "lsma/forces/linear_kernel.hpp"
 #include "lsma/forces/node_frame_forces.hpp"
+#include "lsma/fracture/break_pass.hpp"
+#include "lsma/fracture/strength.hpp"
 #include "lsma/io/deck.hpp"
 #include "lsma/parallel/local_lattice.hpp"
 #include "lsma/parallel/partition.hpp"
@@ -179,6 +181,67 @@ TEST(LocalLattice, LoadsAndMotionsKeepTheirOrderOnTheirOwners) {
       for (int s : seen_driven) EXPECT_EQ(s, 1);
       for (int s : seen_loaded) EXPECT_EQ(s, 1);
       EXPECT_FALSE(driven.empty());
+    }
+  }
+}
+
+// The break pass of the distributed step (docs/parallel.md, "Fracture"): each rank runs the
+// unchanged pass over its local lattice and mesh and keeps the springs it decides; merged in
+// increasing id, these are the whole pass's breaks, with the same strains and thresholds to the
+// bit, for both strain measures, with lsma's phi and with cst's triangle rotations.
+TEST(LocalLattice, DecidedBreaksMergeIntoTheWholePassesBreaks) {
+  const std::string deck = std::string(LSMA_SOURCE_DIR) + "/examples/compact_tension/ct.toml";
+  for (const std::vector<std::string>& overrides :
+       {std::vector<std::string>{},
+        {"fracture.measure=\"principal\""},
+        {"fracture.measure=\"principal\"", "model.element=\"cst\""}}) {
+    Problem p = build_problem(read_deck(deck, overrides));
+    const FractureOptions fo = fracture_options(p);
+    const std::vector<double> critical = spring_critical_strains(p.lattice, fo.strength);
+    // Displacements of a few critical strains over a spring, so that some springs break and
+    // some do not.
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> d(-2e-6, 2e-6);
+    for (int a = 0; a < p.lattice.n_nodes(); ++a) {
+      p.lattice.nodes.u[a] = d(rng);
+      p.lattice.nodes.v[a] = d(rng);
+      p.lattice.nodes.phi[a] = p.lattice.has_rotation() ? 1e3 * d(rng) : 0.0;
+    }
+    Lattice whole = p.lattice;
+    std::vector<BreakEvent> expected;
+    BreakPass(whole, p.mesh, critical, fo.measure)
+        .run(whole, whole.nodes.u.data(), whole.nodes.v.data(), whole.nodes.phi.data(), 1.0, 1,
+             expected);
+    ASSERT_GT(expected.size(), 0u);
+    const long breakable = std::count_if(critical.begin(), critical.end(),
+                                         [](double c) { return c > 0 && c < 1e300; });
+    ASSERT_LT(static_cast<long>(expected.size()), breakable);
+    for (int ranks : {2, 3}) {
+      std::vector<BreakEvent> merged;
+      for (const RankPart& part : parts_of(p, ranks)) {
+        Lattice lat = local_lattice(p.lattice, part);
+        std::vector<BreakEvent> log;
+        BreakPass(lat, local_mesh(p.mesh, part), local_spring_values(critical, part), fo.measure)
+            .run(lat, lat.nodes.u.data(), lat.nodes.v.data(), lat.nodes.phi.data(), 1.0, 1, log);
+        for (BreakEvent e : log) {
+          e.spring = part.springs[e.spring];
+          if (std::binary_search(part.decided_springs.begin(), part.decided_springs.end(),
+                                 e.spring))
+            merged.push_back(e);
+        }
+      }
+      std::sort(merged.begin(), merged.end(),
+                [](const BreakEvent& a, const BreakEvent& b) { return a.spring < b.spring; });
+      ASSERT_EQ(merged.size(), expected.size()) << ranks << " ranks";
+      for (std::size_t k = 0; k < merged.size(); ++k) {
+        EXPECT_EQ(merged[k].spring, expected[k].spring);
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(merged[k].strain),
+                  std::bit_cast<std::uint64_t>(expected[k].strain));
+        EXPECT_EQ(merged[k].threshold, expected[k].threshold);
+        EXPECT_EQ(merged[k].x, expected[k].x);
+        EXPECT_EQ(merged[k].y, expected[k].y);
+        EXPECT_EQ(merged[k].mode, expected[k].mode);
+      }
     }
   }
 }

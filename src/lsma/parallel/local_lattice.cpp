@@ -64,6 +64,33 @@ Lattice local_lattice(const Lattice& global, const RankPart& part) {
   return lat;
 }
 
+TriMesh local_mesh(const TriMesh& global, const RankPart& part) {
+  TriMesh mesh;
+  mesh.source = global.source;
+  mesh.region_names = global.region_names;
+  for (int a : part.local) {
+    mesh.x.push_back(global.x[a]);
+    mesh.y.push_back(global.y[a]);
+  }
+  for (int e : part.triangles) {
+    std::array<int, 3> t{};
+    for (int k = 0; k < 3; ++k) {
+      t[k] = part.local_index(global.tri[e][k]);
+      LSMA_REQUIRE(t[k] >= 0, "local_mesh: a corner of a local triangle is not local");
+    }
+    mesh.tri.push_back(t);
+    mesh.tri_region.push_back(global.tri_region[e]);
+  }
+  return mesh;
+}
+
+std::vector<double> local_spring_values(const std::vector<double>& global, const RankPart& part) {
+  std::vector<double> out;
+  out.reserve(part.springs.size());
+  for (int s : part.springs) out.push_back(global[s]);
+  return out;
+}
+
 std::vector<TimedLoad> local_loads(const std::vector<TimedLoad>& global, const RankPart& part) {
   const int n = part.local.empty() ? 0 : part.local.back() + 1;
   const std::vector<int> index = owned_index(part, n);

@@ -12,6 +12,7 @@
 
 #include "lsma/bc/histories.hpp"
 #include "lsma/lattice/lattice.hpp"
+#include "lsma/mesh/tri_mesh.hpp"
 #include "lsma/parallel/partition.hpp"
 
 namespace lsma {
@@ -21,6 +22,17 @@ namespace lsma {
 /// blocks (lattice.elements) are not cut: InternalError if `global` has them (fracture and
 /// element co-rotation do not run distributed yet).
 Lattice local_lattice(const Lattice& global, const RankPart& part);
+
+/// The mesh of the local lattice: its points (part.local) and the triangles with an owned
+/// corner (part.triangles, in increasing global id), corners renumbered, with their regions.
+/// Every corner of such a triangle neighbours the owned corner, so it is local. Both triangles
+/// of a spring with an owned end are among them: the break pass over the local lattice
+/// (fracture/break_pass.hpp) sees what the whole pass sees at each of its springs. No node
+/// groups (the sets are resolved on the whole problem).
+TriMesh local_mesh(const TriMesh& global, const RankPart& part);
+
+/// A per-spring array of the whole lattice (critical strains, ...) at the local springs.
+std::vector<double> local_spring_values(const std::vector<double>& global, const RankPart& part);
 
 /// The loads of the owned points, in local numbering: each load keeps its time function and
 /// its entries at owned points, in their order (a load with none stays, empty).

@@ -149,7 +149,12 @@ endif()
 # Open MPI refuses to run as root without its two variables, and --oversubscribe lets 3 ranks
 # share 2 cores.
 if(LSMA_MPI)
-  target_sources(lsma_tests PRIVATE parallel/test_partition.cpp)
+  # Under the sanitizers, LeakSanitizer reports what Open MPI keeps past MPI_Finalize, from
+  # components it has unloaded by then (no stack to suppress by): leaks are not checked in the
+  # runs under mpirun; the MPI-free tests of parallel/ in lsma_tests still check them.
+  set(mpi_test_env
+      "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  target_sources(lsma_tests PRIVATE parallel/test_partition.cpp parallel/test_local_lattice.cpp)
   add_executable(lsma_halo_tests parallel/test_halo_exchange.cpp)
   target_link_libraries(lsma_halo_tests PRIVATE lsma_lib MPI::MPI_CXX GTest::gtest)
   target_compile_definitions(lsma_halo_tests PRIVATE LSMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -158,6 +163,44 @@ if(LSMA_MPI)
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
                      ${MPIEXEC_PREFLAGS} $<TARGET_FILE:lsma_halo_tests> ${MPIEXEC_POSTFLAGS})
     set_tests_properties(parallel.halo_exchange_np${np} PROPERTIES LABELS mpi TIMEOUT 30
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+      ENVIRONMENT "${mpi_test_env}")
   endforeach()
+  # The distributed run of the step-load deck against one process, byte for byte
+  # (parallel/distributed_run.cmake), shortened to a few hundred steps, with a frame every 100
+  # steps compared too; on 2 ranks also every refusal of what does not run distributed yet.
+  set(step_load_sets "analysis.end_time=1.5e-4;output.vtu_interval=100")
+  set(step_load_refusals
+      "analysis.mass_damping=10.0|key 'analysis.mass_damping': mass damping does not run distributed"
+      "output.checkpoint_interval=100|key 'output.checkpoint_interval': a checkpoint does not run distributed"
+      "fracture={}|material.1.critical_strain=1e-3|[fracture] does not run distributed"
+      "analysis={type = \"static\"}|a static analysis does not run distributed")
+  # The same deck loaded along its top edge (41 points of two ranks or three): the external
+  # work then adds terms of several ranks in every step, whose order shows in summary.json.
+  set(step_load_top_sets "${step_load_sets};load.1.set=\"top\"")
+  foreach(np 2 3)
+    foreach(variant step_load step_load_top)
+      if(np EQUAL 2 AND variant STREQUAL "step_load")
+        set(refuse "${step_load_refusals}")
+      else()
+        set(refuse "")
+      endif()
+      add_test(NAME parallel.${variant}_np${np}
+               COMMAND ${CMAKE_COMMAND} -DLSMA=$<TARGET_FILE:lsma> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                       -DNP=${np} -DDECK=${PROJECT_SOURCE_DIR}/examples/step_load/step_load.toml
+                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_${variant}_np${np}
+                       "-DSETS=${${variant}_sets}" "-DREFUSE=${refuse}"
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
+      set_tests_properties(parallel.${variant}_np${np} PROPERTIES LABELS mpi TIMEOUT 40
+        ENVIRONMENT "${mpi_test_env}")
+    endforeach()
+  endforeach()
+  # The P-wave deck: a tabulated displacement history drives one end (the work of driven DOFs
+  # on every rank), a row every step, a strip cut across by every partition.
+  add_test(NAME parallel.wave_p_np3
+           COMMAND ${CMAKE_COMMAND} -DLSMA=$<TARGET_FILE:lsma> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                   -DNP=3 -DDECK=${PROJECT_SOURCE_DIR}/examples/waves/wave_p.toml
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_wave_p_np3 "-DSETS=output.vtu=false"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
+  set_tests_properties(parallel.wave_p_np3 PROPERTIES LABELS mpi TIMEOUT 40
+    ENVIRONMENT "${mpi_test_env}")
 endif()

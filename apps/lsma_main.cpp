@@ -35,6 +35,9 @@
 #include "lsma/parallel/distributed_run.hpp"
 #include "lsma/parallel/mpi_session.hpp"
 #endif
+#ifdef LSMA_PETSC
+#include "lsma/parallel/petsc_static_solve.hpp"
+#endif
 
 namespace {
 
@@ -142,19 +145,53 @@ int cmd_run(const std::string& deck_path, const std::string& out_dir, lsma::Outp
   lsma::check_output_dir(out_dir, mode);
 #endif
   lsma::Problem p = lsma::build_problem(lsma::read_deck(deck_path, overrides));
-  if (distributed() && p.deck.analysis.kind != lsma::AnalysisSpec::Kind::dynamic)
+  const lsma::AnalysisSpec::Kind kind = p.deck.analysis.kind;
+  // Distributed: the dynamic run, and with PETSc the linear static solve.
+#ifdef LSMA_PETSC
+  const bool distributed_kind =
+      kind == lsma::AnalysisSpec::Kind::dynamic || kind == lsma::AnalysisSpec::Kind::static_solve;
+#else
+  const bool distributed_kind = kind == lsma::AnalysisSpec::Kind::dynamic;
+#endif
+  if (distributed() && !distributed_kind)
     throw lsma::InputError(lsma::SourcePos{deck_path, 0, 0},
-                           "a static analysis does not run distributed yet (issue 17, work in "
-                           "progress): run it in one process (without mpirun)");
-  if (p.deck.analysis.kind == lsma::AnalysisSpec::Kind::dynamic)
+                           "a " + lsma::to_string(kind) +
+                               " analysis does not run distributed yet (issue 17, work in "
+                               "progress): run it in one process (without mpirun)");
+  if (kind == lsma::AnalysisSpec::Kind::dynamic)
     return cmd_run_dynamic(p, deck_path, out_dir, mode, quiet);
   if (mode == lsma::OutputMode::resume)
     throw lsma::InputError(deck_path +
                            ": --resume continues dynamic runs; this deck's analysis "
                            "is static");
-  const lsma::StaticRun run = lsma::run_static(p);
-  lsma::prepare_output_dir(out_dir, mode);  // only now: a failed solve leaves DIR as it was
+  lsma::LinearStaticSolve linear_solve;  // one process: the sparse LDLT
+#ifdef LSMA_PETSC
+  if (distributed()) {
+    if (mpi_ranks > p.lattice.n_nodes())
+      throw lsma::InputError(p.deck.mesh.pos,
+                             "mpirun -np " + std::to_string(mpi_ranks) + ": more ranks than " +
+                                 std::to_string(p.lattice.n_nodes()) + " lattice points");
+    lsma::PetscStaticOptions options;
+    options.solver = p.deck.analysis.static_solve.distributed_solver;
+    linear_solve = [options](const lsma::Lattice& lat, const lsma::BoundaryConditions& bc) {
+      return lsma::solve_static_petsc(lat, bc, options);
+    };
+  }
+#endif
+  const lsma::StaticRun run = lsma::run_static(p, {}, linear_solve);
+  // Only now: a failed solve leaves DIR as it was. Distributed: rank 0 writes, every rank
+  // hears how it went.
+#ifdef LSMA_MPI
+  lsma::agree_on_root([&] {
+    lsma::prepare_output_dir(out_dir, mode);
+    lsma::write_static_outputs(out_dir, p, run);
+    return 0;
+  });
+  if (mpi_rank != 0) return 0;
+#else
+  lsma::prepare_output_dir(out_dir, mode);
   lsma::write_static_outputs(out_dir, p, run);
+#endif
   if (!quiet) {
     if (run.sequential) {
       const lsma::SequentialResult& r = *run.sequential;
@@ -186,7 +223,16 @@ int cmd_run(const std::string& deck_path, const std::string& out_dir, lsma::Outp
       std::printf("%s: %d nodes, %d springs, dynamic relaxation: %ld iterations, residual %.1e\n",
                   deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(),
                   run.relaxation->iterations, run.relaxation->relative_residual);
-    else
+    else if (const auto& d = run.solution.distributed) {
+      int iterations = 0;
+      for (int its : d->iterations) iterations += its;
+      std::printf(
+          "%s: %d nodes, %d springs, %d ranks, PETSc %s: %zu solves (%d iterations), relative "
+          "residual %.1e after %d refinement steps (%.1e in the written doubles)\n",
+          deck_path.c_str(), p.lattice.n_nodes(), p.lattice.n_springs(), d->ranks,
+          d->solver.c_str(), d->iterations.size(), iterations, run.solution.relative_residual,
+          run.solution.refinement_steps, run.solution.rounded_relative_residual);
+    } else
       std::printf(
           "%s: %d nodes, %d springs, relative residual %.1e after %d refinement steps "
           "(%.1e in the written doubles)\n",
@@ -471,6 +517,10 @@ int main(int argc, char** argv) {
       } catch (const lsma::InputError&) {
         if (mpi_rank != 0) return r.exit_code;
       } catch (const lsma::RunFailure&) {
+        if (mpi_rank != 0) return r.exit_code;
+      } catch (const lsma::SolveError&) {
+        // Thrown only by what every rank computes alike (the distributed static solve's
+        // supports and refinement, parallel/petsc_static_solve.hpp).
         if (mpi_rank != 0) return r.exit_code;
       } catch (...) {
         std::cerr << "rank " << mpi_rank << ": " << r.message << std::endl;

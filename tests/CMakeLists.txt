@@ -173,7 +173,11 @@ if(LSMA_MPI)
       "analysis.mass_damping=10.0|key 'analysis.mass_damping': mass damping does not run distributed"
       "output.checkpoint_interval=100|key 'output.checkpoint_interval': a checkpoint does not run distributed"
       "fracture={}|material.1.critical_strain=1e-3|[fracture] does not run distributed"
-      "analysis={type = \"static\"}|a static analysis does not run distributed")
+      "analysis={type = \"relaxation\"}|a relaxation analysis does not run distributed")
+  if(NOT LSMA_PETSC)  # without PETSc a static deck is refused too
+    list(APPEND step_load_refusals
+         "analysis={type = \"static\"}|a static analysis does not run distributed")
+  endif()
   # The same deck loaded along its top edge (41 points of two ranks or three): the external
   # work then adds terms of several ranks in every step, whose order shows in summary.json.
   set(step_load_top_sets "${step_load_sets};load.1.set=\"top\"")
@@ -203,4 +207,34 @@ if(LSMA_MPI)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
   set_tests_properties(parallel.wave_p_np3 PROPERTIES LABELS mpi TIMEOUT 40
     ENVIRONMENT "${mpi_test_env}")
+  # The static solves with PETSc against one process (parallel/static_solve.py): the
+  # cantilever (400 x 4 points, slender: the hard case for CG) and the Gmsh plate with a hole,
+  # each PETSc solver, -np 2 and one -np 3; displacements and rotations to 1e-9 relative.
+  if(LSMA_PETSC AND LSMA_PYTHON3)
+    set(static_decks cantilever=${PROJECT_SOURCE_DIR}/examples/cantilever/cantilever.toml
+                     plate_hole=${PROJECT_SOURCE_DIR}/examples/plate_hole/plate_hole.toml)
+    foreach(case cantilever:2:cg_amg cantilever:2:direct plate_hole:2:cg_amg plate_hole:2:direct
+                 cantilever:3:cg_amg plate_hole:3:direct)
+      string(REPLACE ":" ";" parts "${case}")
+      list(GET parts 0 name)
+      list(GET parts 1 np)
+      list(GET parts 2 solver)
+      foreach(d IN LISTS static_decks)
+        if(d MATCHES "^${name}=(.*)$")
+          set(deck "${CMAKE_MATCH_1}")
+        endif()
+      endforeach()
+      set(extra)
+      if(name STREQUAL "cantilever" AND np EQUAL 2 AND solver STREQUAL "cg_amg")
+        set(extra --refusals)  # a bad distributed_solver, a nonlinear deck under mpirun
+      endif()
+      add_test(NAME parallel.static_${name}_${solver}_np${np}
+               COMMAND ${LSMA_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/parallel/static_solve.py
+                       $<TARGET_FILE:lsma> ${MPIEXEC_EXECUTABLE} ${np} ${deck}
+                       ${CMAKE_CURRENT_BINARY_DIR}/parallel_static_${name}_${solver}_np${np}
+                       ${solver} ${extra})
+      set_tests_properties(parallel.static_${name}_${solver}_np${np} PROPERTIES LABELS mpi
+        TIMEOUT 40 ENVIRONMENT "${mpi_test_env}")
+    endforeach()
+  endif()
 endif()

@@ -163,6 +163,15 @@ struct Vocabulary<AnalysisType> {
        {AnalysisType::sequentially_linear, "sequentially_linear"}}};
 };
 
+/// The PETSc solver of a static analysis under mpirun (parallel/petsc_static_solve.hpp):
+/// conjugate gradients with algebraic multigrid (PCGAMG), or MUMPS's sparse LU.
+enum class DistributedSolver { cg_amg, direct };
+template <>
+struct Vocabulary<DistributedSolver> {
+  static constexpr std::array<Named<DistributedSolver>, 2> names{
+      {{DistributedSolver::cg_amg, "cg_amg"}, {DistributedSolver::direct, "direct"}}};
+};
+
 /// The objective spring forces of a nonlinear analysis (docs/large_deformation.md).
 enum class NonlinearForces { element, node_frame };
 template <>

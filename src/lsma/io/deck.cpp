@@ -251,6 +251,14 @@ const std::vector<Key<AnalysisSpec>>& analysis_keys() {
   return k;
 }
 
+const std::vector<Key<StaticSpec>>& static_keys() {
+  static const std::vector<Key<StaticSpec>> k = {
+      {"distributed_solver", &StaticSpec::distributed_solver,
+       "PETSc solver under mpirun: CG with algebraic multigrid, or MUMPS's LU", "static"},
+  };
+  return k;
+}
+
 const std::vector<Key<DynamicSpec>>& dynamic_keys() {
   static const std::vector<Key<DynamicSpec>> k = {
       {"end_time", &DynamicSpec::end_time, "simulated time [s]", "dynamic", true, above(0)},
@@ -334,6 +342,7 @@ const std::vector<Key<SequentiallyLinearSpec>>& sequentially_linear_keys() {
 
 std::vector<KeyInfo> analysis_infos() {
   std::vector<KeyInfo> all = key_infos(analysis_keys());
+  for (const auto& k : key_infos(static_keys())) all.push_back(k);
   for (const auto& k : key_infos(dynamic_keys())) all.push_back(k);
   for (const auto& k : key_infos(relaxation_keys())) all.push_back(k);
   for (const auto& k : key_infos(nonlinear_keys())) all.push_back(k);
@@ -833,6 +842,7 @@ void read_analysis(const TomlTable& root, Deck& deck) {
   a.pos = t->table_pos();
   read_keys(*t, analysis_keys(), "", a);
   const std::string type = to_string(a.kind);
+  read_keys(*t, static_keys(), type, a.static_solve);
   read_keys(*t, dynamic_keys(), type, a.dynamic);
   read_keys(*t, relaxation_keys(), type, a.relaxation);
   read_keys(*t, nonlinear_keys(), type, a.nonlinear);
@@ -1235,6 +1245,7 @@ nlohmann::json Deck::resolved() const {
   for (const auto& s : stops) j["stop"].push_back(stop_json(s));
   echo_keys(analysis_keys(), "", analysis, j["analysis"]);
   const std::string type = to_string(analysis.kind);
+  echo_keys(static_keys(), type, analysis.static_solve, j["analysis"]);
   echo_keys(dynamic_keys(), type, analysis.dynamic, j["analysis"]);
   echo_keys(relaxation_keys(), type, analysis.relaxation, j["analysis"]);
   echo_keys(nonlinear_keys(), type, analysis.nonlinear, j["analysis"]);

@@ -143,6 +143,12 @@ struct FractureSpec {
   SourcePos pos;        // the [fracture] table
 };
 
+/// [analysis] keys of type = "static" (the default).
+struct StaticSpec {
+  // The PETSc solver under mpirun (docs/parallel.md); one process ignores it (sparse LDL^T).
+  DistributedSolver distributed_solver = DistributedSolver::cg_amg;
+};
+
 /// [analysis] keys of type = "dynamic".
 struct DynamicSpec {
   double end_time = 0.0;      // [s], required
@@ -178,6 +184,7 @@ struct AnalysisSpec {
   using Kind = AnalysisType;
   using Forces = NonlinearForces;
   Kind kind = Kind::static_solve;
+  StaticSpec static_solve;
   DynamicSpec dynamic;
   RelaxationSpec relaxation;
   NonlinearSpec nonlinear;

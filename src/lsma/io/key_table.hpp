@@ -46,8 +46,9 @@ using FieldOf =
     std::variant<std::monostate, double S::*, long S::*, bool S::*, std::string S::*,
                  ElementModel S::*, PlaneState S::*, MeshKind S::*, DiagonalPattern S::*, Dof S::*,
                  LoadKind S::*, TimeFunctionKind S::*, MotionKind S::*, AnalysisType S::*,
-                 NonlinearForces S::*, StrainMeasure S::*, RateLaw S::*, SofteningMeasure S::*,
-                 ProbeQuantity S::*, ProbeStat S::*, VtuFormat S::*, VtuPrecision S::*>;
+                 NonlinearForces S::*, DistributedSolver S::*, StrainMeasure S::*, RateLaw S::*,
+                 SofteningMeasure S::*, ProbeQuantity S::*, ProbeStat S::*, VtuFormat S::*,
+                 VtuPrecision S::*>;
 
 template <class S>
 struct Key {

@@ -12,3 +12,15 @@ target_link_libraries(lsma_parallel PRIVATE Eigen3::Eigen tomlplusplus::tomlplus
 set_target_properties(lsma_parallel PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_sources(lsma_lib PRIVATE $<TARGET_OBJECTS:lsma_parallel>)
 target_link_libraries(lsma_lib PUBLIC $<LINK_ONLY:MPI::MPI_CXX> $<LINK_ONLY:METIS::METIS>)
+# The static solve with PETSc (LSMA_PETSC): its own object library, so that PETSc's include path
+# reaches only its source.
+if(LSMA_PETSC)
+  add_library(lsma_petsc OBJECT petsc_static_solve.cpp)
+  target_include_directories(lsma_petsc PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(lsma_petsc PUBLIC MPI::MPI_CXX PkgConfig::PETSC METIS::METIS)
+  target_link_libraries(lsma_petsc PRIVATE Eigen3::Eigen tomlplusplus::tomlplusplus
+    nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX CHOLMOD::CHOLMOD)
+  set_target_properties(lsma_petsc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_sources(lsma_lib PRIVATE $<TARGET_OBJECTS:lsma_petsc>)
+  target_link_libraries(lsma_lib PUBLIC $<LINK_ONLY:PkgConfig::PETSC>)
+endif()

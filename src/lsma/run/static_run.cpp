@@ -215,7 +215,8 @@ void run_sequential(Problem& p, StaticRun& run, std::optional<Fracture>& fractur
 
 }  // namespace
 
-StaticRun run_static(Problem& p, const LevelCallback& on_level) {
+StaticRun run_static(Problem& p, const LevelCallback& on_level,
+                     const LinearStaticSolve& linear_solve) {
   StaticRun run;
   const auto t0 = std::chrono::steady_clock::now();
   std::optional<Fracture> fracture;  // the sequentially linear analysis's
@@ -240,7 +241,7 @@ StaticRun run_static(Problem& p, const LevelCallback& on_level) {
     run.solution.phi = p.lattice.nodes.phi;
     run.solution.relative_residual = run.relaxation->relative_residual;
   } else {
-    run.solution = solve_static(p.lattice, p.bc);
+    run.solution = linear_solve ? linear_solve(p.lattice, p.bc) : solve_static(p.lattice, p.bc);
     p.lattice.nodes.u = run.solution.u;
     p.lattice.nodes.v = run.solution.v;
     p.lattice.nodes.phi = run.solution.phi;
@@ -255,6 +256,8 @@ StaticRun run_static(Problem& p, const LevelCallback& on_level) {
 nlohmann::json run_summary(const Problem& p, const StaticRun& run) {
   nlohmann::json j = summary_header(p);
   j["status"] = "completed";  // a static run writes its files only when it has succeeded
+  // MPI ranks (parallel/petsc_static_solve.hpp); 1: one process
+  j["ranks"] = run.solution.distributed ? run.solution.distributed->ranks : 1;
   j["reason"] = "solved";
   if (run.sequential) {
     const SequentialResult& r = *run.sequential;
@@ -310,7 +313,24 @@ nlohmann::json run_summary(const Problem& p, const StaticRun& run) {
     j["solver"] = {{"kind", "dynamic relaxation"},
                    {"iterations", run.relaxation->iterations},
                    {"relative_residual", run.relaxation->relative_residual}};
-  else
+  else if (const auto& d = run.solution.distributed) {
+    nlohmann::json solves = nlohmann::json::array();
+    for (std::size_t k = 0; k < d->iterations.size(); ++k)
+      solves.push_back(
+          {{"iterations", d->iterations[k]}, {"relative_residual", d->relative_residuals[k]}});
+    j["solver"] = {{"kind", "PETSc on " + std::to_string(d->ranks) + " MPI ranks: " + d->method +
+                                ", refined with double-double residuals"},
+                   {"distributed_solver", d->solver},
+                   {"unknowns", run.solution.n_free},
+                   {"relative_residual", run.solution.relative_residual},
+                   {"refinement_steps", run.solution.refinement_steps},
+                   {"unrefined_relative_residual", run.solution.unrefined_relative_residual},
+                   {"rounded_relative_residual", run.solution.rounded_relative_residual},
+                   {"backward_error", run.solution.backward_error},
+                   {"petsc_solves", solves},
+                   {"setup_seconds", d->setup_seconds},
+                   {"refinement_seconds", run.solution.refinement_seconds}};
+  } else
     j["solver"] = {
         {"kind", "sparse LDLT (Eigen SimplicialLDLT), refined with double-double residuals"},
         {"unknowns", run.solution.n_free},

@@ -46,13 +46,19 @@ struct StaticRun {
 /// equilibrium (for what the probes do not hold, e.g. a deformed line of points).
 using LevelCallback = std::function<void(const Problem&, const LoadLevel&)>;
 
-/// The static answer of the problem: a sparse direct solve, dynamic relaxation when the
-/// deck asks for analysis type "relaxation", Newton over load levels with objective
-/// spring forces and follower loads for "nonlinear" (SolveError if it does not converge;
+/// The linear static solve of a lattice under supports: solve_static's signature, for another
+/// solver of the same system (parallel/petsc_static_solve.hpp).
+using LinearStaticSolve =
+    std::function<StaticSolution(const Lattice& lattice, const BoundaryConditions& bc)>;
+
+/// The static answer of the problem: a sparse direct solve (or `linear_solve` if given), dynamic
+/// relaxation when the deck asks for analysis type "relaxation", Newton over load levels with
+/// objective spring forces and follower loads for "nonlinear" (SolveError if it does not converge;
 /// on_level, if given, sees every level), or the event-by-event fracture of
 /// "sequentially_linear" (statics/sequentially_linear.hpp; its [[stop]] rules are checked at
 /// every event). The lattice's nodes hold the final state.
-StaticRun run_static(Problem& problem, const LevelCallback& on_level = {});
+StaticRun run_static(Problem& problem, const LevelCallback& on_level = {},
+                     const LinearStaticSolve& linear_solve = {});
 
 /// summary.json of a run: counts, resolved deck, timings, probes, solver figures.
 nlohmann::json run_summary(const Problem& problem, const StaticRun& run);

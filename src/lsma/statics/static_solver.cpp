@@ -137,34 +137,35 @@ void store_field(const Eigen::VectorXd& d, int nd, StaticSolution& sol) {
 
 }  // namespace
 
-StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
-                            const StaticSolveOptions& options) {
+StaticSystem static_system(const Lattice& lat, const BoundaryConditions& bc) {
   const int n = lat.n_nodes();
   const int nd = lat.dofs_per_node;
   const int N = nd * n;
   check_supports(lat, bc.prescribed);
+  StaticSystem sys;
+  sys.nd = nd;
   std::vector<char> is_prescribed(N, 0);
-  Eigen::VectorXd hi = Eigen::VectorXd::Zero(N), lo = Eigen::VectorXd::Zero(N);  // d = hi + lo
+  sys.prescribed = Eigen::VectorXd::Zero(N);
   for (const auto& p : bc.prescribed) {
     if (p.dof >= nd) continue;  // phi is no DOF of cst
     is_prescribed[nd * p.node + p.dof] = 1;
-    hi[nd * p.node + p.dof] = p.value;
+    sys.prescribed[nd * p.node + p.dof] = p.value;
   }
-  std::vector<int> free_index(N, -1);
-  int n_free = 0;
+  std::vector<int>& free_index = sys.free_index;
+  free_index.assign(N, -1);
   for (int g = 0; g < N; ++g)
-    if (!is_prescribed[g]) free_index[g] = n_free++;
-  if (n_free == 0) {  // everything prescribed: nothing to factor, the field is the answer
-    StaticSolution sol;
-    store_field(hi, nd, sol);
-    return sol;
-  }
+    if (!is_prescribed[g]) {
+      free_index[g] = sys.n_free++;
+      sys.free_dof.push_back(g);
+    }
+  const int n_free = sys.n_free;
+  if (n_free == 0) return sys;
 
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(n_free);
+  sys.f = Eigen::VectorXd::Zero(n_free);
   for (int a = 0; a < n; ++a) {
     const double fa[3] = {bc.fx[a], bc.fy[a], bc.moment[a]};
     for (int k = 0; k < nd; ++k)
-      if (free_index[nd * a + k] >= 0) f[free_index[nd * a + k]] += fa[k];
+      if (free_index[nd * a + k] >= 0) sys.f[free_index[nd * a + k]] += fa[k];
   }
   // The free rows of K over all columns (for the residual), and K_ff made of the same entries.
   std::vector<Eigen::Triplet<double>> trip;
@@ -173,7 +174,8 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
     const int r = nd * a + p;
     if (free_index[r] >= 0) trip.emplace_back(free_index[r], nd * b + q, v);
   });
-  RowSparse Kf(n_free, N);
+  RowSparse& Kf = sys.Kf;
+  Kf.resize(n_free, N);
   Kf.setFromTriplets(trip.begin(), trip.end());
   trip = {};
   RowSparse Kff_rows(n_free, n_free);  // free_index is increasing: rows stay sorted
@@ -184,50 +186,45 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
       if (free_index[it.col()] >= 0) Kff_rows.insertBack(r, free_index[it.col()]) = it.value();
   }
   Kff_rows.finalize();
-  const Eigen::SparseMatrix<double> Kff = Kff_rows;  // column storage for the factorization
+  sys.Kff = Kff_rows;  // column storage for the factorization
+  return sys;
+}
+
+StaticSolution refine_static_solution(const StaticSystem& sys, const ReducedSolve& solve,
+                                      const StaticSolveOptions& options) {
+  const int nd = sys.nd;
+  const int N = static_cast<int>(sys.free_index.size());
+  const int n_free = sys.n_free;
+  const std::vector<int>& free_index = sys.free_index;
+  Eigen::VectorXd hi = sys.prescribed, lo = Eigen::VectorXd::Zero(N);  // d = hi + lo
+  StaticSolution sol;
+  if (n_free == 0) {  // everything prescribed: nothing to solve, the field is the answer
+    store_field(hi, nd, sol);
+    return sol;
+  }
+  const RowSparse& Kf = sys.Kf;
+  const Eigen::VectorXd& f = sys.f;
   // r_f = f_f - K_fp d_p: the residual at d_f = 0, formed as accurately as every later one.
   const Eigen::VectorXd rhs = residual(Kf, f, hi, lo);
   const double rn = rhs.norm();
   auto relative = [rn](const Eigen::VectorXd& r) { return rn > 0 ? r.norm() / rn : r.norm(); };
 
-  StaticSolution sol;
   sol.n_free = n_free;
-  const auto t0 = std::chrono::steady_clock::now();
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(Kff);
   const auto t1 = std::chrono::steady_clock::now();
-  sol.factor_seconds = std::chrono::duration<double>(t1 - t0).count();
-  if (ldlt.info() != Eigen::Success)
-    throw SolveError(
-        "singular stiffness: the factorization failed (is every part of the "
-        "lattice connected to a support?)");
-  // A zero-energy mode that the support check cannot see (e.g. a part of the mesh that is
-  // connected to nothing) shows as a pivot at round-off level.
-  const Eigen::VectorXd piv = ldlt.vectorD();
-  const double pmax = piv.cwiseAbs().maxCoeff();
-  if (piv.minCoeff() < -1e-13 * pmax)
-    throw SolveError(
-        "the stiffness is not positive definite: a pivot is negative (" +
-        std::to_string(piv.minCoeff() / pmax) +
-        " of the largest); some springs have negative stiffness (the born model's shear "
-        "springs read off the cst mapping can)");
-  if (piv.minCoeff() <= 1e-13 * pmax)
-    throw SolveError("singular stiffness: a pivot vanished (" +
-                     std::to_string(piv.minCoeff() / pmax) +
-                     " of the largest); is every part of the lattice connected to a support?");
-  const Eigen::VectorXd x0 = ldlt.solve(rhs);
+  const Eigen::VectorXd x0 = solve(rhs);
   for (int g = 0; g < N; ++g)
     if (free_index[g] >= 0) hi[g] = x0[free_index[g]];
   Eigen::VectorXd res = residual(Kf, f, hi, lo);
   double rho = relative(res);
   sol.unrefined_relative_residual = rho;
-  // Refinement: d += K_ff^-1 r with the factors at hand. Each step shrinks the residual by the
-  // factorization's own accuracy (1e-8 on the Gmsh cantilever, 2e-6 at 1600 x 16 cells), so
-  // two or three steps reach the double-double floor.
+  // Refinement: d += K_ff^-1 r with the inner solver at hand. Each step shrinks the residual by
+  // the inner solve's own accuracy (for the LDLT factors 1e-8 on the Gmsh cantilever, 2e-6 at
+  // 1600 x 16 cells), so two or three steps reach the double-double floor.
   const double eps = std::numeric_limits<double>::epsilon();
   bool settled = false;  // the last correction moved the doubles by less than their round-off
   while (sol.refinement_steps < options.max_refinement_steps &&
          !(rho <= options.target_residual && settled)) {
-    const Eigen::VectorXd dx = ldlt.solve(res);
+    const Eigen::VectorXd dx = solve(res);
     Eigen::VectorXd hi1 = hi, lo1 = lo;
     double dx_max = 0, x_max = 0;
     for (int g = 0; g < N; ++g) {
@@ -252,7 +249,7 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
   for (int g = 0; g < N; ++g)
     if (free_index[g] >= 0) x_norm2 += hi[g] * hi[g];
   // The normwise backward error: tiny when the residual is small next to |K| |d|.
-  sol.backward_error = res.norm() / (Kff.norm() * std::sqrt(x_norm2) + rn);
+  sol.backward_error = res.norm() / (sys.Kff.norm() * std::sqrt(x_norm2) + rn);
   sol.refinement_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   if (!(rho <= options.fail_residual)) {
@@ -267,6 +264,38 @@ StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
                      "softer than the rest?");
   }
   store_field(hi, nd, sol);
+  return sol;
+}
+
+StaticSolution solve_static(const Lattice& lat, const BoundaryConditions& bc,
+                            const StaticSolveOptions& options) {
+  const StaticSystem sys = static_system(lat, bc);
+  if (sys.n_free == 0) return refine_static_solution(sys, {}, options);
+  const auto t0 = std::chrono::steady_clock::now();
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(sys.Kff);
+  const double factor_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (ldlt.info() != Eigen::Success)
+    throw SolveError(
+        "singular stiffness: the factorization failed (is every part of the "
+        "lattice connected to a support?)");
+  // A zero-energy mode that the support check cannot see (e.g. a part of the mesh that is
+  // connected to nothing) shows as a pivot at round-off level.
+  const Eigen::VectorXd piv = ldlt.vectorD();
+  const double pmax = piv.cwiseAbs().maxCoeff();
+  if (piv.minCoeff() < -1e-13 * pmax)
+    throw SolveError(
+        "the stiffness is not positive definite: a pivot is negative (" +
+        std::to_string(piv.minCoeff() / pmax) +
+        " of the largest); some springs have negative stiffness (the born model's shear "
+        "springs read off the cst mapping can)");
+  if (piv.minCoeff() <= 1e-13 * pmax)
+    throw SolveError("singular stiffness: a pivot vanished (" +
+                     std::to_string(piv.minCoeff() / pmax) +
+                     " of the largest); is every part of the lattice connected to a support?");
+  StaticSolution sol = refine_static_solution(
+      sys, [&ldlt](const Eigen::VectorXd& r) -> Eigen::VectorXd { return ldlt.solve(r); }, options);
+  sol.factor_seconds = factor_seconds;
   return sol;
 }
 

@@ -12,6 +12,8 @@
 #pragma once
 
 #include <Eigen/Sparse>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,16 @@ struct StaticSolveOptions {
   double fail_residual = 1e-6;     // SolveError if the refined residual stays above this
 };
 
+/// What a distributed solve (parallel/petsc_static_solve.hpp) adds to its solution's figures.
+struct DistributedSolveFigures {
+  int ranks = 1;
+  std::string solver;           // the deck's analysis.distributed_solver: "cg_amg" or "direct"
+  std::string method;           // the PETSc KSP and PC that ran, in words
+  std::vector<int> iterations;  // the KSP's iterations, per reduced solve
+  std::vector<double> relative_residuals;  // its |b - A x| / |b| in double, per reduced solve
+  double setup_seconds = 0.0;              // the matrix, its near-null space, PCSetUp
+};
+
 struct StaticSolution {
   std::vector<double> u, v, phi;  // length n: the refined solution rounded to double (hi)
   // |r_f - K_ff d_f| / |r_f| of the reduced system (r_f = f_f - K_fp d_p), formed in
@@ -39,7 +51,39 @@ struct StaticSolution {
   int n_free = 0;               // unknowns solved for
   double factor_seconds = 0.0;
   double refinement_seconds = 0.0;
+  std::optional<DistributedSolveFigures> distributed;  // solved by PETSc on several ranks
 };
+
+/// The reduced system K_ff d_f = r_f of a linear static solve, r_f = f_f - K_fp d_p: the
+/// lattice stiffness assembled from the spring blocks (forces/stiffness_entries.hpp), the
+/// prescribed DOFs taken out. A DOF is g = nd a + k (node a, k = u, v, phi); nd = 2 for cst,
+/// whose phi is no DOF (its prescriptions and moments are ignored).
+struct StaticSystem {
+  using RowSparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+  int nd = 0;                   // DOFs per node
+  int n_free = 0;               // unknowns
+  std::vector<int> free_index;  // length N = nd n: a DOF's row of K_ff, increasing; -1 prescribed
+  std::vector<int> free_dof;    // length n_free: the DOF of each row of K_ff
+  RowSparse Kf;                 // n_free x N: K's free rows over all columns (for residuals)
+  Eigen::SparseMatrix<double> Kff;  // n_free x n_free, column storage; symmetric, so that its
+                                    // column i is also its row i
+  Eigen::VectorXd f;                // length n_free: the loads at the free DOFs
+  Eigen::VectorXd prescribed;       // length N: the prescribed values, 0 at the free DOFs
+};
+
+/// The reduced system of the lattice under `bc`. Throws SolveError as check_supports does.
+StaticSystem static_system(const Lattice& lat, const BoundaryConditions& bc);
+
+/// One solve of the reduced system, x ~ K_ff^-1 r (length n_free): a factorization's, or
+/// a Krylov method's to its tolerance. The inner solver of refine_static_solution.
+using ReducedSolve = std::function<Eigen::VectorXd(const Eigen::VectorXd& r)>;
+
+/// d_f = solve(r_f), then refined as solve_static says, with `solve` for every correction;
+/// the residuals are formed in double-double. Fills every figure but the factor's
+/// (factor_seconds, distributed); refinement_seconds counts from the first solve.
+/// Deterministic: the same system and the same bits from `solve` give the same bits.
+StaticSolution refine_static_solution(const StaticSystem& system, const ReducedSolve& solve,
+                                      const StaticSolveOptions& options = {});
 
 /// The zero-energy modes of a connected lattice (or of the connected piece made of `nodes`)
 /// that the prescribed DOFs (is_prescribed: nd per node) leave free, named in a sentence;

@@ -146,7 +146,7 @@ struct FractureSpec {
 /// [analysis] keys of type = "static" (the default).
 struct StaticSpec {
   // The PETSc solver under mpirun (docs/parallel.md); one process ignores it (sparse LDL^T).
-  DistributedSolver distributed_solver = DistributedSolver::cg_amg;
+  DistributedSolver distributed_solver = DistributedSolver::direct;
 };
 
 /// [analysis] keys of type = "dynamic".

@@ -126,18 +126,19 @@ StaticSolution solve_static_petsc(const Lattice& lat, const BoundaryConditions& 
   const int row0 = num.first[rank], row1 = num.first[rank + 1];
   const int n_local = row1 - row0;
 
-  // The diagonal of a prescribed DOF's row: the mean diagonal of K_ff over the free DOFs of
-  // its kind (u, v or phi).
-  std::vector<double> kind_diagonal(nd, 0.0);
-  {
-    std::vector<int> kind_count(nd, 0);
-    for (int r = 0; r < sys.n_free; ++r) {
-      const int k = sys.free_dof[r] % nd;
-      kind_diagonal[k] += sys.Kff.coeff(r, r);
-      ++kind_count[k];
-    }
-    for (int k = 0; k < nd; ++k)
-      kind_diagonal[k] = kind_count[k] > 0 ? kind_diagonal[k] / kind_count[k] : 1.0;
+  // The symmetric diagonal scaling A = S K S, S = diag(K_ff)^(-1/2) over the free DOFs (a
+  // prescribed DOF's row is then 1 on the diagonal): the u, v rows (~E t) and the phi rows
+  // (~E t l^2) become alike, which GAMG's aggregation needs (on a 200 x 50 lsma plate it took
+  // the iterations from 484 to ~150 in three solves). x = S y, b = S r; the near-null modes
+  // z of K are S^-1 z for A.
+  std::vector<double> scale(sys.n_free);
+  for (int r = 0; r < sys.n_free; ++r) {
+    const double d = sys.Kff.coeff(r, r);
+    if (!(d > 0))
+      throw SolveError(
+          "the stiffness is not positive definite: a diagonal entry is not positive; some "
+          "springs have negative stiffness, or a DOF has none");
+    scale[r] = 1.0 / std::sqrt(d);
   }
 
   PetscScope petsc;
@@ -156,12 +157,12 @@ StaticSolution solve_static_petsc(const Lattice& lat, const BoundaryConditions& 
     const int g = num.dof_of[row], r = sys.free_index[g], l = row - row0;
     if (r < 0) {
       cols[l].push_back(row);
-      vals[l].push_back(kind_diagonal[g % nd]);
+      vals[l].push_back(1.0);
     } else {
       // K_ff is symmetric: its column r holds row r.
       for (Eigen::SparseMatrix<double>::InnerIterator it(sys.Kff, r); it; ++it) {
         cols[l].push_back(num.of_dof[sys.free_dof[it.row()]]);
-        vals[l].push_back(it.value());
+        vals[l].push_back(scale[r] * it.value() * scale[it.row()]);
       }
     }
     for (PetscInt c : cols[l]) ++(c >= row0 && c < row1 ? d_nnz[l] : o_nnz[l]);
@@ -227,7 +228,8 @@ StaticSolution solve_static_petsc(const Lattice& lat, const BoundaryConditions& 
           if (m == 1) value = k == 1;
           if (m == 2) value = k == 0 ? -Y : k == 1 ? X : 1.0;
           if (m == 3) value = k == 2;
-          v[l] = value;
+          const int f = sys.free_index[g];
+          v[l] = f >= 0 ? value / scale[f] : value;
         }
         ok(VecRestoreArray(modes[m].v, &v), "VecRestoreArray");
         for (int q = 0; q < m; ++q) {  // modified Gram-Schmidt
@@ -266,7 +268,7 @@ StaticSolution solve_static_petsc(const Lattice& lat, const BoundaryConditions& 
     ok(VecGetArray(b.v, &bv), "VecGetArray");
     for (int l = 0; l < n_local; ++l) {
       const int f = sys.free_index[num.dof_of[row0 + l]];
-      bv[l] = f >= 0 ? r[f] : 0.0;
+      bv[l] = f >= 0 ? scale[f] * r[f] : 0.0;
     }
     ok(VecRestoreArray(b.v, &bv), "VecRestoreArray");
     const PetscErrorCode code = KSPSolve(ksp.k, b.v, x.v);
@@ -297,7 +299,7 @@ StaticSolution solve_static_petsc(const Lattice& lat, const BoundaryConditions& 
     const PetscScalar* xv = nullptr;
     ok(VecGetArrayRead(all.v, &xv), "VecGetArrayRead");
     Eigen::VectorXd out(sys.n_free);
-    for (int f = 0; f < sys.n_free; ++f) out[f] = xv[num.of_dof[sys.free_dof[f]]];
+    for (int f = 0; f < sys.n_free; ++f) out[f] = scale[f] * xv[num.of_dof[sys.free_dof[f]]];
     ok(VecRestoreArrayRead(all.v, &xv), "VecRestoreArrayRead");
     return out;
   };

@@ -7,17 +7,19 @@
 // numbering puts each rank's owned points' DOFs in one contiguous block of rows (the ranks in
 // order, each rank's points in increasing id, each point's nd DOFs u, v[, phi]), so that the
 // matrix has PETSc block size nd. All nd n DOFs are rows: a prescribed DOF is a row and a
-// column of its own, with one diagonal entry (the mean diagonal of K_ff over the free DOFs of
-// its kind, so that the scaling is K's), and a zero right-hand side, so its correction is 0.
-// Each rank inserts its owned rows (MatMPIAIJ, preallocated per row: the columns owned by the
-// rank and those of the others).
+// column of its own, with 1 on the diagonal and a zero right-hand side, so its correction is
+// 0. The matrix is K_ff scaled symmetrically by its diagonal, A = S K_ff S with
+// S = diag(K_ff)^(-1/2): the u, v rows (~E t) and the phi rows (~E t l^2) alike, which the
+// multigrid's aggregation needs. Each rank inserts its owned rows (MatMPIAIJ, preallocated per
+// row: the columns owned by the rank and those of the others).
 //
 // The KSP (analysis.distributed_solver):
 //   cg_amg: conjugate gradients (unpreconditioned residual norm) with PCGAMG, smoothed
 //           aggregation, given the near-null space of the lattice: the translations (1, 0, 0),
 //           (0, 1, 0), the rigid rotation (-(y - yc), x - xc, 1) about the centroid and, for the
 //           lsma (Allman) element, the equal-rotation mode (0, 0, 1) (statics/static_solver.hpp,
-//           free_modes), orthonormalized; relative tolerance 1e-10 of |b|;
+//           free_modes), scaled by S^-1 and orthonormalized; relative tolerance 1e-10 of |b|
+//           (b = S r: the scaled system's);
 //   direct: MUMPS's sparse LU (PCLU, MATSOLVERMUMPS), one factorization, KSPPREONLY.
 // Each reduced solve's answer is gathered to every rank in the one-process DOF order
 // (VecScatterCreateToAll), and the unchanged refinement of the one-process solve
@@ -42,7 +44,7 @@
 namespace lsma {
 
 struct PetscStaticOptions {
-  DistributedSolver solver = DistributedSolver::cg_amg;
+  DistributedSolver solver = DistributedSolver::direct;
   double krylov_rtol = 1e-10;  // cg_amg: each reduced solve to |b - A x| <= rtol |b|
   int krylov_max_iterations = 20000;
   bool near_null_space = true;    // cg_amg: give GAMG the rigid-body modes

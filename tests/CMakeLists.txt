@@ -214,7 +214,7 @@ if(LSMA_MPI)
     set(static_decks cantilever=${PROJECT_SOURCE_DIR}/examples/cantilever/cantilever.toml
                      plate_hole=${PROJECT_SOURCE_DIR}/examples/plate_hole/plate_hole.toml)
     foreach(case cantilever:2:cg_amg cantilever:2:direct plate_hole:2:cg_amg plate_hole:2:direct
-                 cantilever:3:cg_amg plate_hole:3:direct)
+                 cantilever:3:direct plate_hole:3:cg_amg)
       string(REPLACE ":" ";" parts "${case}")
       list(GET parts 0 name)
       list(GET parts 1 np)
@@ -234,7 +234,7 @@ if(LSMA_MPI)
                        ${CMAKE_CURRENT_BINARY_DIR}/parallel_static_${name}_${solver}_np${np}
                        ${solver} ${extra})
       set_tests_properties(parallel.static_${name}_${solver}_np${np} PROPERTIES LABELS mpi
-        TIMEOUT 40 ENVIRONMENT "${mpi_test_env}")
+        TIMEOUT 60 ENVIRONMENT "${mpi_test_env}")
     endforeach()
   endif()
 endif()

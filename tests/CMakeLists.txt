@@ -194,7 +194,9 @@ if(LSMA_MPI)
                        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_${variant}_np${np}
                        "-DSETS=${${variant}_sets}" "-DREFUSE=${refuse}"
                        -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
-      set_tests_properties(parallel.${variant}_np${np} PROPERTIES LABELS mpi TIMEOUT 40
+      # TIMEOUT 60: 37 s under the sanitizers with 13 launches of an lsma linked with PETSc
+      # (1.5 s to start there: its 107 shared libraries).
+      set_tests_properties(parallel.${variant}_np${np} PROPERTIES LABELS mpi TIMEOUT 60
         ENVIRONMENT "${mpi_test_env}")
     endforeach()
   endforeach()

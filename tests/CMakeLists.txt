@@ -165,42 +165,56 @@ if(LSMA_MPI)
     set_tests_properties(parallel.halo_exchange_np${np} PROPERTIES LABELS mpi TIMEOUT 30
       ENVIRONMENT "${mpi_test_env}")
   endforeach()
-  # The distributed run of the step-load deck against one process, byte for byte
-  # (parallel/distributed_run.cmake), shortened to a few hundred steps, with a frame every 100
-  # steps compared too; on 2 ranks also every refusal of what does not run distributed yet.
+  # A distributed run against one process, byte for byte (parallel/distributed_run.cmake):
+  # test parallel.NAME runs DECK on NP ranks with the --set options SETS; REFUSE lists the
+  # refusals to check, MIN_BREAKS the fewest springs its breaks.csv must list.
+  function(lsma_distributed_test name np deck)
+    cmake_parse_arguments(arg "" "MIN_BREAKS" "SETS;REFUSE" ${ARGN})
+    set(min_breaks)
+    if(DEFINED arg_MIN_BREAKS)
+      set(min_breaks -DMIN_BREAKS=${arg_MIN_BREAKS})
+    endif()
+    add_test(NAME parallel.${name}
+             COMMAND ${CMAKE_COMMAND} -DLSMA=$<TARGET_FILE:lsma> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                     -DNP=${np} -DDECK=${deck} ${min_breaks}
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_${name}
+                     "-DSETS=${arg_SETS}" "-DREFUSE=${arg_REFUSE}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
+    set_tests_properties(parallel.${name} PROPERTIES LABELS mpi TIMEOUT 60
+      ENVIRONMENT "${mpi_test_env}")
+  endfunction()
+  # The step-load deck, shortened to a few hundred steps, with a frame every 100 steps; on 2
+  # ranks also every refusal of what does not run distributed yet.
+  set(step_load_deck ${PROJECT_SOURCE_DIR}/examples/step_load/step_load.toml)
   set(step_load_sets "analysis.end_time=1.5e-4;output.vtu_interval=100")
   set(step_load_refusals
       "analysis.mass_damping=10.0|key 'analysis.mass_damping': mass damping does not run distributed"
       "output.checkpoint_interval=100|key 'output.checkpoint_interval': a checkpoint does not run distributed"
-      "fracture={}|material.1.critical_strain=1e-3|[fracture] does not run distributed"
+      "fracture={}|material.1.tensile_strength=3e6|material.1.fracture_energy=100.0|softening (tensile_strength and fracture_energy) does not run distributed"
       "analysis={type = \"static\"}|a static analysis does not run distributed")
+  lsma_distributed_test(step_load_np2 2 ${step_load_deck} SETS ${step_load_sets}
+                        REFUSE ${step_load_refusals})
+  lsma_distributed_test(step_load_np3 3 ${step_load_deck} SETS ${step_load_sets})
   # The same deck loaded along its top edge (41 points of two ranks or three): the external
   # work then adds terms of several ranks in every step, whose order shows in summary.json.
-  set(step_load_top_sets "${step_load_sets};load.1.set=\"top\"")
   foreach(np 2 3)
-    foreach(variant step_load step_load_top)
-      if(np EQUAL 2 AND variant STREQUAL "step_load")
-        set(refuse "${step_load_refusals}")
-      else()
-        set(refuse "")
-      endif()
-      add_test(NAME parallel.${variant}_np${np}
-               COMMAND ${CMAKE_COMMAND} -DLSMA=$<TARGET_FILE:lsma> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
-                       -DNP=${np} -DDECK=${PROJECT_SOURCE_DIR}/examples/step_load/step_load.toml
-                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_${variant}_np${np}
-                       "-DSETS=${${variant}_sets}" "-DREFUSE=${refuse}"
-                       -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
-      set_tests_properties(parallel.${variant}_np${np} PROPERTIES LABELS mpi TIMEOUT 40
-        ENVIRONMENT "${mpi_test_env}")
-    endforeach()
+    lsma_distributed_test(step_load_top_np${np} ${np} ${step_load_deck}
+                          SETS ${step_load_sets} "load.1.set=\"top\"")
   endforeach()
+  # Fracture: the compact tension deck as given (a crack across the specimen, about 90 springs
+  # broken and 4 released, the run ended by its stop rule break_in), on 2 and 3 ranks; on 3
+  # also with cst (no phi: the linear springs' ledger, with the contact's terms) and Weibull
+  # strengths (drawn per spring of the whole lattice), and on 2 with the principal measure.
+  set(ct_deck ${PROJECT_SOURCE_DIR}/examples/compact_tension/ct.toml)
+  lsma_distributed_test(ct_np2 2 ${ct_deck} MIN_BREAKS 50 REFUSE
+      "fracture.measure=\"principal\"|model.element=\"cst\"|key 'fracture.measure': the principal measure of element \"cst\" does not run distributed")
+  lsma_distributed_test(ct_np3 3 ${ct_deck} MIN_BREAKS 50)
+  lsma_distributed_test(ct_cst_weibull_np3 3 ${ct_deck} MIN_BREAKS 50
+                        SETS "model.element=\"cst\"" "fracture.weibull_modulus=5")
+  lsma_distributed_test(ct_principal_np2 2 ${ct_deck} MIN_BREAKS 50
+                        SETS "fracture.measure=\"principal\"")
   # The P-wave deck: a tabulated displacement history drives one end (the work of driven DOFs
   # on every rank), a row every step, a strip cut across by every partition.
-  add_test(NAME parallel.wave_p_np3
-           COMMAND ${CMAKE_COMMAND} -DLSMA=$<TARGET_FILE:lsma> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
-                   -DNP=3 -DDECK=${PROJECT_SOURCE_DIR}/examples/waves/wave_p.toml
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_wave_p_np3 "-DSETS=output.vtu=false"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
-  set_tests_properties(parallel.wave_p_np3 PROPERTIES LABELS mpi TIMEOUT 40
-    ENVIRONMENT "${mpi_test_env}")
+  lsma_distributed_test(wave_p_np3 3 ${PROJECT_SOURCE_DIR}/examples/waves/wave_p.toml
+                        SETS "output.vtu=false")
 endif()

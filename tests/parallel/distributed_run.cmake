@@ -1,12 +1,15 @@
 # The distributed run against one process (docs/parallel.md, deliverable 2 of issue 17): runs
 # DECK once as one process and once under `mpirun -np NP`, both with the --set options SETS
-# (a ;-list), and fails unless timeseries.csv and the final lattice.vtu / springs.vtu are the
-# same bytes, so are summary.json's final energies and probes, summary.json records "ranks" 1
-# and NP, and the series has more than its row of
-# step 0 (so that a run that stops at once cannot pass). Then every refusal of the distributed
-# run (REFUSE: a ;-list of "set-option|...|text of the message") must exit 2 with its message
-# and write nothing.
-# cmake -DLSMA=... -DMPIEXEC=... -DNP=... -DDECK=... -DOUT=... -DSETS=... -DREFUSE=... -P this
+# (a ;-list), and fails unless timeseries.csv, breaks.csv, every frame (frames/*.vtu, the
+# .pvd indexes) and the final lattice.vtu / springs.vtu are the same bytes, so are
+# summary.json's final energies, probes and fracture counts, summary.json records "ranks" 1
+# and NP, and the series has more than its row of step 0 (so that a run that stops at once
+# cannot pass). With MIN_BREAKS, one process's breaks.csv must list at least that many
+# springs (so that a fracture run that breaks nothing cannot pass). Then every refusal of the
+# distributed run (REFUSE: a ;-list of "set-option|...|text of the message") must exit 2 with
+# its message and write nothing.
+# cmake -DLSMA=... -DMPIEXEC=... -DNP=... -DDECK=... -DOUT=... -DSETS=... -DREFUSE=...
+#       [-DMIN_BREAKS=...] -P this
 foreach(v LSMA MPIEXEC NP DECK OUT)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "distributed_run.cmake: -D${v}= missing")
@@ -31,7 +34,8 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "mpirun -np ${NP}: exit ${rc}: ${err}")
 endif()
 
-foreach(f timeseries.csv lattice.vtu springs.vtu)
+file(GLOB frames RELATIVE ${OUT}/one ${OUT}/one/frames/*.vtu ${OUT}/one/*.pvd)
+foreach(f timeseries.csv breaks.csv lattice.vtu springs.vtu ${frames})
   if(EXISTS ${OUT}/one/${f} OR EXISTS ${OUT}/np${NP}/${f})
     execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/one/${f} ${OUT}/np${NP}/${f}
                     RESULT_VARIABLE same)
@@ -45,15 +49,23 @@ list(LENGTH rows n_rows)
 if(n_rows LESS 3)
   message(FATAL_ERROR "timeseries.csv has ${n_rows} lines: the run did not step")
 endif()
+if(DEFINED MIN_BREAKS)
+  file(STRINGS ${OUT}/one/breaks.csv breaks)
+  list(LENGTH breaks n_breaks)
+  math(EXPR n_breaks "${n_breaks} - 1")
+  if(n_breaks LESS MIN_BREAKS)
+    message(FATAL_ERROR "breaks.csv lists ${n_breaks} springs (want ${MIN_BREAKS} or more)")
+  endif()
+endif()
 # The final energies and probes in summary.json: the doubles with all their digits (the CSV
 # rows print 10), so that a sum taken in another order shows there.
 foreach(run one np${NP})
   file(READ ${OUT}/${run}/summary.json json)
-  foreach(key energy probes)
-    string(JSON ${run}_${key} GET "${json}" ${key})
+  foreach(key energy probes fracture)
+    string(JSON ${run}_${key} ERROR_VARIABLE no_key GET "${json}" ${key})
   endforeach()
 endforeach()
-foreach(key energy probes)
+foreach(key energy probes fracture)
   if(NOT one_${key} STREQUAL np${NP}_${key})
     message(FATAL_ERROR "summary.json ${key}: mpirun -np ${NP} gives ${np${NP}_${key}}, one "
                         "process ${one_${key}}")

@@ -467,9 +467,7 @@ void ExplicitDynamics::step() {
       for (int a : elements_->tri[d.triangle]) damaged_nodes.push_back(a);
       softening_dissipation_ +=
           (d.after - d.before) *
-          (triangle_energy_
-               ? triangle_corotated_energy(*elements_, lat_.nodes, d.triangle, x_[0], x_[1], x_[2])
-               : triangle_linear_energy(*elements_, lat_.nodes, d.triangle, x_[0], x_[1], x_[2]));
+          ledger_triangle_energy(lat_, triangle_energy_, d.triangle, x_[0], x_[1], x_[2]);
     }
     std::sort(damaged_nodes.begin(), damaged_nodes.end());
     damaged_nodes.erase(std::unique(damaged_nodes.begin(), damaged_nodes.end()),
@@ -485,9 +483,7 @@ void ExplicitDynamics::step() {
     forces_at_current_position();
     if (per_triangle) {
       auto energy_of = [&](int e) {
-        return triangle_energy_
-                   ? triangle_corotated_energy(*elements_, lat_.nodes, e, x_[0], x_[1], x_[2])
-                   : triangle_linear_energy(*elements_, lat_.nodes, e, x_[0], x_[1], x_[2]);
+        return ledger_triangle_energy(lat_, triangle_energy_, e, x_[0], x_[1], x_[2]);
       };
       for (const auto& [e, weight] : fracture_->last_released())
         fracture_dissipation_ += weight * energy_of(e);
@@ -619,20 +615,32 @@ double linear_elastic_energy(int n, int nd, const double* fu, const double* fv, 
 // Linear springs: U = 1/2 d^T K d = -1/2 sum f_int . d, with the contact forces of broken
 // springs taken out of f_int and their own energy added. Objective forces (node frames,
 // element co-rotation): the energy of the co-rotated intact triangles, plus contact.
+double ledger_elastic_energy(const Lattice& lat, bool triangle_energy, const Fracture* fracture,
+                             const double* fu, const double* fv, const double* fphi,
+                             const double* u, const double* v, const double* phi) {
+  if (triangle_energy) {
+    const double* weight = fracture ? fracture->triangle_weights().data() : nullptr;
+    double e = element_corotated_energy(lat.elements, lat.nodes, u, v, phi, weight);
+    if (fracture) e += fracture->contact().energy_at(lat, u, v);
+    return e;
+  }
+  double e = linear_elastic_energy(lat.n_nodes(), lat.dofs_per_node, fu, fv, fphi, u, v, phi);
+  if (fracture) {
+    const auto& c = fracture->contact();
+    if (c.active() > 0) e += 0.5 * c.dot_displacement(lat, u, v) + c.energy();
+  }
+  return e;
+}
+
+double ledger_triangle_energy(const Lattice& lat, bool triangle_energy, int e, const double* u,
+                              const double* v, const double* phi) {
+  return triangle_energy ? triangle_corotated_energy(lat.elements, lat.nodes, e, u, v, phi)
+                         : triangle_linear_energy(lat.elements, lat.nodes, e, u, v, phi);
+}
+
 double ExplicitDynamics::elastic_energy() const {
-  if (triangle_energy_) {
-    const double* weight = fracture_ ? fracture_->triangle_weights().data() : nullptr;
-    double u = element_corotated_energy(*elements_, lat_.nodes, x_[0], x_[1], x_[2], weight);
-    if (fracture_) u += fracture_->contact().energy_at(lat_, x_[0], x_[1]);
-    return u;
-  }
-  double u = linear_elastic_energy(lat_.n_nodes(), nd_, fint_[0].data(), fint_[1].data(),
-                                   fint_[2].data(), x_[0], x_[1], x_[2]);
-  if (fracture_) {
-    const auto& c = fracture_->contact();
-    if (c.active() > 0) u += 0.5 * c.dot_displacement(lat_, x_[0], x_[1]) + c.energy();
-  }
-  return u;
+  return ledger_elastic_energy(lat_, triangle_energy_, fracture_, fint_[0].data(), fint_[1].data(),
+                               fint_[2].data(), x_[0], x_[1], x_[2]);
 }
 
 EnergyLedger ExplicitDynamics::energy() const {

@@ -119,6 +119,20 @@ std::array<double, 2> kinetic_energies(int n, int nd, const double* m, const dou
 double linear_elastic_energy(int n, int nd, const double* fu, const double* fv, const double* fphi,
                              const double* u, const double* v, const double* phi);
 
+/// The ledger's elastic energy of lattice `lat` at (u, v, phi), as ExplicitDynamics::energy()
+/// takes it: with `triangle_energy` (objective forces, ExplicitDynamics::triangle_energy()) the
+/// co-rotated triangles' energy at the fracture's weights; otherwise -1/2 f . d over the
+/// internal forces f, less the broken springs' contact forces in f, plus their energy. The
+/// contact's forces and energy are those of its last add_contact_forces, which must have been
+/// at these positions. fracture may be null. A distributed run takes it over gathered arrays.
+double ledger_elastic_energy(const Lattice& lat, bool triangle_energy, const Fracture* fracture,
+                             const double* fu, const double* fv, const double* fphi,
+                             const double* u, const double* v, const double* phi);
+/// The energy of triangle e that the ledger's fracture and softening terms count for the
+/// stiffness it gives up (undamaged, >= 0): co-rotated with `triangle_energy`, else linear.
+double ledger_triangle_energy(const Lattice& lat, bool triangle_energy, int e, const double* u,
+                              const double* v, const double* phi);
+
 class ExplicitDynamics {
  public:
   /// Takes the lattice's current u, v, phi as the initial state, at rest (set_velocity
@@ -132,6 +146,8 @@ class ExplicitDynamics {
   void step();
 
   double time() const { return time_; }
+  /// Whether the ledger's elastic energy is the triangles' (ledger_elastic_energy).
+  bool triangle_energy() const { return triangle_energy_; }
   long step_count() const { return steps_; }
   double dt() const { return dt_; }
   const TimeStepBound& bound() const { return bound_; }

@@ -1,13 +1,18 @@
 #include "lsma/fracture/fracture.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "lsma/core/error.hpp"
 
 namespace lsma {
 
 Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, const FractureOptions& options)
-    : pass_(lat, mesh, spring_critical_strains(lat, options.strength), options.measure),
+    : Fracture(lat, mesh, spring_critical_strains(lat, options.strength), options) {}
+
+Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, std::vector<double> critical_strain,
+                   const FractureOptions& options)
+    : pass_(lat, mesh, std::move(critical_strain), options.measure),
       contact_on_(options.contact),
       release_(options.release_triangles),
       elements_(lat.elements) {

@@ -51,6 +51,11 @@ class Fracture {
   /// consistent to release. The fracture reads the triangles' blocks from lat.elements
   /// (their broken flags are not kept up to date): the lattice must outlive it.
   Fracture(const Lattice& lat, const TriMesh& mesh, const FractureOptions& options);
+  /// The same with the springs' critical strains given (one per spring of lat) instead of
+  /// drawn from options.strength: a rank's piece of a distributed run takes the whole
+  /// lattice's, cut to its springs (a Weibull strength is drawn per global spring id).
+  Fracture(const Lattice& lat, const TriMesh& mesh, std::vector<double> critical_strain,
+           const FractureOptions& options);
 
   /// Breaks what passes its threshold (see BreakPass), releases the triangles on both sides
   /// of each broken spring, and hands the broken springs to the contact; then raises the

@@ -13,7 +13,10 @@
 
 #include "lsma/core/error.hpp"
 #include "lsma/dynamics/stable_time_step.hpp"
+#include "lsma/fracture/break_log.hpp"
+#include "lsma/fracture/fracture.hpp"
 #include "lsma/io/atomic_file.hpp"
+#include "lsma/mapping/element_blocks.hpp"
 #include "lsma/output/vtu_writer.hpp"
 #include "lsma/parallel/halo_exchange.hpp"
 #include "lsma/parallel/local_lattice.hpp"
@@ -41,7 +44,19 @@ std::string not_yet(const std::string& what) {
 // What the distributed step does not do yet, refused before any work (alike on every rank).
 void refuse_unsupported(const Problem& p, const RunOutput& output) {
   const Deck& d = p.deck;
-  if (d.fracture) throw InputError(d.fracture->pos, not_yet("[fracture]"));
+  if (d.fracture) {
+    // Softening reads the ghosts' velocities (rate laws) and damages triangles step by step;
+    // cst's principal measure reads both triangles of a spring, which a rank lacks at the
+    // springs between two of its ghosts.
+    for (const Material& m : p.fe.region_material)
+      if (softening_law(m, d.plane).softens())
+        throw InputError(d.fracture->pos, "material '" + m.name + "': " +
+                                              not_yet("softening (tensile_strength "
+                                                      "and fracture_energy)"));
+    if (d.fracture->measure == StrainMeasure::principal && d.model == ElementModel::cst)
+      throw InputError(d.fracture->pos, "key 'fracture.measure': " +
+                                            not_yet("the principal measure of element \"cst\""));
+  }
   if (!d.walls.empty()) throw InputError(d.walls.front().pos, not_yet("[[wall]]"));
   if (d.analysis.dynamic.mass_damping > 0)
     throw InputError(d.analysis.dynamic.mass_damping_pos,
@@ -113,12 +128,23 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   }
   const long total = dynamic_step_count(an, dt);
 
-  // The partition (the same on every rank) and this rank's piece.
+  // The partition (the same on every rank) and this rank's piece. With fracture the whole
+  // lattice carries its triangles' blocks (as in one process), and the piece holds the
+  // springs between two ghosts along its triangles too (docs/parallel.md, "Fracture").
+  const bool fractures = p.deck.fracture.has_value();
+  FractureOptions fracture_opts;
+  std::vector<double> critical;  // per spring of the whole lattice
+  if (fractures) {
+    add_element_blocks(p.mesh, p.fe, p.lattice);
+    fracture_opts = fracture_options(p);
+    critical = spring_critical_strains(p.lattice, fracture_opts.strength);
+  }
   const auto& sp = p.lattice.springs;
   const std::vector<int> part = partition_points(point_graph(n, sp.i, sp.j), ranks);
   const RankPart mine =
       rank_part(point_graph(n, sp.i, sp.j, p.mesh.tri), sp.i, sp.j, p.mesh.tri, part, ranks, rank);
-  Lattice lat = local_lattice(p.lattice, mine);
+  const std::vector<int> springs = local_springs(mine, fractures);
+  Lattice lat = local_lattice(p.lattice, mine, springs);
   std::vector<TimedLoad> loads = local_loads(p.timed_loads, mine);
   std::vector<PrescribedMotion> motions = local_motions(p.motions, mine);
   const int n_local = lat.n_nodes();
@@ -133,6 +159,22 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   options.dt_safety = 0;
   options.after_positions = [&] { halo.exchange(positions); };
   options.work_terms = &terms;
+  // Fracture: the unchanged Fracture on the local lattice, with the whole lattice's critical
+  // strains at its springs. Each spring it holds has exact end positions after the exchange,
+  // so it breaks where and when the whole lattice's does, and it releases the same triangles
+  // at the owned points, in the same order: their forces keep the one-process bits. Rank 0
+  // keeps the whole lattice's Fracture too (the shadow), stepped only in the steps where
+  // something broke, on the gathered positions: the break log, the triangles' weights, the
+  // contacts and the fracture dissipation of one process, for the outputs.
+  std::optional<Fracture> fracture, shadow;
+  if (fractures) {
+    fracture.emplace(lat, local_mesh(p.mesh, mine), local_spring_values(critical, springs),
+                     fracture_opts);
+    options.fracture = &*fracture;
+    options.forces = SpringForceModel::node_frame;  // as in one process (run/dynamic_run.cpp)
+    options.frame = NodeFrame::chords;
+    if (root) shadow.emplace(p.lattice, p.mesh, critical, fracture_opts);
+  }
   ExplicitDynamics sim(lat, loads, motions, options);
 
   // The external work's terms: this rank's, by their place in the one-process order (driven
@@ -174,15 +216,26 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     }
   }
   std::vector<double> send, received(root ? static_cast<std::size_t>(n_arrays) * n : 0);
+  std::vector<int> counts_now(ranks), displs_now(ranks, 0);
   // Rank 0's global arrays: u, v, phi in p.lattice.nodes (for the probes, the guard and the
   // frames), the velocities, the internal forces and the reactions here.
   std::array<std::vector<double>, 3> velocity, force, reaction;
   for (auto* a : {&velocity, &force, &reaction})
     for (auto& v : *a) v.assign(root ? n : 0, 0.0);
   std::array<std::vector<double>, 3> local_reactions;
-  auto gather_state = [&] {
+  // The owned values of the first `arrays` of the list below (3: the positions alone).
+  auto gather_state = [&](int arrays) {
+    if (arrays == n_arrays) {
+      displs_now = value_displs;
+      counts_now = value_counts;
+    } else if (root) {
+      for (int q = 0; q < ranks; ++q) {
+        counts_now[q] = arrays * static_cast<int>(owned_of[q].size());
+        displs_now[q] = q > 0 ? displs_now[q - 1] + counts_now[q - 1] : 0;
+      }
+    }
     send.clear();
-    std::array<const double*, 12> arrays = {lat.nodes.u.data(),
+    std::array<const double*, 12> values = {lat.nodes.u.data(),
                                             lat.nodes.v.data(),
                                             lat.nodes.phi.data(),
                                             sim.velocity(0).data(),
@@ -194,14 +247,14 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                                             nullptr,
                                             nullptr,
                                             nullptr};
-    if (read_forces) {
+    if (read_forces && arrays == n_arrays) {
       sim.reactions(local_reactions);
-      for (int k = 0; k < 3; ++k) arrays[9 + k] = local_reactions[k].data();
+      for (int k = 0; k < 3; ++k) values[9 + k] = local_reactions[k].data();
     }
-    for (int c = 0; c < n_arrays; ++c)
-      for (int l : owned_local) send.push_back(arrays[c][l]);
+    for (int c = 0; c < arrays; ++c)
+      for (int l : owned_local) send.push_back(values[c][l]);
     MPI_Gatherv(send.data(), static_cast<int>(send.size()), MPI_DOUBLE, received.data(),
-                value_counts.data(), value_displs.data(), MPI_DOUBLE, 0, comm);
+                counts_now.data(), displs_now.data(), MPI_DOUBLE, 0, comm);
     if (!root) return;
     auto& nodes = p.lattice.nodes;
     std::array<double*, 12> global = {nodes.u.data(),     nodes.v.data(),     nodes.phi.data(),
@@ -209,8 +262,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                                       force[0].data(),    force[1].data(),    force[2].data(),
                                       reaction[0].data(), reaction[1].data(), reaction[2].data()};
     for (int q = 0; q < ranks; ++q) {
-      const double* in = received.data() + value_displs[q];
-      for (int c = 0; c < n_arrays; ++c)
+      const double* in = received.data() + displs_now[q];
+      for (int c = 0; c < arrays; ++c)
         for (int a : owned_of[q]) global[c][a] = *in++;
     }
   };
@@ -256,7 +309,12 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   const bool series = files && out.vtu && out.vtu_interval > 0;
   const fs::path dir = output.dir;
   RigidWalls walls;  // none (refused above)
-  std::optional<StreamedFile> csv;
+  std::optional<StreamedFile> csv, breaks_csv;
+  std::size_t breaks_written = 0;  // shadow log entries in breaks.csv
+  double fracture_dissipation = 0;
+  std::array<std::vector<double>, 2> scratch;  // rank 0: what the contact's forces go into
+  if (root && fractures) scratch.fill(std::vector<double>(n, 0.0));
+  long broken = 0;  // springs broken by their strain, on every rank alike
   std::optional<RunGuard> guard;
   FrameTriangles frame_tris;
   std::vector<long> frame_steps;
@@ -273,6 +331,10 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       prepare_output_dir(output.dir, output.mode);
       csv.emplace((dir / "timeseries.csv").string());
       csv->add(time_series_header(p.deck.probes));
+      if (fractures) {
+        breaks_csv.emplace((dir / "breaks.csv").string());
+        breaks_csv->add(break_log_csv({}));
+      }
       if (series) fs::create_directories(dir / "frames");
       if (out.vtu) frame_tris = frame_triangles(p);
     }
@@ -289,8 +351,15 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                          velocity[1].data(), velocity[2].data());
     e.kinetic_translational = kinetic[0];
     e.kinetic_rotational = kinetic[1];
-    e.elastic = linear_elastic_energy(n, nd, force[0].data(), force[1].data(), force[2].data(),
+    // The contact's forces and energy at these positions, which the linear springs' formula
+    // reads (the gathered forces include them).
+    if (fractures && !sim.triangle_energy() && shadow->contact().size() > 0)
+      shadow->add_contact_forces(p.lattice, nodes.u.data(), nodes.v.data(), scratch[0].data(),
+                                 scratch[1].data());
+    e.elastic = ledger_elastic_energy(p.lattice, sim.triangle_energy(), shadow ? &*shadow : nullptr,
+                                      force[0].data(), force[1].data(), force[2].data(),
                                       nodes.u.data(), nodes.v.data(), nodes.phi.data());
+    e.fracture_dissipation = fracture_dissipation;
     e.external_work = external_work;
     e.initial_total = initial_total;
     return e;
@@ -312,8 +381,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                          .vu = velocity[0].data(),
                          .vv = velocity[1].data(),
                          .vphi = velocity[2].data(),
-                         .corotated = false,
-                         .triangle_weight = nullptr};
+                         .corotated = fractures,
+                         .triangle_weight = fractures ? &shadow->triangle_weights() : nullptr};
     write_file_atomically((dir / triangles).string(),
                           lattice_vtu(f, out.vtu_format, out.vtu_precision));
     write_file_atomically((dir / springs).string(),
@@ -327,8 +396,48 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     r.probes = probe_values;
     r.frames = static_cast<long>(frame_steps.size());
     r.seconds = seconds_since(t_start);
-    write_file_atomically((dir / "summary.json").string(),
-                          run_summary(p, r, sim, nullptr, walls, ranks).dump(2) + "\n");
+    write_file_atomically(
+        (dir / "summary.json").string(),
+        run_summary(p, r, sim, shadow ? &*shadow : nullptr, walls, ranks).dump(2) + "\n");
+  };
+  // breaks.csv up to date with the shadow's log (rank 0).
+  auto flush_breaks = [&] {
+    if (!breaks_csv) return;
+    const auto& log = shadow->log();
+    const std::vector<BreakEvent> fresh(log.begin() + static_cast<std::ptrdiff_t>(breaks_written),
+                                        log.end());
+    if (!fresh.empty()) {
+      const std::string text = break_log_csv(fresh);
+      breaks_csv->add(std::string_view(text).substr(text.find('\n') + 1));  // no header
+    }
+    breaks_written = log.size();
+    breaks_csv->flush();
+  };
+  // A step in which `count` springs broke by their strain (on some rank): rank 0 runs the
+  // whole lattice's pass on the gathered positions, as ExplicitDynamics::step runs it, and
+  // adds the released triangles' energy to the fracture term in their order. Returns the
+  // first break_in rule a new log entry falls in (-1: none).
+  auto break_step = [&](int count) {
+    const auto& nodes = p.lattice.nodes;
+    const std::size_t first = shadow->log().size();
+    shadow->break_pass(p.lattice, nodes.u.data(), nodes.v.data(), nodes.phi.data(), sim.time(),
+                       sim.step_count());
+    LSMA_REQUIRE(shadow->last_broken() == count,
+                 "distributed run: the ranks broke " + std::to_string(count) +
+                     " springs, the whole lattice " + std::to_string(shadow->last_broken()));
+    for (const auto& [e, weight] : shadow->last_released())
+      fracture_dissipation +=
+          weight * ledger_triangle_energy(p.lattice, sim.triangle_energy(), e, nodes.u.data(),
+                                          nodes.v.data(), nodes.phi.data());
+    const auto& log = shadow->log();
+    for (std::size_t s = 0; s < stops.size(); ++s) {
+      if (stops[s].criterion != StopCriterion::break_in) continue;
+      const auto& b = p.stop_boxes[s];
+      for (std::size_t k = first; k < log.size(); ++k)
+        if (log[k].x >= b[0] && log[k].x <= b[2] && log[k].y >= b[1] && log[k].y <= b[3])
+          return static_cast<int>(s);
+    }
+    return -1;
   };
   // A row of timeseries.csv (rank 0): the ledger's checks, the guard, the probe rules. Returns
   // the first probe rule that holds (-1: none).
@@ -349,6 +458,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       csv->add(time_series_row(step, energy, probe_values));
       csv->flush();
     }
+    flush_breaks();
     int rule = -1;
     for (std::size_t s = 0; s < stops.size(); ++s) {
       if (stops[s].criterion != StopCriterion::probe_peak) continue;
@@ -383,6 +493,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
         if (files) {
           try {
             if (csv) csv->flush();
+            flush_breaks();
             summary();
           } catch (...) {  // the first error is the one to report
           }
@@ -394,7 +505,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
 
   const auto t_loop = std::chrono::steady_clock::now();
   auto t_report = t_loop;
-  gather_state();
+  gather_state(n_arrays);
   on_root([&] {
     row(0);
     if (series) frame(0);
@@ -402,19 +513,37 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     return 0;
   });
   long k = 0, last_row = 0;
+  std::size_t seen = 0;  // entries of the local fracture's log counted
   for (bool last = total == 0; !last;) {
     sim.step();
     ++k;
-    // The rules every rank decides alike (no fracture: no break counts).
+    // Breaks: each rank counts those it decides (the springs whose node i it owns), and in a
+    // step where the ranks' sum is > 0 rank 0 steps the shadow on the gathered positions.
+    int break_rule = -1;
+    if (fractures) {
+      int decided = 0, count = 0;
+      for (const auto& log = fracture->log(); seen < log.size(); ++seen)
+        if (log[seen].mode != BreakMode::released && part[sp.i[springs[log[seen].spring]]] == rank)
+          ++decided;
+      MPI_Allreduce(&decided, &count, 1, MPI_INT, MPI_SUM, comm);
+      if (count > 0) {
+        broken += count;
+        gather_state(3);
+        break_rule = on_root([&] { return break_step(count); });
+      }
+    }
+    // The rules every rank decides alike, and rank 0's break_in rules: the first that holds.
     int rule = -1;
     for (std::size_t s = 0; s < stops.size() && rule < 0; ++s)
-      if ((stops[s].criterion == StopCriterion::broken_at_least && 0 >= stops[s].broken_at_least) ||
+      if (static_cast<int>(s) == break_rule ||
+          (stops[s].criterion == StopCriterion::broken_at_least &&
+           broken >= stops[s].broken_at_least) ||
           (stops[s].criterion == StopCriterion::at_time &&
            k >= static_cast<long>(std::ceil(stops[s].at_time / dt - 1e-9))))
         rule = static_cast<int>(s);
     const bool is_row = k % out.csv_interval == 0 || rule >= 0 || k == total;
     const bool is_frame_step = series && k % out.vtu_interval == 0;
-    if (is_row || is_frame_step) gather_state();
+    if (is_row || is_frame_step) gather_state(n_arrays);
     if (is_row) {
       gather_work(k - last_row);
       last_row = k;
@@ -431,7 +560,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     if (root && progress && (seconds_since(t_report) > 0.5 || last)) {
       t_report = std::chrono::steady_clock::now();
       const double rate = k / std::max(1e-9, seconds_since(t_loop));
-      progress({k, total, rate, (total - k) / std::max(rate, 1e-9), -1, balance_ratio, last});
+      progress({k, total, rate, (total - k) / std::max(rate, 1e-9), fractures ? broken : -1,
+                balance_ratio, last});
     }
   }
   p.times.solve = seconds_since(t_loop);
@@ -444,6 +574,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     r.probes = probe_values;
     r.frames = static_cast<long>(frame_steps.size());
     r.seconds = seconds_since(t_start);
+    if (shadow) r.breaks = shadow->log();
     if (files) {
       if (out.vtu && !series) write_state("lattice.vtu", "springs.vtu");
       summary();

@@ -19,10 +19,19 @@
 // loaded DOFs. Rank 0 alone writes the files; its verdict at each row (go on, a stop rule
 // holds, a failure) goes to every rank, so that all stop at the same step.
 //
+// Fracture (docs/parallel.md, "Fracture as it runs"): each rank runs the unchanged Fracture on
+// its local lattice, which holds also the springs between two of its ghosts along its
+// triangles, with the whole lattice's critical strains: every spring it holds breaks when the
+// whole lattice's does, and its owned points' forces keep their bits. In a step where some
+// rank broke a spring it decides (node i owned; one MPI_Allreduce of the count per step), the
+// positions are gathered and rank 0 steps the whole lattice's Fracture on them: breaks.csv,
+// the triangles' weights, the contact and the fracture dissipation of one process.
+//
 // Not distributed yet (issue 17, work in progress), refused with an InputError at the deck's
-// table: [fracture], [[wall]]s, mass damping, checkpoints (output.checkpoint_interval) and
-// --resume. The halo exchange runs whole before the forces (no overlap with the interior
-// forces yet). SIGINT/SIGTERM end the job through mpirun, without a checkpoint.
+// table: softening materials, cst's principal measure, [[wall]]s, mass damping, checkpoints
+// (output.checkpoint_interval) and --resume. The halo exchange runs whole before the forces
+// (no overlap with the interior forces yet). SIGINT/SIGTERM end the job through mpirun,
+// without a checkpoint.
 #pragma once
 
 #include "lsma/run/dynamic_run.hpp"

@@ -1,5 +1,9 @@
 #include "lsma/parallel/local_lattice.hpp"
 
+#include <algorithm>
+#include <array>
+#include <iterator>
+
 #include "lsma/core/error.hpp"
 
 namespace lsma {
@@ -15,10 +19,17 @@ std::vector<int> owned_index(const RankPart& part, int n) {
 
 }  // namespace
 
-Lattice local_lattice(const Lattice& global, const RankPart& part) {
-  LSMA_REQUIRE(global.elements.empty(),
-               "local_lattice: the triangles' blocks are not cut (no fracture or element "
-               "co-rotation in a distributed run yet)");
+std::vector<int> local_springs(const RankPart& part, bool ghost_edges) {
+  if (!ghost_edges) return part.springs;
+  std::vector<int> out;
+  out.reserve(part.springs.size() + part.ghost_edge_springs.size());
+  std::merge(part.springs.begin(), part.springs.end(), part.ghost_edge_springs.begin(),
+             part.ghost_edge_springs.end(), std::back_inserter(out));
+  return out;
+}
+
+Lattice local_lattice(const Lattice& global, const RankPart& part,
+                      const std::vector<int>& springs) {
   Lattice lat;
   const auto& gn = global.nodes;
   const int n = static_cast<int>(part.local.size());
@@ -37,12 +48,12 @@ Lattice local_lattice(const Lattice& global, const RankPart& part) {
     lat.nodes.fixed[l] = gn.fixed[a];
   }
   const auto& gs = global.springs;
-  const int m = static_cast<int>(part.springs.size());
+  const int m = static_cast<int>(springs.size());
   lat.springs.resize(m);
   const bool weights = !gs.frame_weight.empty();
   if (weights) lat.springs.frame_weight.assign(m, 0.0);
   for (int l = 0; l < m; ++l) {
-    const int s = part.springs[l];
+    const int s = springs[l];
     lat.springs.i[l] = local[gs.i[s]];
     lat.springs.j[l] = local[gs.j[s]];
     LSMA_REQUIRE(lat.springs.i[l] >= 0 && lat.springs.j[l] >= 0,
@@ -61,6 +72,34 @@ Lattice local_lattice(const Lattice& global, const RankPart& part) {
   lat.edge_moment_factor = global.edge_moment_factor;
   lat.springs_from_triangles = global.springs_from_triangles;
   lat.build_adjacency();
+
+  // The triangles with an owned corner, with their blocks, in increasing global id.
+  const ElementBlocks& ge = global.elements;
+  if (!ge.empty()) {
+    ElementBlocks& le = lat.elements;
+    le.phi_offsets = ge.phi_offsets;
+    auto local_spring = [&](int s) {
+      const auto it = std::lower_bound(springs.begin(), springs.end(), s);
+      LSMA_REQUIRE(it != springs.end() && *it == s,
+                   "local_lattice: a spring of a local triangle is not in the local lattice");
+      return static_cast<int>(it - springs.begin());
+    };
+    for (int e : part.triangles) {
+      std::array<int, 3> t{}, sp{};
+      for (int k = 0; k < 3; ++k) {
+        t[k] = local[ge.tri[e][k]];
+        LSMA_REQUIRE(t[k] >= 0, "local_lattice: a corner of a local triangle is not local");
+        sp[k] = local_spring(ge.spring[e][k]);
+      }
+      le.tri.push_back(t);
+      le.spring.push_back(sp);
+      le.block.insert(le.block.end(), ge.block.begin() + 54 * static_cast<std::ptrdiff_t>(e),
+                      ge.block.begin() + 54 * static_cast<std::ptrdiff_t>(e + 1));
+      if (!ge.broken.empty())
+        le.broken.insert(le.broken.end(), ge.broken.begin() + 3 * static_cast<std::ptrdiff_t>(e),
+                         ge.broken.begin() + 3 * static_cast<std::ptrdiff_t>(e + 1));
+    }
+  }
   return lat;
 }
 
@@ -84,10 +123,11 @@ TriMesh local_mesh(const TriMesh& global, const RankPart& part) {
   return mesh;
 }
 
-std::vector<double> local_spring_values(const std::vector<double>& global, const RankPart& part) {
+std::vector<double> local_spring_values(const std::vector<double>& global,
+                                        const std::vector<int>& springs) {
   std::vector<double> out;
-  out.reserve(part.springs.size());
-  for (int s : part.springs) out.push_back(global[s]);
+  out.reserve(springs.size());
+  for (int s : springs) out.push_back(global[s]);
   return out;
 }
 

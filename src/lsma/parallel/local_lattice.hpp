@@ -17,11 +17,22 @@
 
 namespace lsma {
 
+/// The springs a local lattice holds, in increasing global id: part.springs, and for a run
+/// with fracture (`ghost_edges`) part.ghost_edge_springs too. With them every triangle with an
+/// owned corner has its three springs in the local lattice, so the unchanged Fracture on it
+/// releases what the whole lattice's releases there (docs/parallel.md, "Fracture").
+std::vector<int> local_springs(const RankPart& part, bool ghost_edges);
+
 /// The local lattice: every node array of `global` at part.local, every spring array at
-/// part.springs (ends renumbered), the model's flags, and the adjacency built. The triangles'
-/// blocks (lattice.elements) are not cut: InternalError if `global` has them (fracture and
-/// element co-rotation do not run distributed yet).
-Lattice local_lattice(const Lattice& global, const RankPart& part);
+/// `springs` (local_springs; ends renumbered), the model's flags, and the adjacency built.
+/// The triangles' blocks (lattice.elements), where `global` has them, are cut to
+/// part.triangles in their order, corners and springs renumbered: InternalError if a spring
+/// of such a triangle is not among `springs`.
+Lattice local_lattice(const Lattice& global, const RankPart& part, const std::vector<int>& springs);
+/// The lattice of part.springs (an elastic run).
+inline Lattice local_lattice(const Lattice& global, const RankPart& part) {
+  return local_lattice(global, part, part.springs);
+}
 
 /// The mesh of the local lattice: its points (part.local) and the triangles with an owned
 /// corner (part.triangles, in increasing global id), corners renumbered, with their regions.
@@ -32,7 +43,12 @@ Lattice local_lattice(const Lattice& global, const RankPart& part);
 TriMesh local_mesh(const TriMesh& global, const RankPart& part);
 
 /// A per-spring array of the whole lattice (critical strains, ...) at the local springs.
-std::vector<double> local_spring_values(const std::vector<double>& global, const RankPart& part);
+std::vector<double> local_spring_values(const std::vector<double>& global,
+                                        const std::vector<int>& springs);
+inline std::vector<double> local_spring_values(const std::vector<double>& global,
+                                               const RankPart& part) {
+  return local_spring_values(global, part.springs);
+}
 
 /// The loads of the owned points, in local numbering: each load keeps its time function and
 /// its entries at owned points, in their order (a load with none stays, empty).

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 
 #include "lsma/core/error.hpp"
 
@@ -116,12 +117,26 @@ RankPart rank_part(const PointGraph& needs, std::span<const int> spring_i,
     (own_i && own_j ? r.interior_springs : r.cut_springs).push_back(id);
     if (own_i) r.decided_springs.push_back(id);
   }
+  std::vector<std::pair<int, int>> ghost_edges;  // (lower, higher) end
   for (std::size_t e = 0; e < triangles.size(); ++e) {
     const auto& t = triangles[e];
     if (part[t[0]] != rank && part[t[1]] != rank && part[t[2]] != rank) continue;
     r.triangles.push_back(static_cast<int>(e));
     if (part[std::min({t[0], t[1], t[2]})] == rank)
       r.decided_triangles.push_back(static_cast<int>(e));
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (part[a] != rank && part[b] != rank)
+        ghost_edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  }
+  std::sort(ghost_edges.begin(), ghost_edges.end());
+  for (std::size_t s = 0; s < spring_i.size() && !ghost_edges.empty(); ++s) {
+    const int a = spring_i[s], b = spring_j[s];
+    if (part[a] == rank || part[b] == rank) continue;
+    if (std::binary_search(ghost_edges.begin(), ghost_edges.end(),
+                           std::pair<int, int>(std::min(a, b), std::max(a, b))))
+      r.ghost_edge_springs.push_back(static_cast<int>(s));
   }
   return r;
 }

@@ -68,6 +68,10 @@ struct RankPart {
   std::vector<int> decided_springs;    // springs whose node i this rank owns
   std::vector<int> triangles;          // triangles with an owned corner
   std::vector<int> decided_triangles;  // triangles whose lowest corner this rank owns
+  // Springs joining two ghosts along an edge of a triangle with an owned corner. They act on
+  // ghosts only, but a fracture run holds them too: their break releases such a triangle,
+  // whose blocks are in springs with an owned end (docs/parallel.md, "Fracture").
+  std::vector<int> ghost_edge_springs;
   std::vector<NeighbourRank>
       neighbours;  // increasing rank, only those with something to send or receive
 

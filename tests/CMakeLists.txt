@@ -168,6 +168,10 @@ if(LSMA_MPI)
   # A distributed run against one process, byte for byte (parallel/distributed_run.cmake):
   # test parallel.NAME runs DECK on NP ranks with the --set options SETS; REFUSE lists the
   # refusals to check, MIN_BREAKS the fewest springs its breaks.csv must list.
+  set(vtk_python)
+  if(LSMA_PYTHON3 AND lsma_python_vtk EQUAL 0)
+    set(vtk_python ${LSMA_PYTHON3})
+  endif()
   function(lsma_distributed_test name np deck)
     cmake_parse_arguments(arg "" "MIN_BREAKS" "SETS;REFUSE" ${ARGN})
     set(min_breaks)
@@ -176,7 +180,7 @@ if(LSMA_MPI)
     endif()
     add_test(NAME parallel.${name}
              COMMAND ${CMAKE_COMMAND} -DLSMA=$<TARGET_FILE:lsma> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
-                     -DNP=${np} -DDECK=${deck} ${min_breaks}
+                     -DNP=${np} -DDECK=${deck} ${min_breaks} -DPYTHON=${vtk_python}
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_${name}
                      "-DSETS=${arg_SETS}" "-DREFUSE=${arg_REFUSE}"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
@@ -212,7 +216,7 @@ if(LSMA_MPI)
   lsma_distributed_test(ct_cst_weibull_np3 3 ${ct_deck} MIN_BREAKS 50
                         SETS "model.element=\"cst\"" "fracture.weibull_modulus=5")
   lsma_distributed_test(ct_principal_np2 2 ${ct_deck} MIN_BREAKS 50
-                        SETS "fracture.measure=\"principal\"")
+                        SETS "fracture.measure=\"principal\"" "output.vtu_interval=0")
   # The P-wave deck: a tabulated displacement history drives one end (the work of driven DOFs
   # on every rank), a row every step, a strip cut across by every partition.
   lsma_distributed_test(wave_p_np3 3 ${PROJECT_SOURCE_DIR}/examples/waves/wave_p.toml

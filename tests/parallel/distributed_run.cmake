@@ -1,15 +1,16 @@
 # The distributed run against one process (docs/parallel.md, deliverable 2 of issue 17): runs
 # DECK once as one process and once under `mpirun -np NP`, both with the --set options SETS
-# (a ;-list), and fails unless timeseries.csv, breaks.csv, every frame (frames/*.vtu, the
-# .pvd indexes) and the final lattice.vtu / springs.vtu are the same bytes, so are
+# (a ;-list), and fails unless timeseries.csv and breaks.csv are the same bytes, so are
 # summary.json's final energies, probes and fracture counts, summary.json records "ranks" 1
 # and NP, and the series has more than its row of step 0 (so that a run that stops at once
-# cannot pass). With MIN_BREAKS, one process's breaks.csv must list at least that many
+# cannot pass). The frames, in pieces under mpirun (a .pvtu per frame), are read back with VTK
+# by compare_pieces.py (PYTHON: a python3 with vtk9 and numpy), which fails unless they hold
+# one process's cells once each and its values exactly. With MIN_BREAKS, one process's breaks.csv must list at least that many
 # springs (so that a fracture run that breaks nothing cannot pass). Then every refusal of the
 # distributed run (REFUSE: a ;-list of "set-option|...|text of the message") must exit 2 with
 # its message and write nothing.
 # cmake -DLSMA=... -DMPIEXEC=... -DNP=... -DDECK=... -DOUT=... -DSETS=... -DREFUSE=...
-#       [-DMIN_BREAKS=...] -P this
+#       [-DMIN_BREAKS=...] -DPYTHON=... -P this
 foreach(v LSMA MPIEXEC NP DECK OUT)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "distributed_run.cmake: -D${v}= missing")
@@ -34,8 +35,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "mpirun -np ${NP}: exit ${rc}: ${err}")
 endif()
 
-file(GLOB frames RELATIVE ${OUT}/one ${OUT}/one/frames/*.vtu ${OUT}/one/*.pvd)
-foreach(f timeseries.csv breaks.csv lattice.vtu springs.vtu ${frames})
+foreach(f timeseries.csv breaks.csv)
   if(EXISTS ${OUT}/one/${f} OR EXISTS ${OUT}/np${NP}/${f})
     execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/one/${f} ${OUT}/np${NP}/${f}
                     RESULT_VARIABLE same)
@@ -44,6 +44,16 @@ foreach(f timeseries.csv breaks.csv lattice.vtu springs.vtu ${frames})
     endif()
   endif()
 endforeach()
+if(NOT PYTHON)
+  message(STATUS "the frames are not compared: no python3 with vtk9 and numpy")
+elseif(EXISTS ${OUT}/one/lattice.pvd OR EXISTS ${OUT}/one/lattice.vtu)
+  execute_process(COMMAND ${PYTHON} ${CMAKE_CURRENT_LIST_DIR}/compare_pieces.py ${OUT}/one
+                          ${OUT}/np${NP}
+                  RESULT_VARIABLE same OUTPUT_VARIABLE report ERROR_VARIABLE report)
+  if(NOT same EQUAL 0)
+    message(FATAL_ERROR "the frames: mpirun -np ${NP} differs from one process:\n${report}")
+  endif()
+endif()
 file(STRINGS ${OUT}/one/timeseries.csv rows)
 list(LENGTH rows n_rows)
 if(n_rows LESS 3)

@@ -75,7 +75,7 @@ std::string lattice_vtu(const LatticeFrame& fr, VtuFormat format, VtuPrecision p
     f.array("velocity", 3, vel.data(), vel.size());
     f.array("angular_velocity", 1, fr.vphi, n);
   }
-  f.array("damage_fraction", 1, tf.point_damage.data(), n);
+  f.array("damage_fraction", 1, fr.point_damage ? fr.point_damage : tf.point_damage.data(), n);
   f.array("mass", 1, nd.mass.data(), n);
   f.xml() += "</PointData>\n<CellData Tensors=\"stress\" Scalars=\"damage\">\n";
   f.array("strain", 9, tf.strain.data(), tf.strain.size());
@@ -87,14 +87,15 @@ std::string lattice_vtu(const LatticeFrame& fr, VtuFormat format, VtuPrecision p
 }
 
 std::string springs_vtu(const Lattice& lat, const double* u, const double* v, const double* phi,
-                        VtuFormat format, VtuPrecision precision) {
-  const int n = lat.n_nodes(), m = lat.n_springs();
+                        VtuFormat format, VtuPrecision precision, const std::vector<int>* cells) {
+  const int n = lat.n_nodes(), m = cells ? static_cast<int>(cells->size()) : lat.n_springs();
   const auto& sp = lat.springs;
+  auto spring = [&](int c) { return cells ? (*cells)[c] : c; };
   VtkXmlFile f(format, "UnstructuredGrid", precision);
   std::vector<std::int32_t> conn(2 * static_cast<std::size_t>(m));
-  for (int s = 0; s < m; ++s) {
-    conn[2 * s] = sp.i[s];
-    conn[2 * s + 1] = sp.j[s];
+  for (int c = 0; c < m; ++c) {
+    conn[2 * c] = sp.i[spring(c)];
+    conn[2 * c + 1] = sp.j[spring(c)];
   }
   points_and_cells(f, lat.nodes, conn, 2, vtk_line);
   f.xml() += "<PointData Vectors=\"displacement\" Scalars=\"rotation\">\n";
@@ -103,24 +104,75 @@ std::string springs_vtu(const Lattice& lat, const double* u, const double* v, co
   f.array("rotation", 1, phi, n);
   f.xml() += "</PointData>\n<CellData Scalars=\"normal_strain\">\n";
   const SpringMeasures sm = spring_measures(lat, u, v, phi);
-  f.array("normal_strain", 1, sm.normal_strain.data(), m);
-  f.array("shear_strain", 1, sm.shear_strain.data(), m);
-  f.array("normal_force", 1, sm.normal_force.data(), m);
-  f.array("shear_force", 1, sm.shear_force.data(), m);
-  f.array("moment_i", 1, sm.moment_i.data(), m);
+  auto shown = [&](const std::vector<double>& all) {
+    if (!cells) return all;
+    std::vector<double> out(m);
+    for (int c = 0; c < m; ++c) out[c] = all[spring(c)];
+    return out;
+  };
+  f.array("normal_strain", 1, shown(sm.normal_strain).data(), m);
+  f.array("shear_strain", 1, shown(sm.shear_strain).data(), m);
+  f.array("normal_force", 1, shown(sm.normal_force).data(), m);
+  f.array("shear_force", 1, shown(sm.shear_force).data(), m);
+  f.array("moment_i", 1, shown(sm.moment_i).data(), m);
   std::vector<double> broken(m);
-  for (int s = 0; s < m; ++s) broken[s] = sp.state[s] == SpringState::broken ? 1.0 : 0.0;
+  for (int c = 0; c < m; ++c) broken[c] = sp.state[spring(c)] == SpringState::broken ? 1.0 : 0.0;
   f.array("broken", 1, broken.data(), m);
   // The share of its stiffness a spring has lost: 1 broken, 1 - (mean 1 - omega of its
   // triangles) where they soften (fracture/softening.hpp), else 0.
   std::vector<double> damage(broken);
   if (!sp.frame_weight.empty())
-    for (int s = 0; s < m; ++s)
-      if (!broken[s]) damage[s] = 1.0 - sp.frame_weight[s];
+    for (int c = 0; c < m; ++c)
+      if (!broken[c]) damage[c] = 1.0 - sp.frame_weight[spring(c)];
   f.array("damage", 1, damage.data(), m);
   f.xml() += "</CellData>\n";
   close_piece(f);
   return f.finish();
+}
+
+namespace {
+// The declarations of the arrays in `section` (<PointData ...> ... </PointData>) of a piece,
+// as the .pvtu declares them: <PDataArray type, Name, NumberOfComponents/>, the section's own
+// attributes (Vectors=, Scalars=, ...) kept.
+std::string declared_arrays(const std::string& piece, const std::string& section) {
+  const std::size_t open = piece.find("<" + section);
+  LSMA_REQUIRE(open != std::string::npos, "pvtu_index: the piece has no " + section);
+  const std::size_t open_end = piece.find('>', open), close = piece.find("</" + section, open);
+  std::string out = "<P" + piece.substr(open + 1, open_end - open) + "\n";
+  for (std::size_t at = piece.find("<DataArray", open_end); at < close;
+       at = piece.find("<DataArray", at + 1)) {
+    const std::size_t end = piece.find('>', at);
+    std::string decl;
+    for (const char* key : {"type", "Name", "NumberOfComponents"}) {
+      const std::string k = std::string(" ") + key + "=\"";
+      const std::size_t p = piece.find(k, at);
+      if (p == std::string::npos || p > end) continue;
+      const std::size_t q = piece.find('"', p + k.size());
+      decl += piece.substr(p, q + 1 - p);
+    }
+    out += "<PDataArray" + decl + "/>\n";
+  }
+  return out + "</P" + section + ">\n";
+}
+}  // namespace
+
+std::string pvtu_index(const std::string& piece, const std::vector<std::string>& piece_files) {
+  std::string out =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PUnstructuredGrid "
+      "GhostLevel=\"0\">\n";
+  out += declared_arrays(piece, "PointData");
+  out += declared_arrays(piece, "CellData");
+  // The points' type, from the piece's <Points> array.
+  const std::size_t points = piece.find("<Points>");
+  const std::size_t type = piece.find(" type=\"", points);
+  LSMA_REQUIRE(points != std::string::npos && type != std::string::npos,
+               "pvtu_index: the piece has no points");
+  const std::size_t type_end = piece.find('"', type + 7);
+  out += "<PPoints>\n<PDataArray" + piece.substr(type, type_end + 1 - type) +
+         " NumberOfComponents=\"3\"/>\n</PPoints>\n";
+  for (const std::string& f : piece_files) out += "<Piece Source=\"" + f + "\"/>\n";
+  return out + "</PUnstructuredGrid>\n</VTKFile>\n";
 }
 
 }  // namespace lsma

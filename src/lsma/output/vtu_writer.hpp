@@ -28,13 +28,23 @@ struct LatticeFrame {
   const double *vu = nullptr, *vv = nullptr, *vphi = nullptr;
   bool corotated = false;                                // triangle_fields' frame
   const std::vector<double>* triangle_weight = nullptr;  // 1 - damage per triangle, or null
+  /// The points' damage fraction, where the triangles do not hold all of every point's (a
+  /// rank's piece of a distributed run); null: formed from the triangles.
+  const double* point_damage = nullptr;
 };
 
 /// precision: the binary files' floating-point type (output/vtk_xml.hpp).
 std::string lattice_vtu(const LatticeFrame& frame, VtuFormat format,
                         VtuPrecision precision = VtuPrecision::float32);
 
+/// cells: the springs shown, in this order (null: all of lat's).
 std::string springs_vtu(const Lattice& lat, const double* u, const double* v, const double* phi,
-                        VtuFormat format, VtuPrecision precision = VtuPrecision::float32);
+                        VtuFormat format, VtuPrecision precision = VtuPrecision::float32,
+                        const std::vector<int>* cells = nullptr);
+
+/// The .pvtu of a frame cut into pieces (VTK XML PUnstructuredGrid): the piece files, relative
+/// to the .pvtu, and the declarations of their arrays read off `piece`, the text of one of them
+/// (every piece of a frame has the same arrays).
+std::string pvtu_index(const std::string& piece, const std::vector<std::string>& piece_files);
 
 }  // namespace lsma

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -316,7 +317,31 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   if (root && fractures) scratch.fill(std::vector<double>(n, 0.0));
   long broken = 0;  // springs broken by their strain, on every rank alike
   std::optional<RunGuard> guard;
-  FrameTriangles frame_tris;
+  // The frames' pieces: this rank's triangles (all local ones, for the points' damage; the
+  // decided ones, shown), its decided springs, and scratch for what the ghosts receive.
+  FrameTriangles local_tris, piece_tris;
+  std::vector<int> piece_tri_index, piece_springs;  // into the local triangles, springs
+  std::vector<double> piece_weights;
+  std::array<std::vector<double>, 4> piece_velocity;  // vu, vv, vphi, damage fraction
+  if (files && out.vtu) {
+    const FrameTriangles whole = frame_triangles(p);
+    local_tris.elasticity = piece_tris.elasticity = whole.elasticity;
+    for (std::size_t t = 0; t < mine.triangles.size(); ++t) {
+      const int e = mine.triangles[t];
+      std::array<int, 3> corners{};
+      for (int c = 0; c < 3; ++c) corners[c] = mine.local_index(whole.corners.tri[e][c]);
+      local_tris.corners.tri.push_back(corners);
+      local_tris.region.push_back(whole.region[e]);
+      if (std::binary_search(mine.decided_triangles.begin(), mine.decided_triangles.end(), e)) {
+        piece_tris.corners.tri.push_back(corners);
+        piece_tris.region.push_back(whole.region[e]);
+        piece_tri_index.push_back(static_cast<int>(t));
+      }
+    }
+    piece_weights.assign(piece_tri_index.size(), 1.0);
+    for (std::size_t l = 0; l < springs.size(); ++l)
+      if (part[sp.i[springs[l]]] == rank) piece_springs.push_back(static_cast<int>(l));
+  }
   std::vector<long> frame_steps;
   std::vector<double> frame_times, peak(stops.size(), 0.0);
   std::vector<long> rows_below(stops.size(), 0);
@@ -336,7 +361,6 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
         breaks_csv->add(break_log_csv({}));
       }
       if (series) fs::create_directories(dir / "frames");
-      if (out.vtu) frame_tris = frame_triangles(p);
     }
     return 0;
   });
@@ -371,23 +395,63 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                         nullptr};
     return evaluate_probes(p, &f);
   };
-  auto write_state = [&](const std::string& triangles, const std::string& springs) {
-    const auto& nodes = p.lattice.nodes;
-    const LatticeFrame f{.lattice = &p.lattice,
-                         .triangles = &frame_tris,
+  // Frames in pieces (docs/parallel.md, "Outputs"): each rank writes STEM_pK.vtu with its
+  // local points and the triangles it decides (lowest corner owned), and the springs it decides
+  // (node i owned), so that every triangle and spring is in exactly one piece; rank 0 writes
+  // STEM.pvtu, which lists the pieces. A point on the cut is in several pieces, with the same
+  // values: the ghosts' velocities and damage fractions come from their owners.
+  auto write_pieces = [&](const std::string& lattice_stem, const std::string& springs_stem) {
+    const auto& nodes = lat.nodes;
+    for (int c = 0; c < 3; ++c) piece_velocity[c] = sim.velocity(c);
+    const std::vector<double>* local_weights = fractures ? &fracture->triangle_weights() : nullptr;
+    piece_velocity[3] =
+        triangle_fields(local_tris, nodes, nodes.u.data(), nodes.v.data(), fractures, local_weights)
+            .point_damage;
+    std::array<double*, 4> exchanged{};
+    for (int c = 0; c < 4; ++c) exchanged[c] = piece_velocity[c].data();
+    halo.exchange(exchanged);
+    if (local_weights)
+      for (std::size_t t = 0; t < piece_tri_index.size(); ++t)
+        piece_weights[t] = (*local_weights)[piece_tri_index[t]];
+    const LatticeFrame f{.lattice = &lat,
+                         .triangles = &piece_tris,
                          .u = nodes.u.data(),
                          .v = nodes.v.data(),
                          .phi = nodes.phi.data(),
-                         .vu = velocity[0].data(),
-                         .vv = velocity[1].data(),
-                         .vphi = velocity[2].data(),
+                         .vu = piece_velocity[0].data(),
+                         .vv = piece_velocity[1].data(),
+                         .vphi = piece_velocity[2].data(),
                          .corotated = fractures,
-                         .triangle_weight = fractures ? &shadow->triangle_weights() : nullptr};
-    write_file_atomically((dir / triangles).string(),
-                          lattice_vtu(f, out.vtu_format, out.vtu_precision));
-    write_file_atomically((dir / springs).string(),
-                          springs_vtu(p.lattice, nodes.u.data(), nodes.v.data(), nodes.phi.data(),
-                                      out.vtu_format, out.vtu_precision));
+                         .triangle_weight = local_weights ? &piece_weights : nullptr,
+                         .point_damage = piece_velocity[3].data()};
+    const std::string piece = "_p" + std::to_string(rank) + ".vtu";
+    const std::string lattice_piece = lattice_vtu(f, out.vtu_format, out.vtu_precision);
+    const std::string springs_piece =
+        springs_vtu(lat, nodes.u.data(), nodes.v.data(), nodes.phi.data(), out.vtu_format,
+                    out.vtu_precision, &piece_springs);
+    // A piece that cannot be written is this rank's error alone: it ends the job (the others
+    // would wait at the barrier).
+    try {
+      write_file_atomically((dir / (lattice_stem + piece)).string(), lattice_piece);
+      write_file_atomically((dir / (springs_stem + piece)).string(), springs_piece);
+    } catch (...) {
+      const ErrorReport e = report_error(std::current_exception());
+      std::cerr << "rank " << rank << ": " << e.message << std::endl;
+      MpiSession::abort_all(e.exit_code);
+    }
+    // Every piece is written before rank 0 lists them.
+    MPI_Barrier(comm);
+    if (!root) return;
+    auto pieces_of = [&](const std::string& stem) {
+      std::vector<std::string> files;
+      const std::string name = fs::path(stem).filename().string();
+      for (int q = 0; q < ranks; ++q) files.push_back(name + "_p" + std::to_string(q) + ".vtu");
+      return files;
+    };
+    write_file_atomically((dir / (lattice_stem + ".pvtu")).string(),
+                          pvtu_index(lattice_piece, pieces_of(lattice_stem)));
+    write_file_atomically((dir / (springs_stem + ".pvtu")).string(),
+                          pvtu_index(springs_piece, pieces_of(springs_stem)));
   };
   auto summary = [&] {
     r.steps = sim.step_count();
@@ -469,14 +533,20 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     }
     return rule;
   };
+  // A frame of the series (every rank): the pieces, and on rank 0 the .pvtu files and the
+  // .pvd indexes, which list the .pvtu files.
+  auto stem = [](const std::string& vtu) { return vtu.substr(0, vtu.size() - 4); };
   auto frame = [&](long step) {
-    write_state(frame_name("lattice", step), frame_name("springs", step));
+    write_pieces(stem(frame_name("lattice", step)), stem(frame_name("springs", step)));
     frame_steps.push_back(step);
     frame_times.push_back(sim.time());
+    if (!root) return;
     std::vector<std::pair<double, std::string>> lattice_frames, spring_frames;
     for (std::size_t f = 0; f < frame_steps.size(); ++f) {
-      lattice_frames.emplace_back(frame_times[f], frame_name("lattice", frame_steps[f]));
-      spring_frames.emplace_back(frame_times[f], frame_name("springs", frame_steps[f]));
+      lattice_frames.emplace_back(frame_times[f],
+                                  stem(frame_name("lattice", frame_steps[f])) + ".pvtu");
+      spring_frames.emplace_back(frame_times[f],
+                                 stem(frame_name("springs", frame_steps[f])) + ".pvtu");
     }
     write_file_atomically((dir / "lattice.pvd").string(), pvd_index(lattice_frames));
     write_file_atomically((dir / "springs.pvd").string(), pvd_index(spring_frames));
@@ -506,9 +576,9 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   const auto t_loop = std::chrono::steady_clock::now();
   auto t_report = t_loop;
   gather_state(n_arrays);
+  on_root([&] { return row(0), 0; });
+  if (series) frame(0);
   on_root([&] {
-    row(0);
-    if (series) frame(0);
     if (files) summary();
     return 0;
   });
@@ -542,8 +612,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
            k >= static_cast<long>(std::ceil(stops[s].at_time / dt - 1e-9))))
         rule = static_cast<int>(s);
     const bool is_row = k % out.csv_interval == 0 || rule >= 0 || k == total;
-    const bool is_frame_step = series && k % out.vtu_interval == 0;
-    if (is_row || is_frame_step) gather_state(n_arrays);
+    if (is_row) gather_state(n_arrays);
     if (is_row) {
       gather_work(k - last_row);
       last_row = k;
@@ -556,7 +625,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       r.stopped_by = stops[rule].name;
     }
     last = rule >= 0 || k == total;
-    if (series && (k % out.vtu_interval == 0 || last)) on_root([&] { return frame(k), 0; });
+    if (series && (k % out.vtu_interval == 0 || last)) frame(k);
     if (root && progress && (seconds_since(t_report) > 0.5 || last)) {
       t_report = std::chrono::steady_clock::now();
       const double rate = k / std::max(1e-9, seconds_since(t_loop));
@@ -569,16 +638,14 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   r.reason = r.stopped_by == "end_time" ? "reached end_time" : "stop rule " + r.stopped_by;
   r.steps = k;
   r.end_time = sim.time();
+  if (files && out.vtu && !series) write_pieces("lattice", "springs");
   on_root([&] {
     r.energy = energy;
     r.probes = probe_values;
     r.frames = static_cast<long>(frame_steps.size());
     r.seconds = seconds_since(t_start);
     if (shadow) r.breaks = shadow->log();
-    if (files) {
-      if (out.vtu && !series) write_state("lattice.vtu", "springs.vtu");
-      summary();
-    }
+    if (files) summary();
     return 0;
   });
   return r;

@@ -95,6 +95,28 @@ foreach(run one np${NP})
   endif()
 endforeach()
 
+# summary.json "distributed": every point owned once, and what the ranks send is what they
+# receive.
+file(READ ${OUT}/np${NP}/summary.json json)
+string(JSON nodes GET "${json}" nodes)
+string(JSON n_ranks LENGTH "${json}" distributed per_rank)
+set(owned 0)
+set(sent 0)
+set(received 0)
+math(EXPR last "${n_ranks} - 1")
+foreach(q RANGE ${last})
+  string(JSON o GET "${json}" distributed per_rank ${q} owned_points)
+  string(JSON s GET "${json}" distributed per_rank ${q} sent_bytes_per_step)
+  string(JSON r GET "${json}" distributed per_rank ${q} received_bytes_per_step)
+  math(EXPR owned "${owned} + ${o}")
+  math(EXPR sent "${sent} + ${s}")
+  math(EXPR received "${received} + ${r}")
+endforeach()
+if(NOT n_ranks EQUAL NP OR NOT owned EQUAL nodes OR NOT sent EQUAL received OR sent EQUAL 0)
+  message(FATAL_ERROR "summary.json distributed: ${n_ranks} ranks own ${owned} of ${nodes} "
+                      "points, send ${sent} bytes a step and receive ${received}")
+endif()
+
 set(k 0)
 foreach(case IN LISTS REFUSE)
   string(REPLACE "|" ";" parts "${case}")

@@ -29,10 +29,16 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
       fracture_(options.fracture),
       walls_(options.walls),
       after_positions_(options.after_positions),
+      finish_positions_(options.finish_positions),
+      overlap_nodes_(options.overlap_nodes),
       work_terms_(options.work_terms) {
   LSMA_REQUIRE(!(fracture_ && force_model_ == SpringForceModel::element_corotated),
                "dynamics: fracture works with the linear or node-frame spring forces, not element "
                "co-rotation");
+  LSMA_REQUIRE(
+      !finish_positions_ || (overlap_nodes_ && force_model_ != SpringForceModel::element_corotated),
+      "dynamics: the overlapped exchange needs its nodes and the linear or node-frame "
+      "forces");
   LSMA_REQUIRE(force_model_ != SpringForceModel::element_corotated || !elements_->empty(),
                "dynamics: element co-rotated forces need the triangles' blocks "
                "(lat.elements: add_element_blocks)");
@@ -183,6 +189,12 @@ void ExplicitDynamics::external_forces(double t, std::array<std::vector<double>,
 }
 
 void ExplicitDynamics::forces_at_current_position() {
+  spring_forces_at_current_position();
+  if (fracture_)
+    fracture_->add_contact_forces(lat_, x_[0], x_[1], fint_[0].data(), fint_[1].data());
+}
+
+void ExplicitDynamics::spring_forces_at_current_position() {
   if (force_model_ == SpringForceModel::element_corotated)
     element_corotated_forces(*elements_, lat_.nodes, x_[0], x_[1], x_[2], fint_[0].data(),
                              fint_[1].data(), fint_[2].data());
@@ -191,8 +203,6 @@ void ExplicitDynamics::forces_at_current_position() {
                           fint_[2].data());
   else
     kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(), fint_[2].data());
-  if (fracture_)
-    fracture_->add_contact_forces(lat_, x_[0], x_[1], fint_[0].data(), fint_[1].data());
 }
 
 // The force the support exerts so that the DOF follows its history: m a = f_int + f_ext + R.
@@ -441,11 +451,26 @@ void ExplicitDynamics::step() {
   if (walls_) walls_->move(t_new);
   if (after_positions_) after_positions_();
 
-  // 2. forces at t + dt. Springs strained past their threshold break at t + dt, after the
+  // 2. forces at t + dt; with an overlapped exchange, the nodes that read a ghost again once
+  // it has arrived. Springs strained past their threshold break at t + dt, after the
   // step's motion: the velocity update and the supports' work over the step use the forces
   // before the break, the next step those after it (fint_other_); the elastic energy that
   // the break releases goes to the fracture term of the ledger.
-  forces_at_current_position();
+  if (finish_positions_) {
+    spring_forces_at_current_position();
+    finish_positions_();
+    const std::vector<int>& at = *overlap_nodes_;
+    if (force_model_ == SpringForceModel::node_frame && lat_.has_rotation())
+      frame_kernel_.compute_at(lat_, at, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(),
+                               fint_[2].data());
+    else
+      kernel_.compute_at(lat_, at, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(),
+                         fint_[2].data());
+    if (fracture_)
+      fracture_->add_contact_forces(lat_, x_[0], x_[1], fint_[0].data(), fint_[1].data());
+  } else {
+    forces_at_current_position();
+  }
   const bool broke =
       fracture_ && fracture_->break_pass(lat_, x_[0], x_[1], x_[2], t_new, steps_ + 1,
                                          vel_[0].data(), vel_[1].data()) > 0;

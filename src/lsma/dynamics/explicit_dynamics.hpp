@@ -67,6 +67,14 @@ struct DynamicsOptions {
   /// the lattice's own, on every rank alike, and a driven DOF starts where it is (d(0)).
   /// Empty: nothing is called.
   std::function<void()> after_positions;
+  /// The overlap of that exchange with the forces: when set, the step computes the forces of
+  /// every node while the exchange is under way (after_positions started it), then calls
+  /// finish_positions (the ghosts' positions arrive) and computes again the forces of the
+  /// nodes in `overlap_nodes` (those that read a ghost), with the bits of one pass over the
+  /// final positions: each node's force reads only its own springs' ends (and frame). The
+  /// linear and node-frame forces only (InternalError with element co-rotation). Not owned.
+  std::function<void()> finish_positions;
+  const std::vector<int>* overlap_nodes = nullptr;
   /// When set, every step appends the terms of its external work, in the order it adds them
   /// (the driven DOFs in driven_dofs() order, then the loaded DOFs in loaded_dofs() order), so
   /// that a distributed run can add the terms of all ranks in one process's order. Not owned.
@@ -196,6 +204,7 @@ class ExplicitDynamics {
   void external_forces(double t, std::array<std::vector<double>, 3>& f,
                        std::vector<double>& load_values);
   void forces_at_current_position();
+  void spring_forces_at_current_position();
   double elastic_energy() const;
   void restart_after_break();
   double reaction(const Driven& d, double acceleration) const;
@@ -226,7 +235,8 @@ class ExplicitDynamics {
   RigidWalls* walls_ = nullptr;
   std::vector<std::pair<int, int>> wall_dofs_;  // (node, dof) that some wall may push
   bool triangle_energy_ = false;  // elastic energy from the co-rotated triangles (see .cpp)
-  std::function<void()> after_positions_;
+  std::function<void()> after_positions_, finish_positions_;
+  const std::vector<int>* overlap_nodes_ = nullptr;
   std::vector<double>* work_terms_ = nullptr;
   std::array<double*, 3> x_{};
   std::array<const double*, 3> m_{};

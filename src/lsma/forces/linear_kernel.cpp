@@ -184,6 +184,15 @@ __attribute__((target("avx2,fma"))) void spring_forces_avx2(const SpringForceArr
   for (int a = 0; a < n; ++a) node_spring_forces_avx2(L, u, v, phi, fu, fv, fphi, a);
 }
 
+// The same at the listed nodes only, serial.
+__attribute__((target("avx2,fma"))) void spring_forces_avx2_at(const SpringForceArrays& L,
+                                                               const std::vector<int>& nodes,
+                                                               const double* u, const double* v,
+                                                               const double* phi, double* fu,
+                                                               double* fv, double* fphi) {
+  for (int a : nodes) node_spring_forces_avx2(L, u, v, phi, fu, fv, fphi, a);
+}
+
 // j-side term of spring s at its node j, from D = d_j - d_i: S^T (-D) = -j_side_term(D),
 // with the bits of the node loop's term at node j (negation is exact), subtracted from j's
 // entry of the ring (4 lanes per node).
@@ -337,6 +346,23 @@ void SpringForceKernel::compute(const Lattice& lat, const double* u, const doubl
 #endif
 #pragma omp parallel for schedule(static)
   for (int a = 0; a < n; ++a) node_spring_forces(arrays, u, v, phi, fu, fv, fphi, a);
+}
+
+void SpringForceKernel::compute_at(const Lattice& lat, const std::vector<int>& nodes,
+                                   const double* u, const double* v, const double* phi, double* fu,
+                                   double* fv, double* fphi) const {
+  const SpringForceArrays arrays(lat);
+  if (lat.node_frame_forces) {
+    for (int a : nodes) node_spring_forces_framed(arrays, u, v, phi, fu, fv, fphi, a);
+    return;
+  }
+#if defined(LSMA_SPRING_FORCES_AVX2)
+  if (instructions_ != KernelInstructions::sse2 && cpu_has_avx2_fma()) {
+    spring_forces_avx2_at(arrays, nodes, u, v, phi, fu, fv, fphi);
+    return;
+  }
+#endif
+  for (int a : nodes) node_spring_forces(arrays, u, v, phi, fu, fv, fphi, a);
 }
 
 }  // namespace lsma

@@ -36,6 +36,11 @@ class SpringForceKernel {
   /// Overwrites fu, fv, fphi (length n) with the internal forces at displacement (u, v, phi).
   void compute(const Lattice& lat, const double* u, const double* v, const double* phi, double* fu,
                double* fv, double* fphi);
+  /// The same forces at the listed nodes only (the others untouched), with the bits compute()
+  /// gives them: the node loop of the same instructions, whose bits the sweep reproduces.
+  /// Serial (a distributed run's boundary points, parallel/distributed_run.hpp).
+  void compute_at(const Lattice& lat, const std::vector<int>& nodes, const double* u,
+                  const double* v, const double* phi, double* fu, double* fv, double* fphi) const;
 
   /// The spring sweep needs a ring of 4 doubles per node of the largest spring span, per
   /// thread; beyond this span (a mesh far from banded) the node loop runs instead.

@@ -93,6 +93,37 @@ std::vector<int> positions_in(const std::vector<std::pair<int, int>>& order,
   return out;
 }
 
+// What each rank reports at the end for summary.json's "distributed" block.
+constexpr int stat_count = 8;  // owned, ghosts, neighbours, springs, sent, received, wait, loop
+
+// summary.json "distributed": the partition and, per rank, what it held and what its halo
+// exchange sent each step.
+nlohmann::json distributed_json(const std::vector<double>& stats, int ranks) {
+  constexpr int values_per_point = 3;  // u, v, phi: the exchange sends all three arrays
+  nlohmann::json j = {{"ranks", ranks},
+                      {"partition", "METIS_PartGraphKway (parallel/partition.hpp)"},
+                      {"halo_values_per_point", values_per_point},
+                      {"per_rank", nlohmann::json::array()}};
+  long bytes = 0;
+  for (int q = 0; q < ranks; ++q) {
+    const double* s = stats.data() + static_cast<std::size_t>(stat_count) * q;
+    const long sent_bytes = static_cast<long>(s[4]) * values_per_point * sizeof(double);
+    bytes += sent_bytes;
+    j["per_rank"].push_back(
+        {{"rank", q},
+         {"owned_points", static_cast<long>(s[0])},
+         {"ghost_points", static_cast<long>(s[1])},
+         {"neighbour_ranks", static_cast<long>(s[2])},
+         {"springs", static_cast<long>(s[3])},
+         {"sent_bytes_per_step", sent_bytes},
+         {"received_bytes_per_step", static_cast<long>(s[5]) * values_per_point * sizeof(double)},
+         {"halo_wait_seconds", s[6]},
+         {"step_loop_seconds", s[7]}});
+  }
+  j["halo_bytes_per_step"] = bytes;  // all ranks' messages of one exchange
+  return j;
+}
+
 }  // namespace
 
 DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
@@ -158,7 +189,19 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   std::vector<double> terms;  // this rank's external-work terms since the last row
   options.dt = dt;            // the whole lattice's: a local lattice's own bound is its ghosts'
   options.dt_safety = 0;
-  options.after_positions = [&] { halo.exchange(positions); };
+  // The exchange overlapped with the forces (DynamicsOptions::finish_positions): started after
+  // the positions, finished after every node's force, whereupon the owned points with a ghost
+  // neighbour (RankPart::boundary) have theirs computed again.
+  std::vector<int> boundary_local;
+  for (int a : mine.boundary) boundary_local.push_back(mine.local_index(a));
+  double halo_wait = 0;  // seconds in finish(): the messages not yet there when the forces are
+  options.after_positions = [&] { halo.start(positions); };
+  options.finish_positions = [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    halo.finish();
+    halo_wait += seconds_since(t0);
+  };
+  options.overlap_nodes = &boundary_local;
   options.work_terms = &terms;
   // Fracture: the unchanged Fracture on the local lattice, with the whole lattice's critical
   // strains at its springs. Each spring it holds has exact end positions after the exchange,
@@ -300,6 +343,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       external_work += work;
     }
   };
+
+  std::vector<double> rank_stats;  // rank 0, at the end: RankStats of every rank
 
   DynamicRunResult r;
   r.dt = dt;
@@ -460,9 +505,9 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     r.probes = probe_values;
     r.frames = static_cast<long>(frame_steps.size());
     r.seconds = seconds_since(t_start);
-    write_file_atomically(
-        (dir / "summary.json").string(),
-        run_summary(p, r, sim, shadow ? &*shadow : nullptr, walls, ranks).dump(2) + "\n");
+    nlohmann::json j = run_summary(p, r, sim, shadow ? &*shadow : nullptr, walls, ranks);
+    if (!rank_stats.empty()) j["distributed"] = distributed_json(rank_stats, ranks);
+    write_file_atomically((dir / "summary.json").string(), j.dump(2) + "\n");
   };
   // breaks.csv up to date with the shadow's log (rank 0).
   auto flush_breaks = [&] {
@@ -639,6 +684,25 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   r.steps = k;
   r.end_time = sim.time();
   if (files && out.vtu && !series) write_pieces("lattice", "springs");
+  {  // what each rank held and sent (summary.json "distributed")
+    double sent = 0, received = 0;
+    for (const auto& link : halo.pattern().links) {
+      sent += static_cast<double>(link.send.size());
+      received += static_cast<double>(link.recv.size());
+    }
+    const std::array<double, stat_count> mine_stats = {
+        static_cast<double>(mine.owned.size()),
+        static_cast<double>(mine.ghosts.size()),
+        static_cast<double>(halo.pattern().links.size()),
+        static_cast<double>(springs.size()),
+        sent,
+        received,
+        halo_wait,
+        p.times.solve};
+    if (root) rank_stats.resize(static_cast<std::size_t>(stat_count) * ranks);
+    MPI_Gather(mine_stats.data(), stat_count, MPI_DOUBLE, rank_stats.data(), stat_count, MPI_DOUBLE,
+               0, comm);
+  }
   on_root([&] {
     r.energy = energy;
     r.probes = probe_values;

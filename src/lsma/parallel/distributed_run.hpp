@@ -29,9 +29,10 @@
 //
 // Not distributed yet (issue 17, work in progress), refused with an InputError at the deck's
 // table: softening materials, cst's principal measure, [[wall]]s, mass damping, checkpoints
-// (output.checkpoint_interval) and --resume. The halo exchange runs whole before the forces
-// (no overlap with the interior forces yet). SIGINT/SIGTERM end the job through mpirun,
-// without a checkpoint.
+// (output.checkpoint_interval) and --resume. SIGINT/SIGTERM end the job through mpirun,
+// without a checkpoint. The halo exchange runs under the forces: every node's force is
+// computed while the messages travel, and the boundary points' again once they have arrived
+// (DynamicsOptions::finish_positions).
 #pragma once
 
 #include "lsma/run/dynamic_run.hpp"

@@ -32,8 +32,10 @@
 #include "lsma/verify/plot_script.hpp"
 #include "lsma/verify/studies.hpp"
 #ifdef LSMA_MPI
+#include "lsma/io/atomic_file.hpp"
 #include "lsma/parallel/distributed_run.hpp"
 #include "lsma/parallel/mpi_session.hpp"
+#include "lsma/parallel/partition_report.hpp"
 #endif
 
 namespace {
@@ -210,6 +212,27 @@ int cmd_audit(const std::string& deck_path, unsigned seed) {
   return 0;
 }
 
+#ifdef LSMA_MPI
+// lsma partition: the deck's lattice cut for each rank count, one line each (and JSON).
+int cmd_partition(const std::string& deck_path, const std::vector<int>& ranks,
+                  const std::vector<std::string>& overrides, const std::string& json_path) {
+  const lsma::Problem p = lsma::build_problem(lsma::read_deck(deck_path, overrides));
+  nlohmann::json all = nlohmann::json::array();
+  for (int r : ranks) all.push_back(lsma::partition_report(p, r));  // all refusals first
+  std::printf("%s: %d points, %d springs\n", deck_path.c_str(), p.lattice.n_nodes(),
+              p.lattice.n_springs());
+  std::printf("%8s %12s %10s %10s %10s %14s %14s\n", "ranks", "owned_max", "ghosts_mean",
+              "ghosts_max", "neighb_max", "halo_B/step", "max_rank_B");
+  for (const auto& j : all)
+    std::printf("%8d %12ld %10.1f %10ld %10ld %14ld %14ld\n", j["ranks"].get<int>(),
+                j["owned"]["max"].get<long>(), j["ghosts"]["mean"].get<double>(),
+                j["ghosts"]["max"].get<long>(), j["neighbour_ranks"]["max"].get<long>(),
+                j["halo_bytes_per_step"].get<long>(), j["max_rank_bytes_per_step"].get<long>());
+  if (!json_path.empty()) lsma::write_file_atomically(json_path, all.dump(2) + "\n");
+  return 0;
+}
+#endif
+
 /// `n` comma-separated finite numbers of option `name`, or an InputError naming the option.
 std::vector<double> numbers(const std::string& name, const std::string& text, std::size_t n,
                             const char* form) {
@@ -385,6 +408,22 @@ int main(int argc, char** argv) {
   auto* verify_threads = verify->add_option("--threads", threads, threads_help);
   verify->add_flag("--fixed-threads", fixed_threads, fixed_help);
 
+#ifdef LSMA_MPI
+  std::vector<int> partition_ranks;
+  std::string partition_json;
+  auto* partition = app.add_subcommand(
+      "partition",
+      "the deck's lattice cut for N ranks as `mpirun -np N lsma run` cuts it: per rank the "
+      "points, ghosts and halo bytes per step (docs/parallel.md)");
+  partition->add_option("deck", deck, "TOML input deck")->required();
+  partition->add_option("--ranks", partition_ranks, "rank counts, comma separated: 2,4,8")
+      ->required()
+      ->delimiter(',');
+  partition->add_option("--json", partition_json, "also write the counts to this JSON file");
+  partition->add_option("--set", overrides, "section.key=VALUE (repeatable), as for run")
+      ->allow_extra_args(false);
+#endif
+
   CrackArgs crack_args;
   auto* crack = app.add_subcommand(
       "crack",
@@ -432,8 +471,11 @@ int main(int argc, char** argv) {
       throw lsma::InputError(std::string("lsma ") +
                              (*crack   ? "crack"
                               : *audit ? "audit"
-                                       : "verify") +
+                                       : "verify or partition") +
                              " runs in one process: start it without mpirun");
+#ifdef LSMA_MPI
+    if (*partition) return cmd_partition(deck, partition_ranks, overrides, partition_json);
+#endif
     if (*crack) return cmd_crack(crack_args);
     if (*run) {
       if (run_out->count() + run_resume->count() == 0)

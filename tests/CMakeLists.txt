@@ -154,7 +154,8 @@ if(LSMA_MPI)
   # runs under mpirun; the MPI-free tests of parallel/ in lsma_tests still check them.
   set(mpi_test_env
       "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
-  target_sources(lsma_tests PRIVATE parallel/test_partition.cpp parallel/test_local_lattice.cpp)
+  target_sources(lsma_tests PRIVATE parallel/test_partition.cpp parallel/test_local_lattice.cpp
+    cli/test_partition_cli.cpp)
   add_executable(lsma_halo_tests parallel/test_halo_exchange.cpp)
   target_link_libraries(lsma_halo_tests PRIVATE lsma_lib MPI::MPI_CXX GTest::gtest)
   target_compile_definitions(lsma_halo_tests PRIVATE LSMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -117,6 +117,18 @@ if(NOT n_ranks EQUAL NP OR NOT owned EQUAL nodes OR NOT sent EQUAL received OR s
                       "points, send ${sent} bytes a step and receive ${received}")
 endif()
 
+# `lsma partition` counts the run's own halo.
+execute_process(COMMAND ${LSMA} partition ${DECK} --ranks ${NP} --json ${OUT}/partition.json
+                        ${set_args}
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+file(READ ${OUT}/partition.json report)
+string(JSON predicted GET "${report}" 0 halo_bytes_per_step)
+string(JSON measured GET "${json}" distributed halo_bytes_per_step)
+if(NOT rc EQUAL 0 OR NOT predicted EQUAL measured)
+  message(FATAL_ERROR "lsma partition --ranks ${NP}: exit ${rc}, ${predicted} halo bytes per "
+                      "step; the run sent ${measured} ${err}")
+endif()
+
 set(k 0)
 foreach(case IN LISTS REFUSE)
   string(REPLACE "|" ";" parts "${case}")

@@ -190,6 +190,26 @@ TEST(Partition, SendListsAreTheOtherRanksReceiveLists) {
     }
 }
 
+// partition_stats counts, for all ranks in one pass, what each RankPart lists.
+TEST(Partition, StatsCountWhatEachRanksPartLists) {
+  for (const MeshSprings& m : test::test_meshes())
+    for (int ranks : rank_counts) {
+      SCOPED_TRACE(m.name + ", " + std::to_string(ranks) + " ranks");
+      const std::vector<int> part = partition_points(springs_graph(m), ranks);
+      const PartitionStats st = partition_stats(needs_graph(m), part, ranks);
+      const std::vector<RankPart> parts = all_parts(m, ranks);
+      for (const RankPart& p : parts) {
+        EXPECT_EQ(st.owned[p.rank], static_cast<long>(p.owned.size()));
+        EXPECT_EQ(st.ghosts[p.rank], static_cast<long>(p.ghosts.size()));
+        EXPECT_EQ(st.boundary[p.rank], static_cast<long>(p.boundary.size()));
+        EXPECT_EQ(st.neighbour_ranks[p.rank], static_cast<long>(p.neighbours.size()));
+        long sent = 0;
+        for (const NeighbourRank& nb : p.neighbours) sent += static_cast<long>(nb.send.size());
+        EXPECT_EQ(st.sent[p.rank], sent);
+      }
+    }
+}
+
 TEST(Partition, OneRankOwnsEverythingAndExchangesNothing) {
   for (const MeshSprings& m : test::test_meshes()) {
     const std::vector<RankPart> parts = all_parts(m, 1);

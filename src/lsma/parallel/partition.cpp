@@ -141,6 +141,37 @@ RankPart rank_part(const PointGraph& needs, std::span<const int> spring_i,
   return r;
 }
 
+PartitionStats partition_stats(const PointGraph& needs, std::span<const int> part, int ranks) {
+  const int n = needs.n_points();
+  LSMA_REQUIRE(static_cast<int>(part.size()) == n && ranks >= 1,
+               "partition_stats: one part per point");
+  PartitionStats st;
+  for (auto* v : {&st.owned, &st.ghosts, &st.boundary, &st.neighbour_ranks, &st.sent})
+    v->assign(static_cast<std::size_t>(ranks), 0);
+  std::vector<std::pair<int, int>> links;  // (rank, other rank) that exchange
+  std::vector<int> others;                 // the other ranks among a point's neighbours
+  for (int a = 0; a < n; ++a) {
+    const int r = part[a];
+    LSMA_REQUIRE(r >= 0 && r < ranks, "partition_stats: a part outside [0, ranks)");
+    ++st.owned[r];
+    others.clear();
+    for (int k = needs.offset[a]; k < needs.offset[a + 1]; ++k)
+      if (part[needs.neighbour[k]] != r) others.push_back(part[needs.neighbour[k]]);
+    std::sort(others.begin(), others.end());
+    others.erase(std::unique(others.begin(), others.end()), others.end());
+    if (!others.empty()) ++st.boundary[r];
+    st.sent[r] += static_cast<long>(others.size());
+    for (int q : others) {
+      ++st.ghosts[q];  // a is a ghost of q: it neighbours a point q owns
+      links.emplace_back(r, q);
+    }
+  }
+  std::sort(links.begin(), links.end());
+  links.erase(std::unique(links.begin(), links.end()), links.end());
+  for (const auto& [r, q] : links) ++st.neighbour_ranks[r];
+  return st;
+}
+
 HaloPattern halo_pattern(const RankPart& part, bool local) {
   HaloPattern h;
   auto index = [&](const std::vector<int>& points) {

@@ -87,6 +87,17 @@ RankPart rank_part(const PointGraph& needs, std::span<const int> spring_i,
                    std::span<const int> spring_j, std::span<const std::array<int, 3>> triangles,
                    std::span<const int> part, int ranks, int rank);
 
+/// What a partition asks of every rank, counted for all ranks in one pass (no RankPart per
+/// rank: `lsma partition` reports it for thousands of parts). Per rank: the points it owns,
+/// its ghosts (as RankPart::ghosts), its owned points with a ghost neighbour (RankPart::
+/// boundary), the other ranks it exchanges with, and the point values its halo exchange sends
+/// per array (each boundary point once to every rank that holds it as a ghost; the sum over
+/// the ranks equals the sum of the ghosts).
+struct PartitionStats {
+  std::vector<long> owned, ghosts, boundary, neighbour_ranks, sent;
+};
+PartitionStats partition_stats(const PointGraph& needs, std::span<const int> part, int ranks);
+
 /// The send and receive lists of a rank for the halo exchange, as indices into the arrays the
 /// exchange works on. `local`: local indices (RankPart::local_index), for arrays over the local
 /// points; otherwise the global ids, for arrays over all points.

@@ -1,0 +1,49 @@
+#include "lsma/parallel/partition_report.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "lsma/core/error.hpp"
+#include "lsma/parallel/partition.hpp"
+
+namespace lsma {
+
+namespace {
+
+nlohmann::json spread(const std::vector<long>& per_rank) {
+  const auto [lo, hi] = std::minmax_element(per_rank.begin(), per_rank.end());
+  const double mean = static_cast<double>(std::accumulate(per_rank.begin(), per_rank.end(), 0L)) /
+                      static_cast<double>(per_rank.size());
+  return {{"min", *lo}, {"mean", mean}, {"max", *hi}};
+}
+
+}  // namespace
+
+nlohmann::json partition_report(const Problem& p, int ranks) {
+  const int n = p.lattice.n_nodes();
+  if (ranks < 1 || ranks > n)
+    throw InputError("lsma partition: --ranks " + std::to_string(ranks) + " outside [1, " +
+                     std::to_string(n) + "] (the lattice's points of " + p.deck.path + ")");
+  const auto& sp = p.lattice.springs;
+  // As the distributed run cuts it (parallel/distributed_run.cpp).
+  const std::vector<int> part = partition_points(point_graph(n, sp.i, sp.j), ranks);
+  const PartitionStats st = partition_stats(point_graph(n, sp.i, sp.j, p.mesh.tri), part, ranks);
+  constexpr long bytes_per_value = 3 * sizeof(double);  // u, v, phi
+  const long sent = std::accumulate(st.sent.begin(), st.sent.end(), 0L);
+  return {{"deck", p.deck.path},
+          {"ranks", ranks},
+          {"points", n},
+          {"springs", p.lattice.n_springs()},
+          {"owned", spread(st.owned)},
+          {"ghosts", spread(st.ghosts)},
+          {"boundary", spread(st.boundary)},
+          {"neighbour_ranks", spread(st.neighbour_ranks)},
+          {"sent_values", spread(st.sent)},
+          {"halo_bytes_per_step", sent * bytes_per_value},
+          {"max_rank_bytes_per_step",
+           *std::max_element(st.sent.begin(), st.sent.end()) * bytes_per_value}};
+}
+
+}  // namespace lsma

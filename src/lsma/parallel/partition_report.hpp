@@ -1,0 +1,21 @@
+// `lsma partition DECK --ranks N`: what a distributed run of the deck on N ranks would ask of
+// each rank, without running it (and without MPI): the METIS partition of its lattice, as
+// `mpirun -np N lsma run` cuts it (parallel/partition.hpp), counted for every rank. It is the
+// communication volume per step of the halo exchange, known for thousands of ranks on one
+// machine, which the scaling model of docs/performance.md reads.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "lsma/run/problem.hpp"
+
+namespace lsma {
+
+/// The partition of p's lattice into `ranks` parts and its per-rank counts: {"ranks", "points",
+/// "springs", "owned", "ghosts", "boundary", "neighbour_ranks", "sent_values" (each
+/// {"min", "mean", "max"} over the ranks), "halo_bytes_per_step" (all ranks' messages of one
+/// exchange: 3 doubles per value), "max_rank_bytes_per_step"}. Throws InputError when ranks
+/// is below 1 or above the lattice's points.
+nlohmann::json partition_report(const Problem& p, int ranks);
+
+}  // namespace lsma

@@ -1,12 +1,16 @@
 # The distributed run against one process (docs/parallel.md, deliverable 2 of issue 17): runs
 # DECK once as one process and once under `mpirun -np NP`, both with the --set options SETS
-# (a ;-list), and fails unless timeseries.csv and the final lattice.vtu / springs.vtu are the
-# same bytes, so are summary.json's final energies and probes, summary.json records "ranks" 1
-# and NP, and the series has more than its row of
-# step 0 (so that a run that stops at once cannot pass). Then every refusal of the distributed
-# run (REFUSE: a ;-list of "set-option|...|text of the message") must exit 2 with its message
-# and write nothing.
-# cmake -DLSMA=... -DMPIEXEC=... -DNP=... -DDECK=... -DOUT=... -DSETS=... -DREFUSE=... -P this
+# (a ;-list), and fails unless timeseries.csv and breaks.csv are the same bytes, so are
+# summary.json's final energies, probes and fracture counts, summary.json records "ranks" 1
+# and NP, and the series has more than its row of step 0 (so that a run that stops at once
+# cannot pass). The frames, in pieces under mpirun (a .pvtu per frame), are read back with VTK
+# by compare_pieces.py (PYTHON: a python3 with vtk9 and numpy), which fails unless they hold
+# one process's cells once each and its values exactly. With MIN_BREAKS, one process's breaks.csv must list at least that many
+# springs (so that a fracture run that breaks nothing cannot pass). Then every refusal of the
+# distributed run (REFUSE: a ;-list of "set-option|...|text of the message") must exit 2 with
+# its message and write nothing.
+# cmake -DLSMA=... -DMPIEXEC=... -DNP=... -DDECK=... -DOUT=... -DSETS=... -DREFUSE=...
+#       [-DMIN_BREAKS=...] -DPYTHON=... -P this
 foreach(v LSMA MPIEXEC NP DECK OUT)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "distributed_run.cmake: -D${v}= missing")
@@ -31,7 +35,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "mpirun -np ${NP}: exit ${rc}: ${err}")
 endif()
 
-foreach(f timeseries.csv lattice.vtu springs.vtu)
+foreach(f timeseries.csv breaks.csv)
   if(EXISTS ${OUT}/one/${f} OR EXISTS ${OUT}/np${NP}/${f})
     execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/one/${f} ${OUT}/np${NP}/${f}
                     RESULT_VARIABLE same)
@@ -40,20 +44,38 @@ foreach(f timeseries.csv lattice.vtu springs.vtu)
     endif()
   endif()
 endforeach()
+if(NOT PYTHON)
+  message(STATUS "the frames are not compared: no python3 with vtk9 and numpy")
+elseif(EXISTS ${OUT}/one/lattice.pvd OR EXISTS ${OUT}/one/lattice.vtu)
+  execute_process(COMMAND ${PYTHON} ${CMAKE_CURRENT_LIST_DIR}/compare_pieces.py ${OUT}/one
+                          ${OUT}/np${NP}
+                  RESULT_VARIABLE same OUTPUT_VARIABLE report ERROR_VARIABLE report)
+  if(NOT same EQUAL 0)
+    message(FATAL_ERROR "the frames: mpirun -np ${NP} differs from one process:\n${report}")
+  endif()
+endif()
 file(STRINGS ${OUT}/one/timeseries.csv rows)
 list(LENGTH rows n_rows)
 if(n_rows LESS 3)
   message(FATAL_ERROR "timeseries.csv has ${n_rows} lines: the run did not step")
 endif()
+if(DEFINED MIN_BREAKS)
+  file(STRINGS ${OUT}/one/breaks.csv breaks)
+  list(LENGTH breaks n_breaks)
+  math(EXPR n_breaks "${n_breaks} - 1")
+  if(n_breaks LESS MIN_BREAKS)
+    message(FATAL_ERROR "breaks.csv lists ${n_breaks} springs (want ${MIN_BREAKS} or more)")
+  endif()
+endif()
 # The final energies and probes in summary.json: the doubles with all their digits (the CSV
 # rows print 10), so that a sum taken in another order shows there.
 foreach(run one np${NP})
   file(READ ${OUT}/${run}/summary.json json)
-  foreach(key energy probes)
-    string(JSON ${run}_${key} GET "${json}" ${key})
+  foreach(key energy probes fracture)
+    string(JSON ${run}_${key} ERROR_VARIABLE no_key GET "${json}" ${key})
   endforeach()
 endforeach()
-foreach(key energy probes)
+foreach(key energy probes fracture)
   if(NOT one_${key} STREQUAL np${NP}_${key})
     message(FATAL_ERROR "summary.json ${key}: mpirun -np ${NP} gives ${np${NP}_${key}}, one "
                         "process ${one_${key}}")
@@ -72,6 +94,40 @@ foreach(run one np${NP})
     message(FATAL_ERROR "${run}/summary.json: ranks ${ranks} (want ${want}), status ${status}")
   endif()
 endforeach()
+
+# summary.json "distributed": every point owned once, and what the ranks send is what they
+# receive.
+file(READ ${OUT}/np${NP}/summary.json json)
+string(JSON nodes GET "${json}" nodes)
+string(JSON n_ranks LENGTH "${json}" distributed per_rank)
+set(owned 0)
+set(sent 0)
+set(received 0)
+math(EXPR last "${n_ranks} - 1")
+foreach(q RANGE ${last})
+  string(JSON o GET "${json}" distributed per_rank ${q} owned_points)
+  string(JSON s GET "${json}" distributed per_rank ${q} sent_bytes_per_step)
+  string(JSON r GET "${json}" distributed per_rank ${q} received_bytes_per_step)
+  math(EXPR owned "${owned} + ${o}")
+  math(EXPR sent "${sent} + ${s}")
+  math(EXPR received "${received} + ${r}")
+endforeach()
+if(NOT n_ranks EQUAL NP OR NOT owned EQUAL nodes OR NOT sent EQUAL received OR sent EQUAL 0)
+  message(FATAL_ERROR "summary.json distributed: ${n_ranks} ranks own ${owned} of ${nodes} "
+                      "points, send ${sent} bytes a step and receive ${received}")
+endif()
+
+# `lsma partition` counts the run's own halo.
+execute_process(COMMAND ${LSMA} partition ${DECK} --ranks ${NP} --json ${OUT}/partition.json
+                        ${set_args}
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+file(READ ${OUT}/partition.json report)
+string(JSON predicted GET "${report}" 0 halo_bytes_per_step)
+string(JSON measured GET "${json}" distributed halo_bytes_per_step)
+if(NOT rc EQUAL 0 OR NOT predicted EQUAL measured)
+  message(FATAL_ERROR "lsma partition --ranks ${NP}: exit ${rc}, ${predicted} halo bytes per "
+                      "step; the run sent ${measured} ${err}")
+endif()
 
 set(k 0)
 foreach(case IN LISTS REFUSE)

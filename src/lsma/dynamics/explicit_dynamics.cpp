@@ -29,10 +29,16 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
       fracture_(options.fracture),
       walls_(options.walls),
       after_positions_(options.after_positions),
+      finish_positions_(options.finish_positions),
+      overlap_nodes_(options.overlap_nodes),
       work_terms_(options.work_terms) {
   LSMA_REQUIRE(!(fracture_ && force_model_ == SpringForceModel::element_corotated),
                "dynamics: fracture works with the linear or node-frame spring forces, not element "
                "co-rotation");
+  LSMA_REQUIRE(
+      !finish_positions_ || (overlap_nodes_ && force_model_ != SpringForceModel::element_corotated),
+      "dynamics: the overlapped exchange needs its nodes and the linear or node-frame "
+      "forces");
   LSMA_REQUIRE(force_model_ != SpringForceModel::element_corotated || !elements_->empty(),
                "dynamics: element co-rotated forces need the triangles' blocks "
                "(lat.elements: add_element_blocks)");
@@ -183,6 +189,12 @@ void ExplicitDynamics::external_forces(double t, std::array<std::vector<double>,
 }
 
 void ExplicitDynamics::forces_at_current_position() {
+  spring_forces_at_current_position();
+  if (fracture_)
+    fracture_->add_contact_forces(lat_, x_[0], x_[1], fint_[0].data(), fint_[1].data());
+}
+
+void ExplicitDynamics::spring_forces_at_current_position() {
   if (force_model_ == SpringForceModel::element_corotated)
     element_corotated_forces(*elements_, lat_.nodes, x_[0], x_[1], x_[2], fint_[0].data(),
                              fint_[1].data(), fint_[2].data());
@@ -191,8 +203,6 @@ void ExplicitDynamics::forces_at_current_position() {
                           fint_[2].data());
   else
     kernel_.compute(lat_, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(), fint_[2].data());
-  if (fracture_)
-    fracture_->add_contact_forces(lat_, x_[0], x_[1], fint_[0].data(), fint_[1].data());
 }
 
 // The force the support exerts so that the DOF follows its history: m a = f_int + f_ext + R.
@@ -441,11 +451,26 @@ void ExplicitDynamics::step() {
   if (walls_) walls_->move(t_new);
   if (after_positions_) after_positions_();
 
-  // 2. forces at t + dt. Springs strained past their threshold break at t + dt, after the
+  // 2. forces at t + dt; with an overlapped exchange, the nodes that read a ghost again once
+  // it has arrived. Springs strained past their threshold break at t + dt, after the
   // step's motion: the velocity update and the supports' work over the step use the forces
   // before the break, the next step those after it (fint_other_); the elastic energy that
   // the break releases goes to the fracture term of the ledger.
-  forces_at_current_position();
+  if (finish_positions_) {
+    spring_forces_at_current_position();
+    finish_positions_();
+    const std::vector<int>& at = *overlap_nodes_;
+    if (force_model_ == SpringForceModel::node_frame && lat_.has_rotation())
+      frame_kernel_.compute_at(lat_, at, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(),
+                               fint_[2].data());
+    else
+      kernel_.compute_at(lat_, at, x_[0], x_[1], x_[2], fint_[0].data(), fint_[1].data(),
+                         fint_[2].data());
+    if (fracture_)
+      fracture_->add_contact_forces(lat_, x_[0], x_[1], fint_[0].data(), fint_[1].data());
+  } else {
+    forces_at_current_position();
+  }
   const bool broke =
       fracture_ && fracture_->break_pass(lat_, x_[0], x_[1], x_[2], t_new, steps_ + 1,
                                          vel_[0].data(), vel_[1].data()) > 0;
@@ -467,9 +492,7 @@ void ExplicitDynamics::step() {
       for (int a : elements_->tri[d.triangle]) damaged_nodes.push_back(a);
       softening_dissipation_ +=
           (d.after - d.before) *
-          (triangle_energy_
-               ? triangle_corotated_energy(*elements_, lat_.nodes, d.triangle, x_[0], x_[1], x_[2])
-               : triangle_linear_energy(*elements_, lat_.nodes, d.triangle, x_[0], x_[1], x_[2]));
+          ledger_triangle_energy(lat_, triangle_energy_, d.triangle, x_[0], x_[1], x_[2]);
     }
     std::sort(damaged_nodes.begin(), damaged_nodes.end());
     damaged_nodes.erase(std::unique(damaged_nodes.begin(), damaged_nodes.end()),
@@ -485,9 +508,7 @@ void ExplicitDynamics::step() {
     forces_at_current_position();
     if (per_triangle) {
       auto energy_of = [&](int e) {
-        return triangle_energy_
-                   ? triangle_corotated_energy(*elements_, lat_.nodes, e, x_[0], x_[1], x_[2])
-                   : triangle_linear_energy(*elements_, lat_.nodes, e, x_[0], x_[1], x_[2]);
+        return ledger_triangle_energy(lat_, triangle_energy_, e, x_[0], x_[1], x_[2]);
       };
       for (const auto& [e, weight] : fracture_->last_released())
         fracture_dissipation_ += weight * energy_of(e);
@@ -619,20 +640,32 @@ double linear_elastic_energy(int n, int nd, const double* fu, const double* fv, 
 // Linear springs: U = 1/2 d^T K d = -1/2 sum f_int . d, with the contact forces of broken
 // springs taken out of f_int and their own energy added. Objective forces (node frames,
 // element co-rotation): the energy of the co-rotated intact triangles, plus contact.
+double ledger_elastic_energy(const Lattice& lat, bool triangle_energy, const Fracture* fracture,
+                             const double* fu, const double* fv, const double* fphi,
+                             const double* u, const double* v, const double* phi) {
+  if (triangle_energy) {
+    const double* weight = fracture ? fracture->triangle_weights().data() : nullptr;
+    double e = element_corotated_energy(lat.elements, lat.nodes, u, v, phi, weight);
+    if (fracture) e += fracture->contact().energy_at(lat, u, v);
+    return e;
+  }
+  double e = linear_elastic_energy(lat.n_nodes(), lat.dofs_per_node, fu, fv, fphi, u, v, phi);
+  if (fracture) {
+    const auto& c = fracture->contact();
+    if (c.active() > 0) e += 0.5 * c.dot_displacement(lat, u, v) + c.energy();
+  }
+  return e;
+}
+
+double ledger_triangle_energy(const Lattice& lat, bool triangle_energy, int e, const double* u,
+                              const double* v, const double* phi) {
+  return triangle_energy ? triangle_corotated_energy(lat.elements, lat.nodes, e, u, v, phi)
+                         : triangle_linear_energy(lat.elements, lat.nodes, e, u, v, phi);
+}
+
 double ExplicitDynamics::elastic_energy() const {
-  if (triangle_energy_) {
-    const double* weight = fracture_ ? fracture_->triangle_weights().data() : nullptr;
-    double u = element_corotated_energy(*elements_, lat_.nodes, x_[0], x_[1], x_[2], weight);
-    if (fracture_) u += fracture_->contact().energy_at(lat_, x_[0], x_[1]);
-    return u;
-  }
-  double u = linear_elastic_energy(lat_.n_nodes(), nd_, fint_[0].data(), fint_[1].data(),
-                                   fint_[2].data(), x_[0], x_[1], x_[2]);
-  if (fracture_) {
-    const auto& c = fracture_->contact();
-    if (c.active() > 0) u += 0.5 * c.dot_displacement(lat_, x_[0], x_[1]) + c.energy();
-  }
-  return u;
+  return ledger_elastic_energy(lat_, triangle_energy_, fracture_, fint_[0].data(), fint_[1].data(),
+                               fint_[2].data(), x_[0], x_[1], x_[2]);
 }
 
 EnergyLedger ExplicitDynamics::energy() const {

@@ -7,13 +7,17 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "lsma/core/error.hpp"
 #include "lsma/dynamics/stable_time_step.hpp"
+#include "lsma/fracture/break_log.hpp"
+#include "lsma/fracture/fracture.hpp"
 #include "lsma/io/atomic_file.hpp"
+#include "lsma/mapping/element_blocks.hpp"
 #include "lsma/output/vtu_writer.hpp"
 #include "lsma/parallel/halo_exchange.hpp"
 #include "lsma/parallel/local_lattice.hpp"
@@ -41,7 +45,19 @@ std::string not_yet(const std::string& what) {
 // What the distributed step does not do yet, refused before any work (alike on every rank).
 void refuse_unsupported(const Problem& p, const RunOutput& output) {
   const Deck& d = p.deck;
-  if (d.fracture) throw InputError(d.fracture->pos, not_yet("[fracture]"));
+  if (d.fracture) {
+    // Softening reads the ghosts' velocities (rate laws) and damages triangles step by step;
+    // cst's principal measure reads both triangles of a spring, which a rank lacks at the
+    // springs between two of its ghosts.
+    for (const Material& m : p.fe.region_material)
+      if (softening_law(m, d.plane).softens())
+        throw InputError(d.fracture->pos, "material '" + m.name + "': " +
+                                              not_yet("softening (tensile_strength "
+                                                      "and fracture_energy)"));
+    if (d.fracture->measure == StrainMeasure::principal && d.model == ElementModel::cst)
+      throw InputError(d.fracture->pos, "key 'fracture.measure': " +
+                                            not_yet("the principal measure of element \"cst\""));
+  }
   if (!d.walls.empty()) throw InputError(d.walls.front().pos, not_yet("[[wall]]"));
   if (d.analysis.dynamic.mass_damping > 0)
     throw InputError(d.analysis.dynamic.mass_damping_pos,
@@ -75,6 +91,37 @@ std::vector<int> positions_in(const std::vector<std::pair<int, int>>& order,
     out.push_back(offset + r);
   }
   return out;
+}
+
+// What each rank reports at the end for summary.json's "distributed" block.
+constexpr int stat_count = 8;  // owned, ghosts, neighbours, springs, sent, received, wait, loop
+
+// summary.json "distributed": the partition and, per rank, what it held and what its halo
+// exchange sent each step.
+nlohmann::json distributed_json(const std::vector<double>& stats, int ranks) {
+  constexpr int values_per_point = 3;  // u, v, phi: the exchange sends all three arrays
+  nlohmann::json j = {{"ranks", ranks},
+                      {"partition", "METIS_PartGraphKway (parallel/partition.hpp)"},
+                      {"halo_values_per_point", values_per_point},
+                      {"per_rank", nlohmann::json::array()}};
+  long bytes = 0;
+  for (int q = 0; q < ranks; ++q) {
+    const double* s = stats.data() + static_cast<std::size_t>(stat_count) * q;
+    const long sent_bytes = static_cast<long>(s[4]) * values_per_point * sizeof(double);
+    bytes += sent_bytes;
+    j["per_rank"].push_back(
+        {{"rank", q},
+         {"owned_points", static_cast<long>(s[0])},
+         {"ghost_points", static_cast<long>(s[1])},
+         {"neighbour_ranks", static_cast<long>(s[2])},
+         {"springs", static_cast<long>(s[3])},
+         {"sent_bytes_per_step", sent_bytes},
+         {"received_bytes_per_step", static_cast<long>(s[5]) * values_per_point * sizeof(double)},
+         {"halo_wait_seconds", s[6]},
+         {"step_loop_seconds", s[7]}});
+  }
+  j["halo_bytes_per_step"] = bytes;  // all ranks' messages of one exchange
+  return j;
 }
 
 }  // namespace
@@ -113,12 +160,23 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   }
   const long total = dynamic_step_count(an, dt);
 
-  // The partition (the same on every rank) and this rank's piece.
+  // The partition (the same on every rank) and this rank's piece. With fracture the whole
+  // lattice carries its triangles' blocks (as in one process), and the piece holds the
+  // springs between two ghosts along its triangles too (docs/parallel.md, "Fracture").
+  const bool fractures = p.deck.fracture.has_value();
+  FractureOptions fracture_opts;
+  std::vector<double> critical;  // per spring of the whole lattice
+  if (fractures) {
+    add_element_blocks(p.mesh, p.fe, p.lattice);
+    fracture_opts = fracture_options(p);
+    critical = spring_critical_strains(p.lattice, fracture_opts.strength);
+  }
   const auto& sp = p.lattice.springs;
   const std::vector<int> part = partition_points(point_graph(n, sp.i, sp.j), ranks);
   const RankPart mine =
       rank_part(point_graph(n, sp.i, sp.j, p.mesh.tri), sp.i, sp.j, p.mesh.tri, part, ranks, rank);
-  Lattice lat = local_lattice(p.lattice, mine);
+  const std::vector<int> springs = local_springs(mine, fractures);
+  Lattice lat = local_lattice(p.lattice, mine, springs);
   std::vector<TimedLoad> loads = local_loads(p.timed_loads, mine);
   std::vector<PrescribedMotion> motions = local_motions(p.motions, mine);
   const int n_local = lat.n_nodes();
@@ -131,8 +189,36 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   std::vector<double> terms;  // this rank's external-work terms since the last row
   options.dt = dt;            // the whole lattice's: a local lattice's own bound is its ghosts'
   options.dt_safety = 0;
-  options.after_positions = [&] { halo.exchange(positions); };
+  // The exchange overlapped with the forces (DynamicsOptions::finish_positions): started after
+  // the positions, finished after every node's force, whereupon the owned points with a ghost
+  // neighbour (RankPart::boundary) have theirs computed again.
+  std::vector<int> boundary_local;
+  for (int a : mine.boundary) boundary_local.push_back(mine.local_index(a));
+  double halo_wait = 0;  // seconds in finish(): the messages not yet there when the forces are
+  options.after_positions = [&] { halo.start(positions); };
+  options.finish_positions = [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    halo.finish();
+    halo_wait += seconds_since(t0);
+  };
+  options.overlap_nodes = &boundary_local;
   options.work_terms = &terms;
+  // Fracture: the unchanged Fracture on the local lattice, with the whole lattice's critical
+  // strains at its springs. Each spring it holds has exact end positions after the exchange,
+  // so it breaks where and when the whole lattice's does, and it releases the same triangles
+  // at the owned points, in the same order: their forces keep the one-process bits. Rank 0
+  // keeps the whole lattice's Fracture too (the shadow), stepped only in the steps where
+  // something broke, on the gathered positions: the break log, the triangles' weights, the
+  // contacts and the fracture dissipation of one process, for the outputs.
+  std::optional<Fracture> fracture, shadow;
+  if (fractures) {
+    fracture.emplace(lat, local_mesh(p.mesh, mine), local_spring_values(critical, springs),
+                     fracture_opts);
+    options.fracture = &*fracture;
+    options.forces = SpringForceModel::node_frame;  // as in one process (run/dynamic_run.cpp)
+    options.frame = NodeFrame::chords;
+    if (root) shadow.emplace(p.lattice, p.mesh, critical, fracture_opts);
+  }
   ExplicitDynamics sim(lat, loads, motions, options);
 
   // The external work's terms: this rank's, by their place in the one-process order (driven
@@ -174,15 +260,26 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     }
   }
   std::vector<double> send, received(root ? static_cast<std::size_t>(n_arrays) * n : 0);
+  std::vector<int> counts_now(ranks), displs_now(ranks, 0);
   // Rank 0's global arrays: u, v, phi in p.lattice.nodes (for the probes, the guard and the
   // frames), the velocities, the internal forces and the reactions here.
   std::array<std::vector<double>, 3> velocity, force, reaction;
   for (auto* a : {&velocity, &force, &reaction})
     for (auto& v : *a) v.assign(root ? n : 0, 0.0);
   std::array<std::vector<double>, 3> local_reactions;
-  auto gather_state = [&] {
+  // The owned values of the first `arrays` of the list below (3: the positions alone).
+  auto gather_state = [&](int arrays) {
+    if (arrays == n_arrays) {
+      displs_now = value_displs;
+      counts_now = value_counts;
+    } else if (root) {
+      for (int q = 0; q < ranks; ++q) {
+        counts_now[q] = arrays * static_cast<int>(owned_of[q].size());
+        displs_now[q] = q > 0 ? displs_now[q - 1] + counts_now[q - 1] : 0;
+      }
+    }
     send.clear();
-    std::array<const double*, 12> arrays = {lat.nodes.u.data(),
+    std::array<const double*, 12> values = {lat.nodes.u.data(),
                                             lat.nodes.v.data(),
                                             lat.nodes.phi.data(),
                                             sim.velocity(0).data(),
@@ -194,14 +291,14 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                                             nullptr,
                                             nullptr,
                                             nullptr};
-    if (read_forces) {
+    if (read_forces && arrays == n_arrays) {
       sim.reactions(local_reactions);
-      for (int k = 0; k < 3; ++k) arrays[9 + k] = local_reactions[k].data();
+      for (int k = 0; k < 3; ++k) values[9 + k] = local_reactions[k].data();
     }
-    for (int c = 0; c < n_arrays; ++c)
-      for (int l : owned_local) send.push_back(arrays[c][l]);
+    for (int c = 0; c < arrays; ++c)
+      for (int l : owned_local) send.push_back(values[c][l]);
     MPI_Gatherv(send.data(), static_cast<int>(send.size()), MPI_DOUBLE, received.data(),
-                value_counts.data(), value_displs.data(), MPI_DOUBLE, 0, comm);
+                counts_now.data(), displs_now.data(), MPI_DOUBLE, 0, comm);
     if (!root) return;
     auto& nodes = p.lattice.nodes;
     std::array<double*, 12> global = {nodes.u.data(),     nodes.v.data(),     nodes.phi.data(),
@@ -209,8 +306,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                                       force[0].data(),    force[1].data(),    force[2].data(),
                                       reaction[0].data(), reaction[1].data(), reaction[2].data()};
     for (int q = 0; q < ranks; ++q) {
-      const double* in = received.data() + value_displs[q];
-      for (int c = 0; c < n_arrays; ++c)
+      const double* in = received.data() + displs_now[q];
+      for (int c = 0; c < arrays; ++c)
         for (int a : owned_of[q]) global[c][a] = *in++;
     }
   };
@@ -247,6 +344,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     }
   };
 
+  std::vector<double> rank_stats;  // rank 0, at the end: RankStats of every rank
+
   DynamicRunResult r;
   r.dt = dt;
   r.dt_limit = bound.dt_limit;
@@ -256,9 +355,38 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   const bool series = files && out.vtu && out.vtu_interval > 0;
   const fs::path dir = output.dir;
   RigidWalls walls;  // none (refused above)
-  std::optional<StreamedFile> csv;
+  std::optional<StreamedFile> csv, breaks_csv;
+  std::size_t breaks_written = 0;  // shadow log entries in breaks.csv
+  double fracture_dissipation = 0;
+  std::array<std::vector<double>, 2> scratch;  // rank 0: what the contact's forces go into
+  if (root && fractures) scratch.fill(std::vector<double>(n, 0.0));
+  long broken = 0;  // springs broken by their strain, on every rank alike
   std::optional<RunGuard> guard;
-  FrameTriangles frame_tris;
+  // The frames' pieces: this rank's triangles (all local ones, for the points' damage; the
+  // decided ones, shown), its decided springs, and scratch for what the ghosts receive.
+  FrameTriangles local_tris, piece_tris;
+  std::vector<int> piece_tri_index, piece_springs;  // into the local triangles, springs
+  std::vector<double> piece_weights;
+  std::array<std::vector<double>, 4> piece_velocity;  // vu, vv, vphi, damage fraction
+  if (files && out.vtu) {
+    const FrameTriangles whole = frame_triangles(p);
+    local_tris.elasticity = piece_tris.elasticity = whole.elasticity;
+    for (std::size_t t = 0; t < mine.triangles.size(); ++t) {
+      const int e = mine.triangles[t];
+      std::array<int, 3> corners{};
+      for (int c = 0; c < 3; ++c) corners[c] = mine.local_index(whole.corners.tri[e][c]);
+      local_tris.corners.tri.push_back(corners);
+      local_tris.region.push_back(whole.region[e]);
+      if (std::binary_search(mine.decided_triangles.begin(), mine.decided_triangles.end(), e)) {
+        piece_tris.corners.tri.push_back(corners);
+        piece_tris.region.push_back(whole.region[e]);
+        piece_tri_index.push_back(static_cast<int>(t));
+      }
+    }
+    piece_weights.assign(piece_tri_index.size(), 1.0);
+    for (std::size_t l = 0; l < springs.size(); ++l)
+      if (part[sp.i[springs[l]]] == rank) piece_springs.push_back(static_cast<int>(l));
+  }
   std::vector<long> frame_steps;
   std::vector<double> frame_times, peak(stops.size(), 0.0);
   std::vector<long> rows_below(stops.size(), 0);
@@ -273,8 +401,11 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       prepare_output_dir(output.dir, output.mode);
       csv.emplace((dir / "timeseries.csv").string());
       csv->add(time_series_header(p.deck.probes));
+      if (fractures) {
+        breaks_csv.emplace((dir / "breaks.csv").string());
+        breaks_csv->add(break_log_csv({}));
+      }
       if (series) fs::create_directories(dir / "frames");
-      if (out.vtu) frame_tris = frame_triangles(p);
     }
     return 0;
   });
@@ -289,8 +420,15 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                          velocity[1].data(), velocity[2].data());
     e.kinetic_translational = kinetic[0];
     e.kinetic_rotational = kinetic[1];
-    e.elastic = linear_elastic_energy(n, nd, force[0].data(), force[1].data(), force[2].data(),
+    // The contact's forces and energy at these positions, which the linear springs' formula
+    // reads (the gathered forces include them).
+    if (fractures && !sim.triangle_energy() && shadow->contact().size() > 0)
+      shadow->add_contact_forces(p.lattice, nodes.u.data(), nodes.v.data(), scratch[0].data(),
+                                 scratch[1].data());
+    e.elastic = ledger_elastic_energy(p.lattice, sim.triangle_energy(), shadow ? &*shadow : nullptr,
+                                      force[0].data(), force[1].data(), force[2].data(),
                                       nodes.u.data(), nodes.v.data(), nodes.phi.data());
+    e.fracture_dissipation = fracture_dissipation;
     e.external_work = external_work;
     e.initial_total = initial_total;
     return e;
@@ -302,23 +440,63 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                         nullptr};
     return evaluate_probes(p, &f);
   };
-  auto write_state = [&](const std::string& triangles, const std::string& springs) {
-    const auto& nodes = p.lattice.nodes;
-    const LatticeFrame f{.lattice = &p.lattice,
-                         .triangles = &frame_tris,
+  // Frames in pieces (docs/parallel.md, "Outputs"): each rank writes STEM_pK.vtu with its
+  // local points and the triangles it decides (lowest corner owned), and the springs it decides
+  // (node i owned), so that every triangle and spring is in exactly one piece; rank 0 writes
+  // STEM.pvtu, which lists the pieces. A point on the cut is in several pieces, with the same
+  // values: the ghosts' velocities and damage fractions come from their owners.
+  auto write_pieces = [&](const std::string& lattice_stem, const std::string& springs_stem) {
+    const auto& nodes = lat.nodes;
+    for (int c = 0; c < 3; ++c) piece_velocity[c] = sim.velocity(c);
+    const std::vector<double>* local_weights = fractures ? &fracture->triangle_weights() : nullptr;
+    piece_velocity[3] =
+        triangle_fields(local_tris, nodes, nodes.u.data(), nodes.v.data(), fractures, local_weights)
+            .point_damage;
+    std::array<double*, 4> exchanged{};
+    for (int c = 0; c < 4; ++c) exchanged[c] = piece_velocity[c].data();
+    halo.exchange(exchanged);
+    if (local_weights)
+      for (std::size_t t = 0; t < piece_tri_index.size(); ++t)
+        piece_weights[t] = (*local_weights)[piece_tri_index[t]];
+    const LatticeFrame f{.lattice = &lat,
+                         .triangles = &piece_tris,
                          .u = nodes.u.data(),
                          .v = nodes.v.data(),
                          .phi = nodes.phi.data(),
-                         .vu = velocity[0].data(),
-                         .vv = velocity[1].data(),
-                         .vphi = velocity[2].data(),
-                         .corotated = false,
-                         .triangle_weight = nullptr};
-    write_file_atomically((dir / triangles).string(),
-                          lattice_vtu(f, out.vtu_format, out.vtu_precision));
-    write_file_atomically((dir / springs).string(),
-                          springs_vtu(p.lattice, nodes.u.data(), nodes.v.data(), nodes.phi.data(),
-                                      out.vtu_format, out.vtu_precision));
+                         .vu = piece_velocity[0].data(),
+                         .vv = piece_velocity[1].data(),
+                         .vphi = piece_velocity[2].data(),
+                         .corotated = fractures,
+                         .triangle_weight = local_weights ? &piece_weights : nullptr,
+                         .point_damage = piece_velocity[3].data()};
+    const std::string piece = "_p" + std::to_string(rank) + ".vtu";
+    const std::string lattice_piece = lattice_vtu(f, out.vtu_format, out.vtu_precision);
+    const std::string springs_piece =
+        springs_vtu(lat, nodes.u.data(), nodes.v.data(), nodes.phi.data(), out.vtu_format,
+                    out.vtu_precision, &piece_springs);
+    // A piece that cannot be written is this rank's error alone: it ends the job (the others
+    // would wait at the barrier).
+    try {
+      write_file_atomically((dir / (lattice_stem + piece)).string(), lattice_piece);
+      write_file_atomically((dir / (springs_stem + piece)).string(), springs_piece);
+    } catch (...) {
+      const ErrorReport e = report_error(std::current_exception());
+      std::cerr << "rank " << rank << ": " << e.message << std::endl;
+      MpiSession::abort_all(e.exit_code);
+    }
+    // Every piece is written before rank 0 lists them.
+    MPI_Barrier(comm);
+    if (!root) return;
+    auto pieces_of = [&](const std::string& stem) {
+      std::vector<std::string> files;
+      const std::string name = fs::path(stem).filename().string();
+      for (int q = 0; q < ranks; ++q) files.push_back(name + "_p" + std::to_string(q) + ".vtu");
+      return files;
+    };
+    write_file_atomically((dir / (lattice_stem + ".pvtu")).string(),
+                          pvtu_index(lattice_piece, pieces_of(lattice_stem)));
+    write_file_atomically((dir / (springs_stem + ".pvtu")).string(),
+                          pvtu_index(springs_piece, pieces_of(springs_stem)));
   };
   auto summary = [&] {
     r.steps = sim.step_count();
@@ -327,8 +505,48 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     r.probes = probe_values;
     r.frames = static_cast<long>(frame_steps.size());
     r.seconds = seconds_since(t_start);
-    write_file_atomically((dir / "summary.json").string(),
-                          run_summary(p, r, sim, nullptr, walls, ranks).dump(2) + "\n");
+    nlohmann::json j = run_summary(p, r, sim, shadow ? &*shadow : nullptr, walls, ranks);
+    if (!rank_stats.empty()) j["distributed"] = distributed_json(rank_stats, ranks);
+    write_file_atomically((dir / "summary.json").string(), j.dump(2) + "\n");
+  };
+  // breaks.csv up to date with the shadow's log (rank 0).
+  auto flush_breaks = [&] {
+    if (!breaks_csv) return;
+    const auto& log = shadow->log();
+    const std::vector<BreakEvent> fresh(log.begin() + static_cast<std::ptrdiff_t>(breaks_written),
+                                        log.end());
+    if (!fresh.empty()) {
+      const std::string text = break_log_csv(fresh);
+      breaks_csv->add(std::string_view(text).substr(text.find('\n') + 1));  // no header
+    }
+    breaks_written = log.size();
+    breaks_csv->flush();
+  };
+  // A step in which `count` springs broke by their strain (on some rank): rank 0 runs the
+  // whole lattice's pass on the gathered positions, as ExplicitDynamics::step runs it, and
+  // adds the released triangles' energy to the fracture term in their order. Returns the
+  // first break_in rule a new log entry falls in (-1: none).
+  auto break_step = [&](int count) {
+    const auto& nodes = p.lattice.nodes;
+    const std::size_t first = shadow->log().size();
+    shadow->break_pass(p.lattice, nodes.u.data(), nodes.v.data(), nodes.phi.data(), sim.time(),
+                       sim.step_count());
+    LSMA_REQUIRE(shadow->last_broken() == count,
+                 "distributed run: the ranks broke " + std::to_string(count) +
+                     " springs, the whole lattice " + std::to_string(shadow->last_broken()));
+    for (const auto& [e, weight] : shadow->last_released())
+      fracture_dissipation +=
+          weight * ledger_triangle_energy(p.lattice, sim.triangle_energy(), e, nodes.u.data(),
+                                          nodes.v.data(), nodes.phi.data());
+    const auto& log = shadow->log();
+    for (std::size_t s = 0; s < stops.size(); ++s) {
+      if (stops[s].criterion != StopCriterion::break_in) continue;
+      const auto& b = p.stop_boxes[s];
+      for (std::size_t k = first; k < log.size(); ++k)
+        if (log[k].x >= b[0] && log[k].x <= b[2] && log[k].y >= b[1] && log[k].y <= b[3])
+          return static_cast<int>(s);
+    }
+    return -1;
   };
   // A row of timeseries.csv (rank 0): the ledger's checks, the guard, the probe rules. Returns
   // the first probe rule that holds (-1: none).
@@ -349,6 +567,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       csv->add(time_series_row(step, energy, probe_values));
       csv->flush();
     }
+    flush_breaks();
     int rule = -1;
     for (std::size_t s = 0; s < stops.size(); ++s) {
       if (stops[s].criterion != StopCriterion::probe_peak) continue;
@@ -359,14 +578,20 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     }
     return rule;
   };
+  // A frame of the series (every rank): the pieces, and on rank 0 the .pvtu files and the
+  // .pvd indexes, which list the .pvtu files.
+  auto stem = [](const std::string& vtu) { return vtu.substr(0, vtu.size() - 4); };
   auto frame = [&](long step) {
-    write_state(frame_name("lattice", step), frame_name("springs", step));
+    write_pieces(stem(frame_name("lattice", step)), stem(frame_name("springs", step)));
     frame_steps.push_back(step);
     frame_times.push_back(sim.time());
+    if (!root) return;
     std::vector<std::pair<double, std::string>> lattice_frames, spring_frames;
     for (std::size_t f = 0; f < frame_steps.size(); ++f) {
-      lattice_frames.emplace_back(frame_times[f], frame_name("lattice", frame_steps[f]));
-      spring_frames.emplace_back(frame_times[f], frame_name("springs", frame_steps[f]));
+      lattice_frames.emplace_back(frame_times[f],
+                                  stem(frame_name("lattice", frame_steps[f])) + ".pvtu");
+      spring_frames.emplace_back(frame_times[f],
+                                 stem(frame_name("springs", frame_steps[f])) + ".pvtu");
     }
     write_file_atomically((dir / "lattice.pvd").string(), pvd_index(lattice_frames));
     write_file_atomically((dir / "springs.pvd").string(), pvd_index(spring_frames));
@@ -383,6 +608,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
         if (files) {
           try {
             if (csv) csv->flush();
+            flush_breaks();
             summary();
           } catch (...) {  // the first error is the one to report
           }
@@ -394,27 +620,44 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
 
   const auto t_loop = std::chrono::steady_clock::now();
   auto t_report = t_loop;
-  gather_state();
+  gather_state(n_arrays);
+  on_root([&] { return row(0), 0; });
+  if (series) frame(0);
   on_root([&] {
-    row(0);
-    if (series) frame(0);
     if (files) summary();
     return 0;
   });
   long k = 0, last_row = 0;
+  std::size_t seen = 0;  // entries of the local fracture's log counted
   for (bool last = total == 0; !last;) {
     sim.step();
     ++k;
-    // The rules every rank decides alike (no fracture: no break counts).
+    // Breaks: each rank counts those it decides (the springs whose node i it owns), and in a
+    // step where the ranks' sum is > 0 rank 0 steps the shadow on the gathered positions.
+    int break_rule = -1;
+    if (fractures) {
+      int decided = 0, count = 0;
+      for (const auto& log = fracture->log(); seen < log.size(); ++seen)
+        if (log[seen].mode != BreakMode::released && part[sp.i[springs[log[seen].spring]]] == rank)
+          ++decided;
+      MPI_Allreduce(&decided, &count, 1, MPI_INT, MPI_SUM, comm);
+      if (count > 0) {
+        broken += count;
+        gather_state(3);
+        break_rule = on_root([&] { return break_step(count); });
+      }
+    }
+    // The rules every rank decides alike, and rank 0's break_in rules: the first that holds.
     int rule = -1;
     for (std::size_t s = 0; s < stops.size() && rule < 0; ++s)
-      if ((stops[s].criterion == StopCriterion::broken_at_least && 0 >= stops[s].broken_at_least) ||
+      if (static_cast<int>(s) == break_rule ||
+          (stops[s].criterion == StopCriterion::broken_at_least &&
+           broken >= stops[s].broken_at_least) ||
           (stops[s].criterion == StopCriterion::at_time &&
            k >= static_cast<long>(std::ceil(stops[s].at_time / dt - 1e-9))))
         rule = static_cast<int>(s);
     const bool is_row = k % out.csv_interval == 0 || rule >= 0 || k == total;
-    const bool is_frame_step = series && k % out.vtu_interval == 0;
-    if (is_row || is_frame_step) gather_state();
+    if (is_row) gather_state(n_arrays);
     if (is_row) {
       gather_work(k - last_row);
       last_row = k;
@@ -427,11 +670,12 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       r.stopped_by = stops[rule].name;
     }
     last = rule >= 0 || k == total;
-    if (series && (k % out.vtu_interval == 0 || last)) on_root([&] { return frame(k), 0; });
+    if (series && (k % out.vtu_interval == 0 || last)) frame(k);
     if (root && progress && (seconds_since(t_report) > 0.5 || last)) {
       t_report = std::chrono::steady_clock::now();
       const double rate = k / std::max(1e-9, seconds_since(t_loop));
-      progress({k, total, rate, (total - k) / std::max(rate, 1e-9), -1, balance_ratio, last});
+      progress({k, total, rate, (total - k) / std::max(rate, 1e-9), fractures ? broken : -1,
+                balance_ratio, last});
     }
   }
   p.times.solve = seconds_since(t_loop);
@@ -439,15 +683,33 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   r.reason = r.stopped_by == "end_time" ? "reached end_time" : "stop rule " + r.stopped_by;
   r.steps = k;
   r.end_time = sim.time();
+  if (files && out.vtu && !series) write_pieces("lattice", "springs");
+  {  // what each rank held and sent (summary.json "distributed")
+    double sent = 0, received = 0;
+    for (const auto& link : halo.pattern().links) {
+      sent += static_cast<double>(link.send.size());
+      received += static_cast<double>(link.recv.size());
+    }
+    const std::array<double, stat_count> mine_stats = {
+        static_cast<double>(mine.owned.size()),
+        static_cast<double>(mine.ghosts.size()),
+        static_cast<double>(halo.pattern().links.size()),
+        static_cast<double>(springs.size()),
+        sent,
+        received,
+        halo_wait,
+        p.times.solve};
+    if (root) rank_stats.resize(static_cast<std::size_t>(stat_count) * ranks);
+    MPI_Gather(mine_stats.data(), stat_count, MPI_DOUBLE, rank_stats.data(), stat_count, MPI_DOUBLE,
+               0, comm);
+  }
   on_root([&] {
     r.energy = energy;
     r.probes = probe_values;
     r.frames = static_cast<long>(frame_steps.size());
     r.seconds = seconds_since(t_start);
-    if (files) {
-      if (out.vtu && !series) write_state("lattice.vtu", "springs.vtu");
-      summary();
-    }
+    if (shadow) r.breaks = shadow->log();
+    if (files) summary();
     return 0;
   });
   return r;

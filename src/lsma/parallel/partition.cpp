@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 
 #include "lsma/core/error.hpp"
 
@@ -116,14 +117,59 @@ RankPart rank_part(const PointGraph& needs, std::span<const int> spring_i,
     (own_i && own_j ? r.interior_springs : r.cut_springs).push_back(id);
     if (own_i) r.decided_springs.push_back(id);
   }
+  std::vector<std::pair<int, int>> ghost_edges;  // (lower, higher) end
   for (std::size_t e = 0; e < triangles.size(); ++e) {
     const auto& t = triangles[e];
     if (part[t[0]] != rank && part[t[1]] != rank && part[t[2]] != rank) continue;
     r.triangles.push_back(static_cast<int>(e));
     if (part[std::min({t[0], t[1], t[2]})] == rank)
       r.decided_triangles.push_back(static_cast<int>(e));
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (part[a] != rank && part[b] != rank)
+        ghost_edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  }
+  std::sort(ghost_edges.begin(), ghost_edges.end());
+  for (std::size_t s = 0; s < spring_i.size() && !ghost_edges.empty(); ++s) {
+    const int a = spring_i[s], b = spring_j[s];
+    if (part[a] == rank || part[b] == rank) continue;
+    if (std::binary_search(ghost_edges.begin(), ghost_edges.end(),
+                           std::pair<int, int>(std::min(a, b), std::max(a, b))))
+      r.ghost_edge_springs.push_back(static_cast<int>(s));
   }
   return r;
+}
+
+PartitionStats partition_stats(const PointGraph& needs, std::span<const int> part, int ranks) {
+  const int n = needs.n_points();
+  LSMA_REQUIRE(static_cast<int>(part.size()) == n && ranks >= 1,
+               "partition_stats: one part per point");
+  PartitionStats st;
+  for (auto* v : {&st.owned, &st.ghosts, &st.boundary, &st.neighbour_ranks, &st.sent})
+    v->assign(static_cast<std::size_t>(ranks), 0);
+  std::vector<std::pair<int, int>> links;  // (rank, other rank) that exchange
+  std::vector<int> others;                 // the other ranks among a point's neighbours
+  for (int a = 0; a < n; ++a) {
+    const int r = part[a];
+    LSMA_REQUIRE(r >= 0 && r < ranks, "partition_stats: a part outside [0, ranks)");
+    ++st.owned[r];
+    others.clear();
+    for (int k = needs.offset[a]; k < needs.offset[a + 1]; ++k)
+      if (part[needs.neighbour[k]] != r) others.push_back(part[needs.neighbour[k]]);
+    std::sort(others.begin(), others.end());
+    others.erase(std::unique(others.begin(), others.end()), others.end());
+    if (!others.empty()) ++st.boundary[r];
+    st.sent[r] += static_cast<long>(others.size());
+    for (int q : others) {
+      ++st.ghosts[q];  // a is a ghost of q: it neighbours a point q owns
+      links.emplace_back(r, q);
+    }
+  }
+  std::sort(links.begin(), links.end());
+  links.erase(std::unique(links.begin(), links.end()), links.end());
+  for (const auto& [r, q] : links) ++st.neighbour_ranks[r];
+  return st;
 }
 
 HaloPattern halo_pattern(const RankPart& part, bool local) {

@@ -68,6 +68,10 @@ struct RankPart {
   std::vector<int> decided_springs;    // springs whose node i this rank owns
   std::vector<int> triangles;          // triangles with an owned corner
   std::vector<int> decided_triangles;  // triangles whose lowest corner this rank owns
+  // Springs joining two ghosts along an edge of a triangle with an owned corner. They act on
+  // ghosts only, but a fracture run holds them too: their break releases such a triangle,
+  // whose blocks are in springs with an owned end (docs/parallel.md, "Fracture").
+  std::vector<int> ghost_edge_springs;
   std::vector<NeighbourRank>
       neighbours;  // increasing rank, only those with something to send or receive
 
@@ -82,6 +86,17 @@ struct RankPart {
 RankPart rank_part(const PointGraph& needs, std::span<const int> spring_i,
                    std::span<const int> spring_j, std::span<const std::array<int, 3>> triangles,
                    std::span<const int> part, int ranks, int rank);
+
+/// What a partition asks of every rank, counted for all ranks in one pass (no RankPart per
+/// rank: `lsma partition` reports it for thousands of parts). Per rank: the points it owns,
+/// its ghosts (as RankPart::ghosts), its owned points with a ghost neighbour (RankPart::
+/// boundary), the other ranks it exchanges with, and the point values its halo exchange sends
+/// per array (each boundary point once to every rank that holds it as a ghost; the sum over
+/// the ranks equals the sum of the ghosts).
+struct PartitionStats {
+  std::vector<long> owned, ghosts, boundary, neighbour_ranks, sent;
+};
+PartitionStats partition_stats(const PointGraph& needs, std::span<const int> part, int ranks);
 
 /// The send and receive lists of a rank for the halo exchange, as indices into the arrays the
 /// exchange works on. `local`: local indices (RankPart::local_index), for arrays over the local

@@ -189,7 +189,6 @@ if(LSMA_MPI)
   set(step_load_sets "analysis.end_time=1.5e-4;output.vtu_interval=100")
   set(step_load_refusals
       "analysis.mass_damping=10.0|key 'analysis.mass_damping': mass damping does not run distributed"
-      "output.checkpoint_interval=100|key 'output.checkpoint_interval': a checkpoint does not run distributed"
       "fracture={}|material.1.tensile_strength=3e6|material.1.fracture_energy=100.0|softening (tensile_strength and fracture_energy) does not run distributed"
       "analysis={type = \"static\"}|a static analysis does not run distributed")
   lsma_distributed_test(step_load_np2 2 ${step_load_deck} SETS ${step_load_sets}
@@ -213,6 +212,32 @@ if(LSMA_MPI)
                         SETS "model.element=\"cst\"" "fracture.weibull_modulus=5")
   lsma_distributed_test(ct_principal_np2 2 ${ct_deck} MIN_BREAKS 50
                         SETS "fracture.measure=\"principal\"")
+  # Restart across rank counts (parallel/distributed_resume.cmake): a checkpoint written on 2
+  # ranks (the bytes of one process's) resumed on 1 and on 3 to the uninterrupted one-process
+  # run's files. The step-load deck loaded along its top edge (loaded DOFs on every rank),
+  # checkpointed at a step without a row (the lean integrator's velocities are not current
+  # there); the compact tension deck checkpointed in the middle of its crack (broken springs
+  # and contacts before, more breaks after; a driven DOF's reactions).
+  function(lsma_resume_test name deck)
+    cmake_parse_arguments(arg "" "SHORT;INTERVAL;CHECKPOINT_STEP;MIN_BREAKS" "SETS" ${ARGN})
+    set(min_breaks)
+    if(DEFINED arg_MIN_BREAKS)
+      set(min_breaks -DMIN_BREAKS=${arg_MIN_BREAKS})
+    endif()
+    add_test(NAME parallel.${name}
+             COMMAND ${CMAKE_COMMAND} -DLSMA=$<TARGET_FILE:lsma> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                     -DDECK=${deck} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_${name}
+                     "-DSETS=${arg_SETS}" -DSHORT=${arg_SHORT} -DINTERVAL=${arg_INTERVAL}
+                     -DCHECKPOINT_STEP=${arg_CHECKPOINT_STEP} -DNP_WRITE=2 "-DNP_RESUME=1;3"
+                     ${min_breaks} -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_resume.cmake)
+    set_tests_properties(parallel.${name} PROPERTIES LABELS mpi TIMEOUT 60
+      ENVIRONMENT "${mpi_test_env}")
+  endfunction()
+  lsma_resume_test(step_load_resume ${step_load_deck}
+                   SETS ${step_load_sets} "load.1.set=\"top\""
+                   SHORT 1.0e-4 INTERVAL 137 CHECKPOINT_STEP STEP_LOAD_CKPT)
+  lsma_resume_test(ct_resume ${ct_deck} SHORT 1.37e-4 INTERVAL 730 CHECKPOINT_STEP 1460
+                   MIN_BREAKS 50)
   # The P-wave deck: a tabulated displacement history drives one end (the work of driven DOFs
   # on every rank), a row every step, a strip cut across by every partition.
   lsma_distributed_test(wave_p_np3 3 ${PROJECT_SOURCE_DIR}/examples/waves/wave_p.toml

@@ -106,24 +106,12 @@ foreach(case IN LISTS REFUSE)
   endif()
 endforeach()
 
-# The refusals no --set makes, with the same REFUSE switch: another command under mpirun, and
-# --resume of a one-process run's folder with its checkpoint.
+# The refusal no --set makes, with the same REFUSE switch: another command under mpirun.
 if(REFUSE)
   execute_process(COMMAND ${MPIEXEC} -np ${NP} --oversubscribe ${LSMA} audit ${DECK}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   string(FIND "${err}" "lsma audit runs in one process" at)
   if(NOT rc EQUAL 2 OR at LESS 0)
     message(FATAL_ERROR "mpirun lsma audit: exit ${rc} (want 2), stderr `${err}`")
-  endif()
-  execute_process(COMMAND ${LSMA} run ${DECK} --out ${OUT}/checkpointed --quiet ${set_args}
-                          --set output.checkpoint_interval=100 RESULT_VARIABLE rc)
-  file(SHA256 ${OUT}/checkpointed/timeseries.csv before)
-  execute_process(COMMAND ${MPIEXEC} -np ${NP} --oversubscribe ${LSMA} run ${DECK}
-                          --resume ${OUT}/checkpointed --quiet ${set_args}
-                  RESULT_VARIABLE rc ERROR_VARIABLE err)
-  string(FIND "${err}" "--resume a continuation does not run distributed" at)
-  file(SHA256 ${OUT}/checkpointed/timeseries.csv after)
-  if(NOT rc EQUAL 2 OR at LESS 0 OR NOT before STREQUAL after)
-    message(FATAL_ERROR "mpirun --resume: exit ${rc} (want 2), stderr `${err}`")
   endif()
 endif()

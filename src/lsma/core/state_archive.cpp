@@ -93,6 +93,18 @@ void StateWriter::add(std::string_view name, char type, const void* data, std::s
   ++count_;
 }
 
+void StateWriter::copy(const StateReader& in, std::string_view name) {
+  const StateReader::Record& r = in.find(name);
+  // The values as they are stored (little-endian): appended without conversion.
+  LSMA_REQUIRE(!name.empty() && name.size() < 65536, "state archive: bad record name");
+  append_scalar<std::uint16_t>(records_, static_cast<std::uint16_t>(name.size()));
+  records_.append(name);
+  records_.push_back(r.type);
+  append_scalar<std::uint64_t>(records_, r.count);
+  records_.append(in.bytes_, r.offset, type_size(r.type) * r.count);
+  ++count_;
+}
+
 std::string StateWriter::bytes() const {
   std::string s(magic, sizeof magic);
   append_scalar<std::uint32_t>(s, state_archive_version);
@@ -134,18 +146,25 @@ StateReader::StateReader(std::string bytes, std::string source)
     const std::size_t size = type_size(type);
     if (size == 0 || count > (end - at) / size) throw corrupt();
     index_[name] = Record{type, count, at};
+    order_.push_back(std::move(name));
     at += size * count;
   }
   if (at != end) throw corrupt();
 }
 
-const StateReader::Record& StateReader::find(std::string_view name, char type,
-                                             long expected) const {
+const StateReader::Record& StateReader::find(std::string_view name) const {
   const auto it = index_.find(name);
   if (it == index_.end())
     throw InputError(source_ + ": the checkpoint has no record '" + std::string(name) +
                      "' (written by another kind of run or another version of lsma)");
-  const Record& r = it->second;
+  return it->second;
+}
+
+long StateReader::count(std::string_view name) const { return static_cast<long>(find(name).count); }
+
+const StateReader::Record& StateReader::find(std::string_view name, char type,
+                                             long expected) const {
+  const Record& r = find(name);
   if (r.type != type)
     throw InputError(source_ + ": checkpoint record '" + std::string(name) + "' holds " +
                      type_name(r.type) + " values, this run reads " + type_name(type));

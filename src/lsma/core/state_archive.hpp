@@ -23,6 +23,8 @@ namespace lsma {
 
 inline constexpr std::uint32_t state_archive_version = 1;
 
+class StateReader;
+
 class StateWriter {
  public:
   void put(std::string_view name, const std::vector<double>& v) {
@@ -48,6 +50,9 @@ class StateWriter {
   void put(std::string_view name, std::string_view text) {
     add(name, 'b', text.data(), text.size());
   }
+  /// Appends record `name` of `in` as it is there (a checkpoint assembled from another
+  /// archive's records: parallel/distributed_checkpoint.hpp). InputError if `in` lacks it.
+  void copy(const StateReader& in, std::string_view name);
   /// The archive's bytes: header, records, checksum.
   std::string bytes() const;
 
@@ -79,6 +84,10 @@ class StateReader {
   bool get_bool(std::string_view name) const;
   std::string get_text(std::string_view name) const;
   const std::string& source() const { return source_; }
+  /// The records' names in the order they were written.
+  const std::vector<std::string>& names() const { return order_; }
+  /// The number of values of record `name` (InputError if there is none).
+  long count(std::string_view name) const;
 
  private:
   struct Record {
@@ -92,8 +101,11 @@ class StateReader {
   void values(std::string_view name, char type, std::vector<T>& v, long expected) const;
   template <class T>
   T scalar(std::string_view name, char type) const;
+  friend class StateWriter;  // copy()
+  const Record& find(std::string_view name) const;
   std::string bytes_, source_;
   std::map<std::string, Record, std::less<>> index_;
+  std::vector<std::string> order_;
 };
 
 }  // namespace lsma

@@ -2,7 +2,7 @@
 # Compiled with MPI's and METIS's flags as an object library whose objects go into lsma_lib: no
 # other source's compile line changes, and lsma_lib links MPI and METIS for them.
 add_library(lsma_parallel OBJECT partition.cpp halo_exchange.cpp mpi_session.cpp local_lattice.cpp
-  distributed_run.cpp)
+  distributed_run.cpp distributed_checkpoint.cpp)
 target_include_directories(lsma_parallel PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(lsma_parallel PUBLIC MPI::MPI_CXX METIS::METIS)
 # The library headers the distributed run includes (header-only targets: their include paths).

@@ -18,10 +18,12 @@
 #include "lsma/io/atomic_file.hpp"
 #include "lsma/mapping/element_blocks.hpp"
 #include "lsma/output/vtu_writer.hpp"
+#include "lsma/parallel/distributed_checkpoint.hpp"
 #include "lsma/parallel/halo_exchange.hpp"
 #include "lsma/parallel/local_lattice.hpp"
 #include "lsma/parallel/mpi_session.hpp"
 #include "lsma/parallel/partition.hpp"
+#include "lsma/run/checkpoint.hpp"
 #include "lsma/run/run_guard.hpp"
 #include "lsma/run/streamed_file.hpp"
 #include "lsma/run/vtu_frame.hpp"
@@ -42,7 +44,7 @@ std::string not_yet(const std::string& what) {
 }
 
 // What the distributed step does not do yet, refused before any work (alike on every rank).
-void refuse_unsupported(const Problem& p, const RunOutput& output) {
+void refuse_unsupported(const Problem& p) {
   const Deck& d = p.deck;
   if (d.fracture) {
     // Softening reads the ghosts' velocities (rate laws) and damages triangles step by step;
@@ -61,11 +63,6 @@ void refuse_unsupported(const Problem& p, const RunOutput& output) {
   if (d.analysis.dynamic.mass_damping > 0)
     throw InputError(d.analysis.dynamic.mass_damping_pos,
                      "key 'analysis.mass_damping': " + not_yet("mass damping"));
-  if (d.output.checkpoint_interval > 0)
-    throw InputError(SourcePos{d.path, 0, 0},
-                     "key 'output.checkpoint_interval': " + not_yet("a checkpoint"));
-  if (output.mode == OutputMode::resume)
-    throw InputError(output.dir + ": --resume " + not_yet("a continuation"));
 }
 
 // Rank 0's view of every rank: its owned points (increasing global id) and the positions of
@@ -105,7 +102,19 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   const AnalysisSpec& an = p.deck.analysis;
   const OutputSpec& out = p.deck.output;
   const std::vector<StopSpec>& stops = p.deck.stops;
-  refuse_unsupported(p, output);
+  refuse_unsupported(p);
+  // A continuation (docs/parallel.md, "Checkpoints across rank counts"): rank 0 checks the
+  // folder and reads its checkpoint before any work, then the other ranks read it too.
+  const bool resume = !output.dir.empty() && output.mode == OutputMode::resume;
+  std::optional<StateReader> checkpoint;
+  if (resume) {
+    agree_on_root([&] {
+      check_output_dir(output.dir, output.mode);
+      checkpoint.emplace(read_checkpoint(output.dir));
+      return 0;
+    });
+    if (!root) checkpoint.emplace(read_checkpoint(output.dir));
+  }
   const int n = p.lattice.n_nodes(), nd = p.lattice.dofs_per_node;
   if (ranks > n)
     throw InputError(p.deck.mesh.pos, "mpirun -np " + std::to_string(ranks) + ": more ranks than " +
@@ -325,9 +334,61 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   std::vector<ProbeValue> probe_values;
   if (root) guard.emplace(p.lattice);
 
-  // The folder, on rank 0, only now that the run could be set up.
+  // A continuation: every rank's piece and rank 0's shadow and run loop at the checkpoint's
+  // step (parallel/distributed_checkpoint.hpp). The piece was built, as the first run built
+  // it, from the intact lattice at rest.
+  std::optional<std::array<std::vector<double>, 3>> unbroken_forces;
+  const DistributedPiece piece{.mine = mine,
+                               .part = part,
+                               .springs = springs,
+                               .places = places,
+                               .n_driven = static_cast<int>(global_driven.size()),
+                               .n_loaded = static_cast<int>(global_loaded.size()),
+                               .lat = lat,
+                               .sim = sim,
+                               .fracture = fracture ? &*fracture : nullptr,
+                               .shadow = shadow ? &*shadow : nullptr,
+                               .forces_before_break = &unbroken_forces};
+  RunRecords resumed;
+  if (checkpoint) {
+    const RunSums sums = restore_distributed(*checkpoint, p.deck, p.lattice, piece);
+    external_work = sums.external_work;
+    fracture_dissipation = sums.fracture_dissipation;
+    initial_total = sums.initial_total;
+    resumed = restore_run_records(*checkpoint, stops.size());
+    if (resumed.step != sim.step_count())
+      throw InputError(checkpoint->source() +
+                       ": the checkpoint's run step and integrator step differ");
+    if (total < resumed.step)
+      throw InputError(an.pos, "key 'analysis.end_time': " + std::to_string(an.dynamic.end_time) +
+                                   " s is before the checkpoint's time " +
+                                   std::to_string(sim.time()) + " s (step " +
+                                   std::to_string(resumed.step) + "): nothing to continue");
+    r.ledger_check.restore_state(*checkpoint);
+    if (root) guard->restore_max_work(resumed.guard_max_work);
+    r.resumed_from = resumed.step;
+    broken = resumed.broken;
+    breaks_written = static_cast<std::size_t>(resumed.breaks_written);
+    balance_ratio = resumed.balance_ratio;
+    peak = resumed.peak;
+    rows_below = resumed.rows_below;
+    frame_steps = resumed.frame_steps;
+    frame_times = resumed.frame_times;
+  }
+
+  // The folder, on rank 0, only now that the run could be set up (a continuation's cut back
+  // to its checkpoint, as one process cuts it).
   agree_on_root([&] {
-    if (files) {
+    if (files && resume) {
+      rewind_output_dir(output.dir, resumed.step);
+      csv.emplace((dir / "timeseries.csv").string(),
+                  static_cast<std::uint64_t>(resumed.timeseries_bytes),
+                  static_cast<std::uint32_t>(resumed.timeseries_crc));
+      if (fractures)
+        breaks_csv.emplace((dir / "breaks.csv").string(),
+                           static_cast<std::uint64_t>(resumed.breaks_bytes),
+                           static_cast<std::uint32_t>(resumed.breaks_crc));
+    } else if (files) {
       prepare_output_dir(output.dir, output.mode);
       csv.emplace((dir / "timeseries.csv").string());
       csv->add(time_series_header(p.deck.probes));
@@ -335,6 +396,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
         breaks_csv.emplace((dir / "breaks.csv").string());
         breaks_csv->add(break_log_csv({}));
       }
+    }
+    if (files) {
       if (series) fs::create_directories(dir / "frames");
       if (out.vtu) frame_tris = frame_triangles(p);
     }
@@ -503,18 +566,60 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     });
   };
 
+  // The checkpoint after step k (run/checkpoint.hpp): the file one process writes, the
+  // streamed files flushed first and the external work added up to the step.
+  long last_row = resumed.step;
+  auto write_checkpoint = [&](long k) {
+    gather_work(k - last_row);
+    last_row = k;
+    RunRecords now;
+    on_root([&] {
+      if (csv) csv->flush();
+      flush_breaks();
+      now = {.step = k,
+             .logged = shadow ? static_cast<long>(shadow->log().size()) : 0L,
+             .broken = broken,
+             .breaks_written = static_cast<long>(breaks_written),
+             .balance_ratio = balance_ratio,
+             .guard_max_work = guard->max_work(),
+             .peak = peak,
+             .rows_below = rows_below,
+             .frame_steps = frame_steps,
+             .frame_times = frame_times,
+             .timeseries_bytes = static_cast<long>(csv->bytes()),
+             .timeseries_crc = static_cast<long>(csv->crc()),
+             .breaks_bytes = breaks_csv ? static_cast<long>(breaks_csv->bytes()) : 0L,
+             .breaks_crc = breaks_csv ? static_cast<long>(breaks_csv->crc()) : 0L};
+      return 0;
+    });
+    const std::string bytes = distributed_checkpoint(
+        piece, p.deck, p.lattice, {external_work, fracture_dissipation, initial_total},
+        root ? &r.ledger_check : nullptr, root ? &now : nullptr);
+    on_root([&] {
+      write_file_atomically((dir / checkpoint_file_name).string(), bytes);
+      summary();  // still "running": it names the checkpoint's step
+      return 0;
+    });
+  };
+
   const auto t_loop = std::chrono::steady_clock::now();
   auto t_report = t_loop;
   gather_state(n_arrays);
   on_root([&] {
-    row(0);
-    if (series) frame(0);
+    if (resume) {  // its folder has the row and frame of step 0
+      energy = ledger();
+      probe_values = probes_now();
+    } else {
+      row(0);
+      if (series) frame(0);
+    }
     if (files) summary();
     return 0;
   });
-  long k = 0, last_row = 0;
+  long k = resumed.step;
+  const long first = k;
   std::size_t seen = 0;  // entries of the local fracture's log counted
-  for (bool last = total == 0; !last;) {
+  for (bool last = k >= total; !last;) {
     sim.step();
     ++k;
     // Breaks: each rank counts those it decides (the springs whose node i it owns), and in a
@@ -528,6 +633,12 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       MPI_Allreduce(&decided, &count, 1, MPI_INT, MPI_SUM, comm);
       if (count > 0) {
         broken += count;
+        // For the checkpoint (parallel/distributed_checkpoint.hpp): the forces before this
+        // break, the piece's forces if it broke nothing.
+        if (fracture->last_broken() > 0)
+          unbroken_forces.reset();
+        else
+          unbroken_forces = {sim.internal_force(0), sim.internal_force(1), sim.internal_force(2)};
         gather_state(3);
         break_rule = on_root([&] { return break_step(count); });
       }
@@ -557,9 +668,11 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     }
     last = rule >= 0 || k == total;
     if (series && (k % out.vtu_interval == 0 || last)) on_root([&] { return frame(k), 0; });
+    if (files && out.checkpoint_interval > 0 && k % out.checkpoint_interval == 0 && !last)
+      write_checkpoint(k);
     if (root && progress && (seconds_since(t_report) > 0.5 || last)) {
       t_report = std::chrono::steady_clock::now();
-      const double rate = k / std::max(1e-9, seconds_since(t_loop));
+      const double rate = (k - first) / std::max(1e-9, seconds_since(t_loop));
       progress({k, total, rate, (total - k) / std::max(rate, 1e-9), fractures ? broken : -1,
                 balance_ratio, last});
     }

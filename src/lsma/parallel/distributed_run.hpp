@@ -27,11 +27,14 @@
 // positions are gathered and rank 0 steps the whole lattice's Fracture on them: breaks.csv,
 // the triangles' weights, the contact and the fracture dissipation of one process.
 //
+// Checkpoints (output.checkpoint_interval) are the file one process writes, in global
+// numbering, and --resume continues one on any number of ranks, one process included
+// (parallel/distributed_checkpoint.hpp).
+//
 // Not distributed yet (issue 17, work in progress), refused with an InputError at the deck's
-// table: softening materials, cst's principal measure, [[wall]]s, mass damping, checkpoints
-// (output.checkpoint_interval) and --resume. The halo exchange runs whole before the forces
-// (no overlap with the interior forces yet). SIGINT/SIGTERM end the job through mpirun,
-// without a checkpoint.
+// table: softening materials, cst's principal measure, [[wall]]s, mass damping. The halo
+// exchange runs whole before the forces (no overlap with the interior forces yet).
+// SIGINT/SIGTERM end the job through mpirun, without a checkpoint.
 #pragma once
 
 #include "lsma/run/dynamic_run.hpp"

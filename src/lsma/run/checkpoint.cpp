@@ -1,10 +1,12 @@
 #include "lsma/run/checkpoint.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "lsma/core/error.hpp"
+#include "lsma/run/output_dir.hpp"
 
 namespace lsma {
 
@@ -92,6 +94,58 @@ void restore_lattice(const StateReader& in, const Deck& deck, Lattice& lat) {
     throw InputError(in.source() + ": checkpoint record 'lattice.frame_weight' has " +
                      std::to_string(lat.springs.frame_weight.size()) +
                      " values where this run has " + std::to_string(m) + " springs");
+}
+
+void save_run_records(StateWriter& out, const RunRecords& r) {
+  out.put("run.step", r.step);
+  out.put("run.logged", r.logged);
+  out.put("run.broken", r.broken);
+  out.put("run.breaks_written", r.breaks_written);
+  out.put("run.balance_ratio", r.balance_ratio);
+  out.put("run.guard_max_work", r.guard_max_work);
+  out.put("run.peak", r.peak);
+  out.put("run.rows_below", r.rows_below);
+  out.put("run.frame_steps", r.frame_steps);
+  out.put("run.frame_times", r.frame_times);
+  out.put("run.timeseries_bytes", r.timeseries_bytes);
+  out.put("run.timeseries_crc", r.timeseries_crc);
+  out.put("run.breaks_bytes", r.breaks_bytes);
+  out.put("run.breaks_crc", r.breaks_crc);
+}
+
+RunRecords restore_run_records(const StateReader& in, std::size_t stops) {
+  RunRecords r;
+  r.guard_max_work = in.get_double("run.guard_max_work");
+  r.step = in.get_long("run.step");
+  r.logged = in.get_long("run.logged");
+  r.broken = in.get_long("run.broken");
+  r.breaks_written = in.get_long("run.breaks_written");
+  r.balance_ratio = in.get_double("run.balance_ratio");
+  in.get("run.peak", r.peak, static_cast<long>(stops));
+  in.get("run.rows_below", r.rows_below, static_cast<long>(stops));
+  in.get("run.frame_steps", r.frame_steps);
+  in.get("run.frame_times", r.frame_times, static_cast<long>(r.frame_steps.size()));
+  r.timeseries_bytes = in.get_long("run.timeseries_bytes");
+  r.timeseries_crc = in.get_long("run.timeseries_crc");
+  r.breaks_bytes = in.get_long("run.breaks_bytes");
+  r.breaks_crc = in.get_long("run.breaks_crc");
+  return r;
+}
+
+void rewind_output_dir(const std::string& dir, long step) {
+  namespace fs = std::filesystem;
+  remove_stale_temporaries(dir);
+  std::error_code ec;
+  const fs::path frames = fs::path(dir) / "frames";
+  if (fs::is_directory(frames, ec))
+    for (const auto& entry : fs::directory_iterator(frames, ec)) {
+      const std::string name = entry.path().filename().string();
+      long k = -1;
+      if (std::sscanf(name.c_str(), "lattice_%ld.vtu", &k) == 1 ||
+          std::sscanf(name.c_str(), "springs_%ld.vtu", &k) == 1)
+        if (k > step) fs::remove(entry.path(), ec);
+    }
+  for (const char* f : {"lattice.vtu", "springs.vtu"}) fs::remove(fs::path(dir) / f);
 }
 
 StateReader read_checkpoint(const std::string& dir) {

@@ -10,7 +10,9 @@
 // the lattice's records.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "lsma/core/state_archive.hpp"
 #include "lsma/io/deck.hpp"
@@ -30,6 +32,35 @@ void save_run_identity(StateWriter& out, const Deck& deck, const Lattice& lat);
 /// Refuses (InputError naming the checkpoint, and the first key that differs) a checkpoint
 /// of another deck or mesh, and restores the lattice's arrays.
 void restore_lattice(const StateReader& in, const Deck& deck, Lattice& lat);
+
+/// The run loop's own records ("run.*" but run.deck), written after the parts' records:
+/// what DynamicRun carries from step to step besides the integrator and the fracture (the
+/// stop rules' memory, the frames written, how far the break log has been streamed) and how
+/// far timeseries.csv and breaks.csv had come. The distributed run writes the same records
+/// (parallel/distributed_checkpoint.hpp).
+struct RunRecords {
+  long step = 0;
+  long logged = 0;          // break log entries the stop rules have seen
+  long broken = 0;          // springs broken by their strain
+  long breaks_written = 0;  // break log entries in breaks.csv
+  double balance_ratio = 0;
+  double guard_max_work = 0;      // run/run_guard.hpp
+  std::vector<double> peak;       // per [[stop]]: probe rules' max |value| over the rows
+  std::vector<long> rows_below;   // per [[stop]]: probe rules' consecutive rows below
+  std::vector<long> frame_steps;  // the frames written
+  std::vector<double> frame_times;
+  long timeseries_bytes = 0, timeseries_crc = 0;  // StreamedFile::bytes(), crc()
+  long breaks_bytes = 0, breaks_crc = 0;          // 0 without breaks.csv
+};
+void save_run_records(StateWriter& out, const RunRecords& r);
+/// The records of a run with `stops` [[stop]] rules (InputError naming a record that is
+/// missing or of another length).
+RunRecords restore_run_records(const StateReader& in, std::size_t stops);
+
+/// A run's folder back to the checkpoint of step `step`: the temporaries of a killed run,
+/// the frames written after the step and the final lattice.vtu / springs.vtu removed
+/// (timeseries.csv and breaks.csv are cut back by their StreamedFile).
+void rewind_output_dir(const std::string& dir, long step);
 
 /// The checkpoint file of `dir` read and checked (magic, version, checksum). Throws
 /// InputError naming the file when there is none or it is not whole.

@@ -37,20 +37,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The frames a continuation does not keep: those written after the checkpoint's step.
-void remove_frames_after(const std::string& dir, long step) {
-  std::error_code ec;
-  const fs::path frames = fs::path(dir) / "frames";
-  if (!fs::is_directory(frames, ec)) return;
-  for (const auto& entry : fs::directory_iterator(frames, ec)) {
-    const std::string name = entry.path().filename().string();
-    long k = -1;
-    if (std::sscanf(name.c_str(), "lattice_%ld.vtu", &k) == 1 ||
-        std::sscanf(name.c_str(), "springs_%ld.vtu", &k) == 1)
-      if (k > step) fs::remove(entry.path(), ec);
-  }
-}
-
 // What the run loop carries from step to step besides the integrator and the fracture: the
 // stop rules' memory, the frames written, how far the break log has been streamed.
 struct LoopState {
@@ -335,16 +321,17 @@ DynamicRun::Impl::Impl(Problem& problem, const RunOutput& run_output,
     if (fracture) fracture->restore_state(in);
     if (!walls.empty()) walls.restore_state(in);
     r.ledger_check.restore_state(in);
-    guard.restore_max_work(in.get_double("run.guard_max_work"));
-    ls.step = in.get_long("run.step");
-    ls.logged = in.get_long("run.logged");
-    ls.broken = in.get_long("run.broken");
-    ls.breaks_written = in.get_long("run.breaks_written");
-    ls.balance_ratio = in.get_double("run.balance_ratio");
-    in.get("run.peak", ls.peak, static_cast<long>(stops.size()));
-    in.get("run.rows_below", ls.rows_below, static_cast<long>(stops.size()));
-    in.get("run.frame_steps", ls.frame_steps);
-    in.get("run.frame_times", ls.frame_times, static_cast<long>(ls.frame_steps.size()));
+    const RunRecords run = restore_run_records(in, stops.size());
+    guard.restore_max_work(run.guard_max_work);
+    ls.step = run.step;
+    ls.logged = run.logged;
+    ls.broken = run.broken;
+    ls.breaks_written = run.breaks_written;
+    ls.balance_ratio = run.balance_ratio;
+    ls.peak = run.peak;
+    ls.rows_below = run.rows_below;
+    ls.frame_steps = run.frame_steps;
+    ls.frame_times = run.frame_times;
     if (ls.step != sim->step_count())
       throw InputError(in.source() + ": the checkpoint's run step and integrator step differ");
     r.resumed_from = ls.step;
@@ -355,16 +342,13 @@ DynamicRun::Impl::Impl(Problem& problem, const RunOutput& run_output,
                                    std::to_string(ls.step) + "): nothing to continue");
     // The folder back to the checkpoint: the files cut back to what they held then, the
     // frames written after it removed.
-    remove_stale_temporaries(output.dir);
-    remove_frames_after(output.dir, ls.step);
-    for (const char* f : {"lattice.vtu", "springs.vtu"}) fs::remove(dir / f);
-    csv.emplace((dir / "timeseries.csv").string(),
-                static_cast<std::uint64_t>(in.get_long("run.timeseries_bytes")),
-                static_cast<std::uint32_t>(in.get_long("run.timeseries_crc")));
+    rewind_output_dir(output.dir, ls.step);
+    csv.emplace((dir / "timeseries.csv").string(), static_cast<std::uint64_t>(run.timeseries_bytes),
+                static_cast<std::uint32_t>(run.timeseries_crc));
     if (fracture)
       breaks_csv.emplace((dir / "breaks.csv").string(),
-                         static_cast<std::uint64_t>(in.get_long("run.breaks_bytes")),
-                         static_cast<std::uint32_t>(in.get_long("run.breaks_crc")));
+                         static_cast<std::uint64_t>(run.breaks_bytes),
+                         static_cast<std::uint32_t>(run.breaks_crc));
   } else if (files) {
     prepare_output_dir(output.dir, output.mode);
     csv.emplace((dir / "timeseries.csv").string());
@@ -520,20 +504,20 @@ void DynamicRun::Impl::write_checkpoint() {
   if (fracture) fracture->save_state(w);
   if (!walls.empty()) walls.save_state(w);
   r.ledger_check.save_state(w);
-  w.put("run.step", ls.step);
-  w.put("run.logged", ls.logged);
-  w.put("run.broken", ls.broken);
-  w.put("run.breaks_written", ls.breaks_written);
-  w.put("run.balance_ratio", ls.balance_ratio);
-  w.put("run.guard_max_work", guard.max_work());
-  w.put("run.peak", ls.peak);
-  w.put("run.rows_below", ls.rows_below);
-  w.put("run.frame_steps", ls.frame_steps);
-  w.put("run.frame_times", ls.frame_times);
-  w.put("run.timeseries_bytes", static_cast<long>(csv->bytes()));
-  w.put("run.timeseries_crc", static_cast<long>(csv->crc()));
-  w.put("run.breaks_bytes", breaks_csv ? static_cast<long>(breaks_csv->bytes()) : 0L);
-  w.put("run.breaks_crc", breaks_csv ? static_cast<long>(breaks_csv->crc()) : 0L);
+  save_run_records(w, {.step = ls.step,
+                       .logged = ls.logged,
+                       .broken = ls.broken,
+                       .breaks_written = ls.breaks_written,
+                       .balance_ratio = ls.balance_ratio,
+                       .guard_max_work = guard.max_work(),
+                       .peak = ls.peak,
+                       .rows_below = ls.rows_below,
+                       .frame_steps = ls.frame_steps,
+                       .frame_times = ls.frame_times,
+                       .timeseries_bytes = static_cast<long>(csv->bytes()),
+                       .timeseries_crc = static_cast<long>(csv->crc()),
+                       .breaks_bytes = breaks_csv ? static_cast<long>(breaks_csv->bytes()) : 0L,
+                       .breaks_crc = breaks_csv ? static_cast<long>(breaks_csv->crc()) : 0L});
   write_file_atomically((dir / checkpoint_file_name).string(), w.bytes());
 }
 

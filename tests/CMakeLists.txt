@@ -235,7 +235,7 @@ if(LSMA_MPI)
   endfunction()
   lsma_resume_test(step_load_resume ${step_load_deck}
                    SETS ${step_load_sets} "load.1.set=\"top\""
-                   SHORT 1.0e-4 INTERVAL 137 CHECKPOINT_STEP STEP_LOAD_CKPT)
+                   SHORT 1.0e-4 INTERVAL 137 CHECKPOINT_STEP 137)
   lsma_resume_test(ct_resume ${ct_deck} SHORT 1.37e-4 INTERVAL 730 CHECKPOINT_STEP 1460
                    MIN_BREAKS 50)
   # The P-wave deck: a tabulated displacement history drives one end (the work of driven DOFs

@@ -138,7 +138,7 @@ file(COPY ${OUT}/short_np${NP_WRITE}/ DESTINATION ${OUT}/kept)
 foreach(case
     "${refused}|no checkpoint to resume from"
     "${OUT}/kept|analysis.end_time=1.0e-9|is before the checkpoint's time"
-    "${OUT}/kept|material.0.E=1.0e9|written by a run of another deck: key 'material.0.E'")
+    "${OUT}/kept|material.1.E=1.0e9|written by a run of another deck: key 'material.0.E'")
   string(REPLACE "|" ";" parts "${case}")
   list(POP_FRONT parts dir)
   list(POP_BACK parts text)

@@ -16,6 +16,7 @@
 
 #include "../support/cli_process.hpp"
 #include "lsma/core/error.hpp"
+#include "lsma/core/state_archive.hpp"
 #include "lsma/io/deck.hpp"
 #include "lsma/run/checkpoint.hpp"
 #include "lsma/run/dynamic_run.hpp"
@@ -322,6 +323,47 @@ TEST(CheckpointLean, AnUndampedElasticRunContinuesIntoTheUninterruptedRunsFiles)
 
 INSTANTIATE_TEST_SUITE_P(Block, Checkpoint, ::testing::ValuesIn(materials),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// An archive assembled from another's records (the distributed run's checkpoint, parallel/
+// distributed_checkpoint.hpp): the reader lists the records in the order they were written,
+// with their lengths, and a record copied keeps its type and values, so that the assembled
+// archive is the bytes of one written directly in the same order.
+TEST(StateArchive, RecordsAreListedInWriteOrderAndCopiedAsTheyAre) {
+  StateWriter w;
+  w.put("z.doubles", std::vector<double>{1.5, -0.0, 3e300});
+  w.put("a.longs", std::vector<long>{-7, 1L << 40});
+  w.put("m.int", 42);
+  w.put("b.flag", true);
+  w.put("c.empty", std::vector<double>{});
+  const StateReader in(w.bytes(), "in");
+  EXPECT_EQ(in.names(),
+            (std::vector<std::string>{"z.doubles", "a.longs", "m.int", "b.flag", "c.empty"}));
+  EXPECT_EQ(in.count("z.doubles"), 3);
+  EXPECT_EQ(in.count("c.empty"), 0);
+  EXPECT_THROW(in.count("missing"), InputError);
+
+  StateWriter copied, direct;
+  for (const char* name : {"m.int", "z.doubles", "c.empty", "b.flag", "a.longs"})
+    copied.copy(in, name);
+  direct.put("m.int", 42);
+  direct.put("z.doubles", std::vector<double>{1.5, -0.0, 3e300});
+  direct.put("c.empty", std::vector<double>{});
+  direct.put("b.flag", true);
+  direct.put("a.longs", std::vector<long>{-7, 1L << 40});
+  EXPECT_EQ(copied.bytes(), direct.bytes());
+  const StateReader out(copied.bytes(), "out");
+  std::vector<long> longs;
+  out.get("a.longs", longs, 2);
+  EXPECT_EQ(longs[1], 1L << 40);
+  EXPECT_EQ(out.get_int("m.int"), 42);
+  EXPECT_TRUE(out.get_bool("b.flag"));
+  try {
+    copied.copy(in, "missing");
+    ADD_FAILURE() << "copied a record the archive lacks";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no record 'missing'"), std::string::npos) << e.what();
+  }
+}
 
 }  // namespace
 }  // namespace lsma

@@ -635,9 +635,9 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
         broken += count;
         // For the checkpoint (parallel/distributed_checkpoint.hpp): the forces before this
         // break, the piece's forces if it broke nothing.
-        if (fracture->last_broken() > 0)
+        if (out.checkpoint_interval > 0 && fracture->last_broken() > 0)
           unbroken_forces.reset();
-        else
+        else if (out.checkpoint_interval > 0)
           unbroken_forces = {sim.internal_force(0), sim.internal_force(1), sim.internal_force(2)};
         gather_state(3);
         break_rule = on_root([&] { return break_step(count); });

@@ -214,8 +214,8 @@ if(LSMA_MPI)
                         SETS "fracture.measure=\"principal\"")
   # Restart across rank counts (parallel/distributed_resume.cmake): a checkpoint written on 2
   # ranks (the bytes of one process's) resumed on 1 and on 3 to the uninterrupted one-process
-  # run's files. The step-load deck loaded along its top edge (loaded DOFs on every rank),
-  # checkpointed at a step without a row (the lean integrator's velocities are not current
+  # run's files. The step-load deck loaded along its top edge by a traction (loaded DOFs on
+  # every rank, the end points' loads half the others'), checkpointed at a step without a row (the lean integrator's velocities are not current
   # there); the compact tension deck checkpointed in the middle of its crack (broken springs
   # and contacts before, more breaks after; a driven DOF's reactions).
   function(lsma_resume_test name deck)
@@ -234,7 +234,8 @@ if(LSMA_MPI)
       ENVIRONMENT "${mpi_test_env}")
   endfunction()
   lsma_resume_test(step_load_resume ${step_load_deck}
-                   SETS ${step_load_sets} "load.1.set=\"top\""
+                   SETS ${step_load_sets}
+                        "load.1={set = \"top\", type = \"traction\", ty = 5e5, time = {kind = \"step\", t0 = 0.0}}"
                    SHORT 1.0e-4 INTERVAL 137 CHECKPOINT_STEP 137)
   lsma_resume_test(ct_resume ${ct_deck} SHORT 1.37e-4 INTERVAL 730 CHECKPOINT_STEP 1460
                    MIN_BREAKS 50)

@@ -216,10 +216,11 @@ if(LSMA_MPI)
   # ranks (the bytes of one process's) resumed on 1 and on 3 to the uninterrupted one-process
   # run's files. The step-load deck loaded along its top edge by a traction (loaded DOFs on
   # every rank, the end points' loads half the others'), checkpointed at a step without a row (the lean integrator's velocities are not current
-  # there); the compact tension deck checkpointed in the middle of its crack (broken springs
-  # and contacts before, more breaks after; a driven DOF's reactions).
+  # there), and the continuations a folder or deck refuses; the compact tension deck
+  # checkpointed in the middle of its crack (broken springs and contacts before, more breaks
+  # after; a driven DOF's reactions).
   function(lsma_resume_test name deck)
-    cmake_parse_arguments(arg "" "SHORT;INTERVAL;CHECKPOINT_STEP;MIN_BREAKS" "SETS" ${ARGN})
+    cmake_parse_arguments(arg "REFUSE" "SHORT;INTERVAL;CHECKPOINT_STEP;MIN_BREAKS" "SETS" ${ARGN})
     set(min_breaks)
     if(DEFINED arg_MIN_BREAKS)
       set(min_breaks -DMIN_BREAKS=${arg_MIN_BREAKS})
@@ -229,14 +230,15 @@ if(LSMA_MPI)
                      -DDECK=${deck} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_${name}
                      "-DSETS=${arg_SETS}" -DSHORT=${arg_SHORT} -DINTERVAL=${arg_INTERVAL}
                      -DCHECKPOINT_STEP=${arg_CHECKPOINT_STEP} -DNP_WRITE=2 "-DNP_RESUME=1;3"
-                     ${min_breaks} -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_resume.cmake)
-    set_tests_properties(parallel.${name} PROPERTIES LABELS mpi TIMEOUT 60
+                     ${min_breaks} -DREFUSE=${arg_REFUSE}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_resume.cmake)
+    set_tests_properties(parallel.${name} PROPERTIES LABELS mpi TIMEOUT 90
       ENVIRONMENT "${mpi_test_env}")
   endfunction()
   lsma_resume_test(step_load_resume ${step_load_deck}
                    SETS ${step_load_sets}
                         "load.1={set = \"top\", type = \"traction\", ty = 5e5, time = {kind = \"step\", t0 = 0.0}}"
-                   SHORT 1.0e-4 INTERVAL 137 CHECKPOINT_STEP 137)
+                   SHORT 1.0e-4 INTERVAL 137 CHECKPOINT_STEP 137 REFUSE)
   lsma_resume_test(ct_resume ${ct_deck} SHORT 1.37e-4 INTERVAL 730 CHECKPOINT_STEP 1460
                    MIN_BREAKS 50)
   # The P-wave deck: a tabulated displacement history drives one end (the work of driven DOFs

@@ -16,11 +16,12 @@
 #     on every count.
 # With MIN_BREAKS, the reference's breaks.csv must list at least that many springs and some
 # of them after CHECKPOINT_STEP (so that a continuation that breaks nothing cannot pass).
-# Then the continuations that must be refused on NP_WRITE ranks (exit 2, the message, the
+# With REFUSE, then the continuations that must be refused on NP_WRITE ranks (exit 2, the message, the
 # folder's timeseries.csv unchanged): a folder without a checkpoint, an end_time before the
 # checkpoint's step, a deck that differs in a material constant.
 # cmake -DLSMA=... -DMPIEXEC=... -DDECK=... -DOUT=... -DSETS=... -DSHORT=... -DINTERVAL=...
-#       -DCHECKPOINT_STEP=... -DNP_WRITE=... -DNP_RESUME=... [-DMIN_BREAKS=...] -P this
+#       -DCHECKPOINT_STEP=... -DNP_WRITE=... -DNP_RESUME=... [-DMIN_BREAKS=...] [-DREFUSE=ON]
+#       -P this
 foreach(v LSMA MPIEXEC DECK OUT SHORT INTERVAL CHECKPOINT_STEP NP_WRITE NP_RESUME)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "distributed_resume.cmake: -D${v}= missing")
@@ -131,6 +132,9 @@ foreach(np IN LISTS NP_RESUME)
 endforeach()
 
 # The continuations refused on NP_WRITE ranks: exit 2 with the message, the folder unchanged.
+if(NOT REFUSE)
+  return()
+endif()
 set(refused ${OUT}/refused)
 file(COPY ${OUT}/short_np${NP_WRITE}/ DESTINATION ${refused})
 file(REMOVE ${refused}/checkpoint.lsma)

@@ -154,7 +154,8 @@ if(LSMA_MPI)
   # runs under mpirun; the MPI-free tests of parallel/ in lsma_tests still check them.
   set(mpi_test_env
       "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
-  target_sources(lsma_tests PRIVATE parallel/test_partition.cpp parallel/test_local_lattice.cpp)
+  target_sources(lsma_tests PRIVATE parallel/test_partition.cpp parallel/test_local_lattice.cpp
+    cli/test_partition_cli.cpp)
   add_executable(lsma_halo_tests parallel/test_halo_exchange.cpp)
   target_link_libraries(lsma_halo_tests PRIVATE lsma_lib MPI::MPI_CXX GTest::gtest)
   target_compile_definitions(lsma_halo_tests PRIVATE LSMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -168,6 +169,10 @@ if(LSMA_MPI)
   # A distributed run against one process, byte for byte (parallel/distributed_run.cmake):
   # test parallel.NAME runs DECK on NP ranks with the --set options SETS; REFUSE lists the
   # refusals to check, MIN_BREAKS the fewest springs its breaks.csv must list.
+  set(vtk_python)
+  if(LSMA_PYTHON3 AND lsma_python_vtk EQUAL 0)
+    set(vtk_python ${LSMA_PYTHON3})
+  endif()
   function(lsma_distributed_test name np deck)
     cmake_parse_arguments(arg "" "MIN_BREAKS" "SETS;REFUSE" ${ARGN})
     set(min_breaks)
@@ -176,7 +181,7 @@ if(LSMA_MPI)
     endif()
     add_test(NAME parallel.${name}
              COMMAND ${CMAKE_COMMAND} -DLSMA=$<TARGET_FILE:lsma> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
-                     -DNP=${np} -DDECK=${deck} ${min_breaks}
+                     -DNP=${np} -DDECK=${deck} ${min_breaks} -DPYTHON=${vtk_python}
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_${name}
                      "-DSETS=${arg_SETS}" "-DREFUSE=${arg_REFUSE}"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
@@ -211,12 +216,13 @@ if(LSMA_MPI)
   lsma_distributed_test(ct_cst_weibull_np3 3 ${ct_deck} MIN_BREAKS 50
                         SETS "model.element=\"cst\"" "fracture.weibull_modulus=5")
   lsma_distributed_test(ct_principal_np2 2 ${ct_deck} MIN_BREAKS 50
-                        SETS "fracture.measure=\"principal\"")
+                        SETS "fracture.measure=\"principal\"" "output.vtu_interval=0")
   # Restart across rank counts (parallel/distributed_resume.cmake): a checkpoint written on 2
   # ranks (the bytes of one process's) resumed on 1 and on 3 to the uninterrupted one-process
   # run's files. The step-load deck loaded along its top edge by a traction (loaded DOFs on
-  # every rank, the end points' loads half the others'), checkpointed at a step without a row (the lean integrator's velocities are not current
-  # there), and the continuations a folder or deck refuses; the compact tension deck
+  # every rank, the end points' loads half the others'), checkpointed at a step without a row
+  # (the lean integrator's velocities are not current there), and the continuations a folder
+  # or deck refuses; the compact tension deck
   # checkpointed in the middle of its crack (broken springs and contacts before, more breaks
   # after; a driven DOF's reactions).
   function(lsma_resume_test name deck)
@@ -230,7 +236,7 @@ if(LSMA_MPI)
                      -DDECK=${deck} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_${name}
                      "-DSETS=${arg_SETS}" -DSHORT=${arg_SHORT} -DINTERVAL=${arg_INTERVAL}
                      -DCHECKPOINT_STEP=${arg_CHECKPOINT_STEP} -DNP_WRITE=2 "-DNP_RESUME=1;3"
-                     ${min_breaks} -DREFUSE=${arg_REFUSE}
+                     ${min_breaks} -DREFUSE=${arg_REFUSE} -DPYTHON=${vtk_python}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_resume.cmake)
     set_tests_properties(parallel.${name} PROPERTIES LABELS mpi TIMEOUT 90
       ENVIRONMENT "${mpi_test_env}")

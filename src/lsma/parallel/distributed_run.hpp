@@ -32,9 +32,10 @@
 // (parallel/distributed_checkpoint.hpp).
 //
 // Not distributed yet (issue 17, work in progress), refused with an InputError at the deck's
-// table: softening materials, cst's principal measure, [[wall]]s, mass damping. The halo
-// exchange runs whole before the forces (no overlap with the interior forces yet).
-// SIGINT/SIGTERM end the job through mpirun, without a checkpoint.
+// table: softening materials, cst's principal measure, [[wall]]s, mass damping.
+// SIGINT/SIGTERM end the job through mpirun, without a checkpoint. The halo exchange runs
+// under the forces: every node's force is computed while the messages travel, and the
+// boundary points' again once they have arrived (DynamicsOptions::finish_positions).
 #pragma once
 
 #include "lsma/run/dynamic_run.hpp"

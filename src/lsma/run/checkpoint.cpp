@@ -146,6 +146,23 @@ void rewind_output_dir(const std::string& dir, long step) {
         if (k > step) fs::remove(entry.path(), ec);
     }
   for (const char* f : {"lattice.vtu", "springs.vtu"}) fs::remove(fs::path(dir) / f);
+  // A distributed run's final files: STEM.pvtu and its pieces STEM_pK.vtu.
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    for (const std::string stem : {"lattice", "springs"})
+      if (name == stem + ".pvtu" || (name.rfind(stem + "_p", 0) == 0 && name.ends_with(".vtu")))
+        fs::remove(entry.path(), ec);
+  }
+}
+
+std::string frame_in_dir(const std::string& dir, const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(fs::path(dir) / name, ec)) return name;
+  const bool pieces = name.ends_with(".pvtu");
+  const std::string other =
+      name.substr(0, name.size() - (pieces ? 5 : 4)) + (pieces ? ".vtu" : ".pvtu");
+  return fs::exists(fs::path(dir) / other, ec) ? other : name;
 }
 
 StateReader read_checkpoint(const std::string& dir) {

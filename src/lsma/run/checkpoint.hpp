@@ -58,9 +58,15 @@ void save_run_records(StateWriter& out, const RunRecords& r);
 RunRecords restore_run_records(const StateReader& in, std::size_t stops);
 
 /// A run's folder back to the checkpoint of step `step`: the temporaries of a killed run,
-/// the frames written after the step and the final lattice.vtu / springs.vtu removed
-/// (timeseries.csv and breaks.csv are cut back by their StreamedFile).
+/// the frames written after the step (one process's .vtu, a distributed run's .pvtu and its
+/// pieces) and the final lattice and springs files removed (timeseries.csv and breaks.csv
+/// are cut back by their StreamedFile).
 void rewind_output_dir(const std::string& dir, long step);
+/// The name a .pvd index gives the frame `name` of DIR ("frames/lattice_0000100.vtu", or a
+/// distributed run's "....pvtu"): `name`, or the frame's other form where DIR holds that one
+/// instead (a continuation on another number of ranks keeps the frames written before its
+/// checkpoint as they were written).
+std::string frame_in_dir(const std::string& dir, const std::string& name);
 
 /// The checkpoint file of `dir` read and checked (magic, version, checksum). Throws
 /// InputError naming the file when there is none or it is not whole.

@@ -394,8 +394,10 @@ void DynamicRun::Impl::write_state(const std::string& triangles, const std::stri
 void DynamicRun::Impl::write_indexes() {
   std::vector<std::pair<double, std::string>> lattice_frames, spring_frames;
   for (std::size_t f = 0; f < ls.frame_steps.size(); ++f) {
-    lattice_frames.emplace_back(ls.frame_times[f], frame_name("lattice", ls.frame_steps[f]));
-    spring_frames.emplace_back(ls.frame_times[f], frame_name("springs", ls.frame_steps[f]));
+    lattice_frames.emplace_back(ls.frame_times[f],
+                                frame_in_dir(dir, frame_name("lattice", ls.frame_steps[f])));
+    spring_frames.emplace_back(ls.frame_times[f],
+                               frame_in_dir(dir, frame_name("springs", ls.frame_steps[f])));
   }
   write_file_atomically((dir / "lattice.pvd").string(), pvd_index(lattice_frames));
   write_file_atomically((dir / "springs.pvd").string(), pvd_index(spring_frames));

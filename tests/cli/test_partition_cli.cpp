@@ -48,8 +48,11 @@ TEST(PartitionCli, CountsHoldThePartitionsIdentities) {
     EXPECT_LE(j["boundary"]["max"].get<long>(), j["owned"]["max"].get<long>());
     EXPECT_LT(j["owned"]["max"].get<long>(), previous_max);
     previous_max = j["owned"]["max"];
-    if (ranks == 1) EXPECT_EQ(j["halo_bytes_per_step"].get<long>(), 0);
-    if (ranks > 1) EXPECT_GT(j["neighbour_ranks"]["min"].get<long>(), 0);
+    if (ranks == 1) {
+      EXPECT_EQ(j["halo_bytes_per_step"].get<long>(), 0);
+    } else {
+      EXPECT_GT(j["neighbour_ranks"]["min"].get<long>(), 0);
+    }
   }
 }
 

@@ -6,8 +6,10 @@ Usage: compare_pieces.py ONE_DIR MPI_DIR
 
 ONE_DIR holds one process's output (lattice.pvd / springs.pvd with frames/*.vtu, or the final
 lattice.vtu and springs.vtu), MPI_DIR the output of `mpirun -np N lsma run` of the same deck:
-the same series, each frame a .pvtu with N pieces (parallel/distributed_run.hpp). For every
-frame the .pvd must list the .pvtu at the same time; read with vtkXMLPUnstructuredGridReader,
+the same series, each frame a .pvtu with N pieces (parallel/distributed_run.hpp; a
+continuation on another number of ranks, docs/parallel.md, may hold one process's .vtu or
+pieces of another count for the frames before its checkpoint). For every frame the .pvd must
+list the .pvtu (or .vtu) at the same time; read with vtkXMLPUnstructuredGridReader,
 its pieces must hold every cell of the one-process frame exactly once (cells are matched by
 their corners' reference positions), with the same cell data, and every point the pieces hold
 (a point on the cut is in several) must carry the one-process point's data. Values are compared
@@ -97,7 +99,9 @@ def main():
             if [t for t, _ in sa] != [t for t, _ in sb]:
                 problems.append(f"{kind}.pvd: the times differ")
             for (_, fa), (_, fb) in zip(sa, sb):
-                if not fb.endswith(".pvtu") or Path(fb).stem != Path(fa).stem:
+                # A continuation on another rank count keeps the frames written before its
+                # checkpoint in their form: a .vtu of one process among the .pvtu is read as is.
+                if Path(fb).suffix not in (".pvtu", ".vtu") or Path(fb).stem != Path(fa).stem:
                     problems.append(f"{kind}.pvd lists {fb} for {fa}")
                     continue
                 compare(one / fa, mpi / fb)

@@ -27,12 +27,15 @@
 // positions are gathered and rank 0 steps the whole lattice's Fracture on them: breaks.csv,
 // the triangles' weights, the contact and the fracture dissipation of one process.
 //
+// Checkpoints (output.checkpoint_interval) are the file one process writes, in global
+// numbering, and --resume continues one on any number of ranks, one process included
+// (parallel/distributed_checkpoint.hpp).
+//
 // Not distributed yet (issue 17, work in progress), refused with an InputError at the deck's
-// table: softening materials, cst's principal measure, [[wall]]s, mass damping, checkpoints
-// (output.checkpoint_interval) and --resume. SIGINT/SIGTERM end the job through mpirun,
-// without a checkpoint. The halo exchange runs under the forces: every node's force is
-// computed while the messages travel, and the boundary points' again once they have arrived
-// (DynamicsOptions::finish_positions).
+// table: softening materials, cst's principal measure, [[wall]]s, mass damping.
+// SIGINT/SIGTERM end the job through mpirun, without a checkpoint. The halo exchange runs
+// under the forces: every node's force is computed while the messages travel, and the
+// boundary points' again once they have arrived (DynamicsOptions::finish_positions).
 #pragma once
 
 #include "lsma/run/dynamic_run.hpp"

@@ -5,6 +5,7 @@ include(GoogleTest)
 # (below).
 add_executable(lsma_tests
   core/test_error.cpp
+  core/test_exact_sum.cpp
   fem/test_materials.cpp
   fem/test_cst.cpp
   fem/test_allman.cpp

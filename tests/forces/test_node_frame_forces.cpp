@@ -7,6 +7,7 @@
 
 #include "../mapping/mapping_test_util.hpp"
 #include "../support/scenes.hpp"
+#include "lsma/core/exact_sum.hpp"
 #include "lsma/forces/linear_kernel.hpp"
 #include "lsma/forces/node_frame_forces.hpp"
 #include "lsma/mapping/born_model.hpp"
@@ -543,17 +544,18 @@ TEST(ElementCorotatedEnergy, IsHalfDKdInTheLinearLimitObjectiveAndNeverNegative)
       for (int e = 0; e < m.n_tris(); ++e)
         EXPECT_GE(triangle_corotated_energy(eb, lat.nodes, e, u.data(), v.data(), phi.data()),
                   -1e-12 * dKd * 0.05 * 0.05);
-      // The energy of a set of triangles is the sum over them: skipping every other one.
+      // The energy of a set of triangles is the exact sum over them (core/exact_sum.hpp),
+      // rounded once: skipping every other one.
       std::vector<double> weight(m.n_tris());
-      double kept = 0;
+      ExactSum kept;
       for (int e = 0; e < m.n_tris(); ++e) {
         weight[e] = e % 2 ? 0.0 : 1.0;
         if (weight[e] == 1.0)
-          kept += triangle_corotated_energy(eb, lat.nodes, e, u.data(), v.data(), phi.data());
+          kept.add(triangle_corotated_energy(eb, lat.nodes, e, u.data(), v.data(), phi.data()));
       }
-      EXPECT_DOUBLE_EQ(
+      EXPECT_EQ(
           element_corotated_energy(eb, lat.nodes, u.data(), v.data(), phi.data(), weight.data()),
-          kept);
+          kept.value());
     }
 }
 

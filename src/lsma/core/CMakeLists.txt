@@ -1,1 +1,1 @@
-target_sources(lsma_lib PRIVATE error.cpp state_archive.cpp)
+target_sources(lsma_lib PRIVATE error.cpp exact_sum.cpp state_archive.cpp)

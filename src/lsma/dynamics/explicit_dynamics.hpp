@@ -120,7 +120,7 @@ struct EnergyLedger {
 
 /// The ledger's kinetic energies of n nodes, {1/2 sum m (u'^2 + v'^2), 1/2 sum J phi'^2} (the
 /// second 0 for nd = 2), and the linear springs' elastic energy -1/2 sum f_int . d, each summed
-/// in deterministic_sum's order (core/deterministic_sum.hpp). ExplicitDynamics::energy() takes
+/// exactly (core/deterministic_sum.hpp). ExplicitDynamics::energy() takes
 /// them so; a distributed run takes them so over the arrays gathered from its ranks.
 std::array<double, 2> kinetic_energies(int n, int nd, const double* m, const double* J,
                                        const double* vu, const double* vv, const double* vphi);

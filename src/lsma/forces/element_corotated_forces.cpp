@@ -148,9 +148,9 @@ double triangle_linear_energy(const ElementBlocks& eb, const NodeArrays& nodes, 
 
 // The ledger takes this at every output row of a fracture run: at 1e6 nodes, 2e6 triangles
 // with a square root and a division each (an atan2 as well for opt) and three of their six
-// blocks read (all six for opt). Summed in the fixed chunks of core/deterministic_sum.hpp (the
-// chunks in parallel, each in triangle order, their sums in order), so the value is the same
-// for any thread count, and each term is triangle_corotated_energy's. Without offsets the
+// blocks read (all six for opt). Summed exactly (core/deterministic_sum.hpp), so the value is the
+// same for any thread count or split of the triangles, and each term is
+// triangle_corotated_energy's. Without offsets the
 // rotations of a batch of triangles are taken first and their energies after: a triangle's
 // chain of dependent operations (gather, square root, division, energy) is longer than the
 // processor can overlap with the next triangle's, the rotations of a batch are not.
@@ -161,28 +161,18 @@ double element_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes
       const double w = weight ? weight[e] : 1.0;
       return w != 0.0 ? w * triangle_corotated_energy(eb, nodes, e, u, v, phi) : 0.0;
     });
-  const int n = eb.n_tris();
-  const int chunks = (n + deterministic_chunk - 1) / deterministic_chunk;
-  std::vector<double> partial(static_cast<std::size_t>(chunks), 0.0);
-#pragma omp parallel for schedule(static) if (chunks > 1)
-  for (int c = 0; c < chunks; ++c) {
+  return deterministic_chunked_sum(eb.n_tris(), [&](int first, int last, ExactSum& sum) {
     constexpr int batch = 16;
     Rotation r[batch];
-    double sum = 0.0;
-    const int end = std::min(n, (c + 1) * deterministic_chunk);
-    for (int b = c * deterministic_chunk; b < end; b += batch) {
-      const int m = std::min(batch, end - b);
+    for (int b = first; b < last; b += batch) {
+      const int m = std::min(batch, last - b);
       for (int k = 0; k < m; ++k) r[k] = rotation_without_offsets(eb, nodes, b + k, u, v);
       for (int k = 0; k < m; ++k) {
         const double w = weight ? weight[b + k] : 1.0;
-        sum += w != 0.0 ? w * energy_without_offsets(eb, nodes, b + k, u, v, phi, r[k]) : 0.0;
+        if (w != 0.0) sum.add(w * energy_without_offsets(eb, nodes, b + k, u, v, phi, r[k]));
       }
     }
-    partial[c] = sum;
-  }
-  double total = 0.0;
-  for (double p : partial) total += p;
-  return total;
+  });
 }
 
 void sync_broken_edges(ElementBlocks& eb, const Lattice& lat) {

@@ -103,8 +103,8 @@ CorotatedFrame<T> corotated_frame(const ElementBlocks& eb, const NodeArrays& nod
 /// positive semi-definite), and 1/2 d^T K d of the intact triangles in the linear limit:
 /// the energy of the element co-rotated forces, and the ledger's elastic energy for the
 /// node-frame forces, which derive from no potential (docs/fracture.md §3). Whole triangles:
-/// the edges' broken flags are not read. Summed in fixed blocks of triangles
-/// (core/deterministic_sum.hpp): the same value for any thread count.
+/// the edges' broken flags are not read. Summed exactly (core/deterministic_sum.hpp): the
+/// same value for any thread count or split of the triangles.
 double element_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, const double* u,
                                 const double* v, const double* phi, const double* weight = nullptr);
 /// The same for triangle e alone, unweighted.

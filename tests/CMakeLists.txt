@@ -175,7 +175,7 @@ if(LSMA_MPI)
     set(vtk_python ${LSMA_PYTHON3})
   endif()
   function(lsma_distributed_test name np deck)
-    cmake_parse_arguments(arg "" "MIN_BREAKS" "SETS;REFUSE" ${ARGN})
+    cmake_parse_arguments(arg "" "MIN_BREAKS;EXIT" "SETS;REFUSE" ${ARGN})
     set(min_breaks)
     if(DEFINED arg_MIN_BREAKS)
       set(min_breaks -DMIN_BREAKS=${arg_MIN_BREAKS})
@@ -184,7 +184,7 @@ if(LSMA_MPI)
              COMMAND ${CMAKE_COMMAND} -DLSMA=$<TARGET_FILE:lsma> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                      -DNP=${np} -DDECK=${deck} ${min_breaks} -DPYTHON=${vtk_python}
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/parallel_${name}
-                     "-DSETS=${arg_SETS}" "-DREFUSE=${arg_REFUSE}"
+                     "-DSETS=${arg_SETS}" "-DREFUSE=${arg_REFUSE}" "-DEXIT=${arg_EXIT}"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_run.cmake)
     set_tests_properties(parallel.${name} PROPERTIES LABELS mpi TIMEOUT 60
       ENVIRONMENT "${mpi_test_env}")
@@ -204,6 +204,13 @@ if(LSMA_MPI)
   lsma_distributed_test(step_load_np2 2 ${step_load_deck} SETS ${step_load_sets}
                         REFUSE ${step_load_refusals})
   lsma_distributed_test(step_load_np3 3 ${step_load_deck} SETS ${step_load_sets})
+  # The runaway guard (run/run_guard.hpp) stops both runs at the same row with the same
+  # message: a point beyond 1e3 body sizes, and a velocity gone NaN. The ranks test only their
+  # own points at a row; where one fails, the arrays are gathered for the guard's message.
+  lsma_distributed_test(guard_far_np3 3 ${step_load_deck} EXIT 3
+                        SETS ${step_load_sets} "output.csv_interval=1" "load.1.fy=1e11")
+  lsma_distributed_test(guard_nan_np2 2 ${step_load_deck} EXIT 3
+                        SETS ${step_load_sets} "load.1.fy=1e305")
   # The same deck loaded along its top edge (41 points of two ranks or three): the external
   # work then adds terms of several ranks in every step, whose order shows in summary.json.
   foreach(np 2 3)

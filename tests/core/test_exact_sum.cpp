@@ -1,8 +1,6 @@
 // ExactSum against sums known exactly by construction, and against an independent correctly
 // rounded summation: Python's math.fsum (Shewchuk's algorithm with a correctly rounded final
 // step), run on the same terms written as hexadecimal floats.
-#include "lsma/core/exact_sum.hpp"
-
 #include <gtest/gtest.h>
 #include <omp.h>
 #include <unistd.h>
@@ -17,8 +15,9 @@
 #include <sstream>
 #include <vector>
 
-#include "lsma/core/deterministic_sum.hpp"
 #include "../support/cli_process.hpp"
+#include "lsma/core/deterministic_sum.hpp"
+#include "lsma/core/exact_sum.hpp"
 
 namespace fs = std::filesystem;
 using lsma::ExactSum;
@@ -111,10 +110,10 @@ TEST(ExactSum, EqualsPythonsFsumOnHardSums) {
                          "import math, sys\n"
                          "for line in open(sys.argv[1]):\n"
                          "    print(math.fsum(float.fromhex(t) for t in line.split()).hex())\n");
-  const auto r = lsma::test::run_program(
-      "/usr/bin/python3", lsma::test::quoted((dir / "fsum.py").string()) + " " +
-                              lsma::test::quoted((dir / "terms.txt").string()),
-      dir);
+  const auto r = lsma::test::run_program("/usr/bin/python3",
+                                         lsma::test::quoted((dir / "fsum.py").string()) + " " +
+                                             lsma::test::quoted((dir / "terms.txt").string()),
+                                         dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream lines(r.out);
   std::string line;
@@ -155,9 +154,9 @@ TEST(ExactSum, DeterministicSumIsTheExactSumOnAnyThreadCount) {
   const double whole = exact_sum(x);
   for (int threads : {1, 2, 3}) {
     omp_set_num_threads(threads);
-    expect_same_bits(lsma::deterministic_sum(static_cast<int>(x.size()),
-                                             [&](int i) { return x[i]; }),
-                     whole, std::to_string(threads) + " threads");
+    expect_same_bits(
+        lsma::deterministic_sum(static_cast<int>(x.size()), [&](int i) { return x[i]; }), whole,
+        std::to_string(threads) + " threads");
   }
   omp_set_num_threads(1);
 }

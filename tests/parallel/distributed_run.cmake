@@ -8,14 +8,20 @@
 # one process's cells once each and its values exactly. With MIN_BREAKS, one process's breaks.csv must list at least that many
 # springs (so that a fracture run that breaks nothing cannot pass). Then every refusal of the
 # distributed run (REFUSE: a ;-list of "set-option|...|text of the message") must exit 2 with
-# its message and write nothing.
+# its message and write nothing. With EXIT (a run stopped by the runaway guard: exit 3), both
+# runs must exit with it, their summary.json "failed" with the same reason (the guard's message,
+# which names the step, the point and the quantity), and the other checks hold for what they
+# wrote before the stop.
 # cmake -DLSMA=... -DMPIEXEC=... -DNP=... -DDECK=... -DOUT=... -DSETS=... -DREFUSE=...
-#       [-DMIN_BREAKS=...] -DPYTHON=... -P this
+#       [-DMIN_BREAKS=...] [-DEXIT=...] -DPYTHON=... -P this
 foreach(v LSMA MPIEXEC NP DECK OUT)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "distributed_run.cmake: -D${v}= missing")
   endif()
 endforeach()
+if(NOT DEFINED EXIT OR EXIT STREQUAL "")
+  set(EXIT 0)
+endif()
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 set(set_args)
@@ -25,14 +31,14 @@ endforeach()
 
 execute_process(COMMAND ${LSMA} run ${DECK} --out ${OUT}/one --quiet ${set_args}
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "one process: exit ${rc}: ${err}")
+if(NOT rc EQUAL EXIT)
+  message(FATAL_ERROR "one process: exit ${rc} (want ${EXIT}): ${err}")
 endif()
 execute_process(COMMAND ${MPIEXEC} -np ${NP} --oversubscribe ${LSMA} run ${DECK}
                         --out ${OUT}/np${NP} --quiet ${set_args}
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "mpirun -np ${NP}: exit ${rc}: ${err}")
+if(NOT rc EQUAL EXIT)
+  message(FATAL_ERROR "mpirun -np ${NP}: exit ${rc} (want ${EXIT}): ${err}")
 endif()
 
 foreach(f timeseries.csv breaks.csv)
@@ -56,7 +62,7 @@ elseif(EXISTS ${OUT}/one/lattice.pvd OR EXISTS ${OUT}/one/lattice.vtu)
 endif()
 file(STRINGS ${OUT}/one/timeseries.csv rows)
 list(LENGTH rows n_rows)
-if(n_rows LESS 3)
+if(n_rows LESS 3 AND EXIT EQUAL 0)
   message(FATAL_ERROR "timeseries.csv has ${n_rows} lines: the run did not step")
 endif()
 if(DEFINED MIN_BREAKS)
@@ -90,10 +96,23 @@ foreach(run one np${NP})
   else()
     set(want ${NP})
   endif()
-  if(NOT ranks EQUAL want OR NOT status STREQUAL "completed")
+  if(EXIT EQUAL 0)
+    set(want_status completed)
+  else()
+    set(want_status failed)
+  endif()
+  if(NOT ranks EQUAL want OR NOT status STREQUAL want_status)
     message(FATAL_ERROR "${run}/summary.json: ranks ${ranks} (want ${want}), status ${status}")
   endif()
+  string(JSON ${run}_reason GET "${json}" reason)
 endforeach()
+if(NOT one_reason STREQUAL np${NP}_reason)
+  message(FATAL_ERROR "summary.json reason: mpirun -np ${NP} gives '${np${NP}_reason}', one "
+                      "process '${one_reason}'")
+endif()
+if(NOT EXIT EQUAL 0)
+  return()  # a failed run's summary has no "distributed" block: it ended before
+endif()
 
 # summary.json "distributed": every point owned once, and what the ranks send is what they
 # receive.

@@ -16,9 +16,9 @@ namespace lsma {
 inline constexpr int deterministic_chunk = 4096;
 
 /// chunk(first, last, sum) adds the terms first .. last - 1 to `sum`; the chunks run in
-/// parallel. Returns the total.
+/// parallel. Returns the exact total (to be rounded by value(), or merged with other shares).
 template <class Chunk>
-double deterministic_chunked_sum(int n, Chunk chunk) {
+ExactSum deterministic_chunked_exact_sum(int n, Chunk chunk) {
   const int chunks = (n + deterministic_chunk - 1) / deterministic_chunk;
   ExactSum total;
 #pragma omp parallel if (chunks > 1)
@@ -30,7 +30,13 @@ double deterministic_chunked_sum(int n, Chunk chunk) {
 #pragma omp critical(lsma_deterministic_sum)
     total += mine;
   }
-  return total.value();
+  return total;
+}
+
+/// The same, rounded.
+template <class Chunk>
+double deterministic_chunked_sum(int n, Chunk chunk) {
+  return deterministic_chunked_exact_sum(n, chunk).value();
 }
 
 /// The sum of term(0) ... term(n - 1).

@@ -75,8 +75,7 @@ double ExactSum::value() const {
   } else {
     // The three highest digits, and whether anything below them is set (sticky bit).
     const ExactSumWide top = (static_cast<ExactSumWide>(digit(k)) << 64) |
-                                  (static_cast<ExactSumWide>(digit(k - 1)) << 32) |
-                                  digit(k - 2);
+                             (static_cast<ExactSumWide>(digit(k - 1)) << 32) | digit(k - 2);
     bool sticky = false;
     for (int j = 0; j < k - 2; ++j) sticky = sticky || d[j] != 0;
     const int base = 32 * (k - 2);  // top's lowest bit is bit `base` of the total

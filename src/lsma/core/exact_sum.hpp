@@ -49,8 +49,7 @@ class ExactSum {
     }
     // x = significand * 2^(exponent - 1075): its lowest bit is bit `exponent` of the total.
     const int k = exponent >> 5;
-    const ExactSumWide shifted = static_cast<ExactSumWide>(significand)
-                                      << (exponent & 31);
+    const ExactSumWide shifted = static_cast<ExactSumWide>(significand) << (exponent & 31);
     const auto lo = static_cast<std::int64_t>(static_cast<std::uint32_t>(shifted));
     const auto mid = static_cast<std::int64_t>(static_cast<std::uint32_t>(shifted >> 32));
     const auto hi = static_cast<std::int64_t>(shifted >> 64);

@@ -6,6 +6,7 @@
 
 #include "lsma/core/deterministic_sum.hpp"
 #include "lsma/core/error.hpp"
+#include "lsma/dynamics/ledger_sums.hpp"
 #include "lsma/fracture/fracture.hpp"
 
 namespace lsma {
@@ -620,66 +621,32 @@ void ExplicitDynamics::step() {
   ++steps_;
 }
 
-std::array<double, 2> kinetic_energies(int n, int nd, const double* m, const double* J,
-                                       const double* vu, const double* vv, const double* vphi) {
-  std::array<double, 2> k{};
-  k[0] = 0.5 * deterministic_sum(n, [&](int a) { return m[a] * (vu[a] * vu[a] + vv[a] * vv[a]); });
-  if (nd == 3) k[1] = 0.5 * deterministic_sum(n, [&](int a) { return J[a] * vphi[a] * vphi[a]; });
-  return k;
-}
-
-double linear_elastic_energy(int n, int nd, const double* fu, const double* fv, const double* fphi,
-                             const double* u, const double* v, const double* phi) {
-  return -0.5 * deterministic_sum(n, [&](int a) {
-    double s = fu[a] * u[a] + fv[a] * v[a];
-    if (nd == 3) s += fphi[a] * phi[a];
-    return s;
-  });
-}
-
-// Linear springs: U = 1/2 d^T K d = -1/2 sum f_int . d, with the contact forces of broken
-// springs taken out of f_int and their own energy added. Objective forces (node frames,
-// element co-rotation): the energy of the co-rotated intact triangles, plus contact.
-double ledger_elastic_energy(const Lattice& lat, bool triangle_energy, const Fracture* fracture,
-                             const double* fu, const double* fv, const double* fphi,
-                             const double* u, const double* v, const double* phi) {
-  if (triangle_energy) {
-    const double* weight = fracture ? fracture->triangle_weights().data() : nullptr;
-    double e = element_corotated_energy(lat.elements, lat.nodes, u, v, phi, weight);
-    if (fracture) e += fracture->contact().energy_at(lat, u, v);
-    return e;
-  }
-  double e = linear_elastic_energy(lat.n_nodes(), lat.dofs_per_node, fu, fv, fphi, u, v, phi);
-  if (fracture) {
-    const auto& c = fracture->contact();
-    if (c.active() > 0) e += 0.5 * c.dot_displacement(lat, u, v) + c.energy();
-  }
-  return e;
-}
-
 double ledger_triangle_energy(const Lattice& lat, bool triangle_energy, int e, const double* u,
                               const double* v, const double* phi) {
   return triangle_energy ? triangle_corotated_energy(lat.elements, lat.nodes, e, u, v, phi)
                          : triangle_linear_energy(lat.elements, lat.nodes, e, u, v, phi);
 }
 
-double ExplicitDynamics::elastic_energy() const {
-  return ledger_elastic_energy(lat_, triangle_energy_, fracture_, fint_[0].data(), fint_[1].data(),
-                               fint_[2].data(), x_[0], x_[1], x_[2]);
+LedgerEnergies ExplicitDynamics::ledger_energies_now(bool kinetic) const {
+  if (kinetic) form_velocities();
+  LedgerSums sums;
+  add_ledger_terms(sums, lat_, triangle_energy_, fracture_, {x_[0], x_[1], x_[2]},
+                   {vel_[0].data(), vel_[1].data(), vel_[2].data()},
+                   {fint_[0].data(), fint_[1].data(), fint_[2].data()}, {.kinetic = kinetic});
+  return ledger_energies(sums, triangle_energy_);
 }
 
+// Also inside a step (the break's drop of the elastic term), where the velocities are not
+// formed.
+double ExplicitDynamics::elastic_energy() const { return ledger_energies_now(false).elastic; }
+
 EnergyLedger ExplicitDynamics::energy() const {
-  form_velocities();
-  const int n = lat_.n_nodes();
   EnergyLedger e;
   e.time = time_;
-  const double* m = lat_.nodes.mass.data();
-  const double* J = lat_.nodes.inertia.data();
-  const auto kinetic =
-      kinetic_energies(n, nd_, m, J, vel_[0].data(), vel_[1].data(), vel_[2].data());
-  e.kinetic_translational = kinetic[0];
-  e.kinetic_rotational = kinetic[1];
-  e.elastic = elastic_energy();
+  const LedgerEnergies now = ledger_energies_now();
+  e.kinetic_translational = now.kinetic_translational;
+  e.kinetic_rotational = now.kinetic_rotational;
+  e.elastic = now.elastic;
   e.external_work = external_work_;
   e.fracture_dissipation = fracture_dissipation_;
   e.softening_dissipation = softening_dissipation_;

@@ -25,6 +25,7 @@
 #include "lsma/bc/histories.hpp"
 #include "lsma/bc/rigid_wall.hpp"
 #include "lsma/core/state_archive.hpp"
+#include "lsma/dynamics/ledger_sums.hpp"
 #include "lsma/dynamics/stable_time_step.hpp"
 #include "lsma/forces/element_corotated_forces.hpp"
 #include "lsma/forces/linear_kernel.hpp"
@@ -118,24 +119,6 @@ struct EnergyLedger {
   }
 };
 
-/// The ledger's kinetic energies of n nodes, {1/2 sum m (u'^2 + v'^2), 1/2 sum J phi'^2} (the
-/// second 0 for nd = 2), and the linear springs' elastic energy -1/2 sum f_int . d, each summed
-/// exactly (core/deterministic_sum.hpp). ExplicitDynamics::energy() takes
-/// them so; a distributed run takes them so over the arrays gathered from its ranks.
-std::array<double, 2> kinetic_energies(int n, int nd, const double* m, const double* J,
-                                       const double* vu, const double* vv, const double* vphi);
-double linear_elastic_energy(int n, int nd, const double* fu, const double* fv, const double* fphi,
-                             const double* u, const double* v, const double* phi);
-
-/// The ledger's elastic energy of lattice `lat` at (u, v, phi), as ExplicitDynamics::energy()
-/// takes it: with `triangle_energy` (objective forces, ExplicitDynamics::triangle_energy()) the
-/// co-rotated triangles' energy at the fracture's weights; otherwise -1/2 f . d over the
-/// internal forces f, less the broken springs' contact forces in f, plus their energy. The
-/// contact's forces and energy are those of its last add_contact_forces, which must have been
-/// at these positions. fracture may be null. A distributed run takes it over gathered arrays.
-double ledger_elastic_energy(const Lattice& lat, bool triangle_energy, const Fracture* fracture,
-                             const double* fu, const double* fv, const double* fphi,
-                             const double* u, const double* v, const double* phi);
 /// The energy of triangle e that the ledger's fracture and softening terms count for the
 /// stiffness it gives up (undamaged, >= 0): co-rotated with `triangle_energy`, else linear.
 double ledger_triangle_energy(const Lattice& lat, bool triangle_energy, int e, const double* u,
@@ -154,7 +137,7 @@ class ExplicitDynamics {
   void step();
 
   double time() const { return time_; }
-  /// Whether the ledger's elastic energy is the triangles' (ledger_elastic_energy).
+  /// Whether the ledger's elastic energy is the triangles' (dynamics/ledger_sums.hpp).
   bool triangle_energy() const { return triangle_energy_; }
   long step_count() const { return steps_; }
   double dt() const { return dt_; }
@@ -206,6 +189,8 @@ class ExplicitDynamics {
   void forces_at_current_position();
   void spring_forces_at_current_position();
   double elastic_energy() const;
+  // The ledger's energies of the whole lattice now (dynamics/ledger_sums.hpp).
+  LedgerEnergies ledger_energies_now(bool kinetic = true) const;
   void restart_after_break();
   double reaction(const Driven& d, double acceleration) const;
   template <int ND>

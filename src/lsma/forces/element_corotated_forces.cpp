@@ -154,25 +154,37 @@ double triangle_linear_energy(const ElementBlocks& eb, const NodeArrays& nodes, 
 // rotations of a batch of triangles are taken first and their energies after: a triangle's
 // chain of dependent operations (gather, square root, division, energy) is longer than the
 // processor can overlap with the next triangle's, the rotations of a batch are not.
-double element_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, const double* u,
-                                const double* v, const double* phi, const double* weight) {
+ExactSum element_corotated_energy_sum(const ElementBlocks& eb, const NodeArrays& nodes,
+                                      const double* u, const double* v, const double* phi,
+                                      const double* weight, const std::vector<int>* triangles) {
+  const int n = triangles ? static_cast<int>(triangles->size()) : eb.n_tris();
+  auto id = [&](int k) { return triangles ? (*triangles)[k] : k; };
   if (eb.phi_offsets)
-    return deterministic_sum(eb.n_tris(), [&](int e) {
-      const double w = weight ? weight[e] : 1.0;
-      return w != 0.0 ? w * triangle_corotated_energy(eb, nodes, e, u, v, phi) : 0.0;
+    return deterministic_chunked_exact_sum(n, [&](int first, int last, ExactSum& sum) {
+      for (int k = first; k < last; ++k) {
+        const int e = id(k);
+        const double w = weight ? weight[e] : 1.0;
+        if (w != 0.0) sum.add(w * triangle_corotated_energy(eb, nodes, e, u, v, phi));
+      }
     });
-  return deterministic_chunked_sum(eb.n_tris(), [&](int first, int last, ExactSum& sum) {
+  return deterministic_chunked_exact_sum(n, [&](int first, int last, ExactSum& sum) {
     constexpr int batch = 16;
     Rotation r[batch];
     for (int b = first; b < last; b += batch) {
       const int m = std::min(batch, last - b);
-      for (int k = 0; k < m; ++k) r[k] = rotation_without_offsets(eb, nodes, b + k, u, v);
+      for (int k = 0; k < m; ++k) r[k] = rotation_without_offsets(eb, nodes, id(b + k), u, v);
       for (int k = 0; k < m; ++k) {
-        const double w = weight ? weight[b + k] : 1.0;
-        if (w != 0.0) sum.add(w * energy_without_offsets(eb, nodes, b + k, u, v, phi, r[k]));
+        const int e = id(b + k);
+        const double w = weight ? weight[e] : 1.0;
+        if (w != 0.0) sum.add(w * energy_without_offsets(eb, nodes, e, u, v, phi, r[k]));
       }
     }
   });
+}
+
+double element_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, const double* u,
+                                const double* v, const double* phi, const double* weight) {
+  return element_corotated_energy_sum(eb, nodes, u, v, phi, weight, nullptr).value();
 }
 
 void sync_broken_edges(ElementBlocks& eb, const Lattice& lat) {

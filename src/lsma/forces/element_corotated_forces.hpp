@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "lsma/core/exact_sum.hpp"
 #include "lsma/forces/node_frame_forces.hpp"
 #include "lsma/lattice/lattice.hpp"
 
@@ -107,6 +108,11 @@ CorotatedFrame<T> corotated_frame(const ElementBlocks& eb, const NodeArrays& nod
 /// same value for any thread count or split of the triangles.
 double element_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, const double* u,
                                 const double* v, const double* phi, const double* weight = nullptr);
+/// The same as an exact sum, unrounded, over the listed triangles only (null: all): a share of
+/// the ledger (dynamics/ledger_sums.hpp). Each term has triangle_corotated_energy's bits.
+ExactSum element_corotated_energy_sum(const ElementBlocks& eb, const NodeArrays& nodes,
+                                      const double* u, const double* v, const double* phi,
+                                      const double* weight, const std::vector<int>* triangles);
 /// The same for triangle e alone, unweighted.
 double triangle_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
                                  const double* u, const double* v, const double* phi);

@@ -49,23 +49,33 @@ void BrokenSpringContact::add_forces(const Lattice& lat, const double* u, const 
 }
 
 double BrokenSpringContact::energy_at(const Lattice& lat, const double* u, const double* v) const {
-  double e = 0;
-  for (std::size_t k = 0; k < springs_.size(); ++k) {
-    const double overlap = length_[k] - chord(lat, springs_[k], u, v).l;
-    if (overlap > 0) e += 0.5 * k_n_[k] * overlap * overlap;
-  }
-  return e;
+  ExactSum energy, work;
+  add_ledger_terms(lat, u, v, nullptr, energy, work);
+  return energy.value();
 }
 
 double BrokenSpringContact::dot_displacement(const Lattice& lat, const double* u,
                                              const double* v) const {
-  double sum = 0;
+  ExactSum energy, work;
+  add_ledger_terms(lat, u, v, nullptr, energy, work);
+  return work.value();
+}
+
+void BrokenSpringContact::add_ledger_terms(const Lattice& lat, const double* u, const double* v,
+                                           const std::vector<std::uint8_t>* counted,
+                                           ExactSum& energy, ExactSum& work) const {
   for (std::size_t k = 0; k < springs_.size(); ++k) {
-    if (fx_[k] == 0.0 && fy_[k] == 0.0) continue;
     const int s = springs_[k], i = lat.springs.i[s], j = lat.springs.j[s];
-    sum += fx_[k] * (u[j] - u[i]) + fy_[k] * (v[j] - v[i]);
+    if (counted && !(*counted)[s]) continue;
+    // As add_forces: a contact acts while the chord is shorter than its length (and not zero,
+    // where it has no direction).
+    const double l = chord(lat, s, u, v).l;
+    if (l < length_[k] && l != 0.0) {
+      const double overlap = length_[k] - l;
+      energy.add(0.5 * k_n_[k] * overlap * overlap);
+    }
+    if (fx_[k] != 0.0 || fy_[k] != 0.0) work.add(fx_[k] * (u[j] - u[i]) + fy_[k] * (v[j] - v[i]));
   }
-  return sum;
 }
 
 void BrokenSpringContact::save_state(StateWriter& out) const {

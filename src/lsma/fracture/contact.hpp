@@ -14,12 +14,15 @@
 // compressed by delta would gain 1/2 k_n delta^2 at once, and the ledger's fracture term
 // would run backwards by as much).
 //
-// The ledger counts psi as elastic energy. The loop is serial over the broken springs in the
-// order they broke: deterministic, and cheap next to the force kernel.
+// The ledger counts psi as elastic energy, summed exactly (core/exact_sum.hpp). The force loop
+// is serial over the broken springs in the order they broke: deterministic, and cheap next to
+// the force kernel.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
+#include "lsma/core/exact_sum.hpp"
 #include "lsma/core/state_archive.hpp"
 #include "lsma/lattice/lattice.hpp"
 
@@ -35,6 +38,12 @@ class BrokenSpringContact {
   void add_forces(const Lattice& lat, const double* u, const double* v, double* fu, double* fv);
   /// The contact energy sum psi_s at displacements (u, v) [J] (forces are minus its gradient).
   double energy_at(const Lattice& lat, const double* u, const double* v) const;
+  /// The ledger's contact terms, added exactly: psi_s at (u, v) to `energy`, and f . d of the
+  /// last add_forces (as dot_displacement) to `work`, for the contacts whose spring s has
+  /// counted[s] != 0 (null: every contact). A distributed run's rank adds those it decides.
+  void add_ledger_terms(const Lattice& lat, const double* u, const double* v,
+                        const std::vector<std::uint8_t>* counted, ExactSum& energy,
+                        ExactSum& work) const;
   /// Contact energy of the last add_forces [J].
   double energy() const { return energy_; }
   /// sum over contact forces of f . d at displacements (u, v) -- what the ledger's

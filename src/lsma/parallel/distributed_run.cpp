@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "lsma/core/error.hpp"
+#include "lsma/dynamics/ledger_sums.hpp"
 #include "lsma/dynamics/stable_time_step.hpp"
 #include "lsma/fracture/break_log.hpp"
 #include "lsma/fracture/fracture.hpp"
@@ -65,13 +66,6 @@ void refuse_unsupported(const Problem& p) {
     throw InputError(d.analysis.dynamic.mass_damping_pos,
                      "key 'analysis.mass_damping': " + not_yet("mass damping"));
 }
-
-// Rank 0's view of every rank: its owned points (increasing global id) and the positions of
-// its external-work terms in the one-process order.
-struct RankLayout {
-  std::vector<std::vector<int>> owned;  // per rank
-  std::vector<int> counts, displs;      // of the gathers of owned values, per array
-};
 
 // The positions, in `order`, of the (local node, dof) pairs `local` (local numbering, mapped to
 // global by `global_id`).
@@ -189,8 +183,6 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   std::vector<TimedLoad> loads = local_loads(p.timed_loads, mine);
   std::vector<PrescribedMotion> motions = local_motions(p.motions, mine);
   const int n_local = lat.n_nodes();
-  std::vector<int> owned_local;
-  for (int a : mine.owned) owned_local.push_back(mine.local_index(a));
 
   HaloExchange halo(comm, halo_pattern(mine, true));
   const std::array<double*, 3> positions = {lat.nodes.u.data(), lat.nodes.v.data(),
@@ -256,36 +248,50 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   MPI_Gatherv(places.data(), my_terms, MPI_INT, term_places.data(), term_counts.data(),
               term_displs.data(), MPI_INT, 0, comm);
 
-  // The gathers of owned values: every rank's owned points, from the partition itself.
+  // The gathers of owned values to rank 0 (docs/parallel.md, "Global sums"): of every owned
+  // point (break steps' positions for the shadow, a row whose guard failed somewhere), or of
+  // the owned points of the probes' sets (every row). `local`: this rank's points (local
+  // indices, increasing global id); `global_of`, rank 0: each rank's global ids in that order.
+  struct OwnedPoints {
+    std::vector<int> local;
+    std::vector<std::vector<int>> global_of;
+  };
   const bool read_forces = probes_read_forces(p.deck);
   const int n_arrays = read_forces ? 12 : 9;  // u v phi, velocities, f_int (, reactions)
-  std::vector<std::vector<int>> owned_of(ranks);
-  std::vector<int> value_counts(ranks), value_displs(ranks, 0);
+  OwnedPoints all_owned, probe_owned;
+  std::vector<char> probed(n, 0);
+  for (const auto& probe : p.deck.probes)
+    if (probe.wall.empty())
+      for (int a : p.sets.at(probe.set.name)) probed[a] = 1;
+  for (int a : mine.owned) {
+    all_owned.local.push_back(mine.local_index(a));
+    if (probed[a]) probe_owned.local.push_back(mine.local_index(a));
+  }
   if (root) {
-    for (int a = 0; a < n; ++a) owned_of[part[a]].push_back(a);
-    for (int q = 0; q < ranks; ++q) {
-      value_counts[q] = n_arrays * static_cast<int>(owned_of[q].size());
-      if (q > 0) value_displs[q] = value_displs[q - 1] + value_counts[q - 1];
+    all_owned.global_of.resize(ranks);
+    probe_owned.global_of.resize(ranks);
+    for (int a = 0; a < n; ++a) {
+      all_owned.global_of[part[a]].push_back(a);
+      if (probed[a]) probe_owned.global_of[part[a]].push_back(a);
     }
   }
-  std::vector<double> send, received(root ? static_cast<std::size_t>(n_arrays) * n : 0);
+  const std::vector<int>& owned_local = all_owned.local;
+  std::vector<double> send, received;
   std::vector<int> counts_now(ranks), displs_now(ranks, 0);
   // Rank 0's global arrays: u, v, phi in p.lattice.nodes (for the probes, the guard and the
-  // frames), the velocities, the internal forces and the reactions here.
+  // shadow), the velocities, the internal forces and the reactions here.
   std::array<std::vector<double>, 3> velocity, force, reaction;
   for (auto* a : {&velocity, &force, &reaction})
     for (auto& v : *a) v.assign(root ? n : 0, 0.0);
   std::array<std::vector<double>, 3> local_reactions;
-  // The owned values of the first `arrays` of the list below (3: the positions alone).
-  auto gather_state = [&](int arrays) {
-    if (arrays == n_arrays) {
-      displs_now = value_displs;
-      counts_now = value_counts;
-    } else if (root) {
+  // The values at `points` of the first `arrays` of the list below (3: the positions alone).
+  auto gather_state = [&](int arrays, const OwnedPoints& points) {
+    if (root) {
       for (int q = 0; q < ranks; ++q) {
-        counts_now[q] = arrays * static_cast<int>(owned_of[q].size());
+        counts_now[q] = arrays * static_cast<int>(points.global_of[q].size());
         displs_now[q] = q > 0 ? displs_now[q - 1] + counts_now[q - 1] : 0;
       }
+      received.resize(static_cast<std::size_t>(displs_now[ranks - 1] + counts_now[ranks - 1]));
     }
     send.clear();
     std::array<const double*, 12> values = {lat.nodes.u.data(),
@@ -300,12 +306,12 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                                             nullptr,
                                             nullptr,
                                             nullptr};
-    if (read_forces && arrays == n_arrays) {
+    if (read_forces && arrays == 12) {
       sim.reactions(local_reactions);
       for (int k = 0; k < 3; ++k) values[9 + k] = local_reactions[k].data();
     }
     for (int c = 0; c < arrays; ++c)
-      for (int l : owned_local) send.push_back(values[c][l]);
+      for (int l : points.local) send.push_back(values[c][l]);
     MPI_Gatherv(send.data(), static_cast<int>(send.size()), MPI_DOUBLE, received.data(),
                 counts_now.data(), displs_now.data(), MPI_DOUBLE, 0, comm);
     if (!root) return;
@@ -317,7 +323,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     for (int q = 0; q < ranks; ++q) {
       const double* in = received.data() + displs_now[q];
       for (int c = 0; c < arrays; ++c)
-        for (int a : owned_of[q]) global[c][a] = *in++;
+        for (int a : points.global_of[q]) global[c][a] = *in++;
     }
   };
 
@@ -367,8 +373,6 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   std::optional<StreamedFile> csv, breaks_csv;
   std::size_t breaks_written = 0;  // shadow log entries in breaks.csv
   double fracture_dissipation = 0;
-  std::array<std::vector<double>, 2> scratch;  // rank 0: what the contact's forces go into
-  if (root && fractures) scratch.fill(std::vector<double>(n, 0.0));
   long broken = 0;  // springs broken by their strain, on every rank alike
   std::optional<RunGuard> guard;
   // The frames' pieces: this rank's triangles (all local ones, for the points' damage; the
@@ -402,7 +406,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   double initial_total = 0, balance_ratio = 0;
   EnergyLedger energy;
   std::vector<ProbeValue> probe_values;
-  if (root) guard.emplace(p.lattice);
+  guard.emplace(p.lattice);  // every rank: its points' test at the rows
 
   // A continuation: every rank's piece and rank 0's shadow and run loop at the checkpoint's
   // step (parallel/distributed_checkpoint.hpp). The piece was built, as the first run built
@@ -473,28 +477,56 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     return 0;
   });
 
-  // Rank 0, on the gathered arrays: the ledger as ExplicitDynamics::energy() forms it.
-  auto ledger = [&] {
-    EnergyLedger e;
-    e.time = sim.time();
-    const auto& nodes = p.lattice.nodes;
-    const auto kinetic =
-        kinetic_energies(n, nd, nodes.mass.data(), nodes.inertia.data(), velocity[0].data(),
-                         velocity[1].data(), velocity[2].data());
-    e.kinetic_translational = kinetic[0];
-    e.kinetic_rotational = kinetic[1];
-    // The contact's forces and energy at these positions, which the linear springs' formula
-    // reads (the gathered forces include them).
-    if (fractures && !sim.triangle_energy() && shadow->contact().size() > 0)
-      shadow->add_contact_forces(p.lattice, nodes.u.data(), nodes.v.data(), scratch[0].data(),
-                                 scratch[1].data());
-    e.elastic = ledger_elastic_energy(p.lattice, sim.triangle_energy(), shadow ? &*shadow : nullptr,
-                                      force[0].data(), force[1].data(), force[2].data(),
-                                      nodes.u.data(), nodes.v.data(), nodes.phi.data());
-    e.fracture_dissipation = fracture_dissipation;
-    e.external_work = external_work;
-    e.initial_total = initial_total;
-    return e;
+  // The ledger's share of this rank (dynamics/ledger_sums.hpp): the points it owns, the
+  // triangles it decides (lowest corner owned), the contacts of the springs it decides (node i
+  // owned). Their sums, reduced over the ranks, are one process's sums bit for bit.
+  std::vector<int> decided_local_triangles;
+  for (std::size_t t = 0; t < mine.triangles.size(); ++t)
+    if (std::binary_search(mine.decided_triangles.begin(), mine.decided_triangles.end(),
+                           mine.triangles[t]))
+      decided_local_triangles.push_back(static_cast<int>(t));
+  std::vector<std::uint8_t> decided_springs(springs.size());
+  for (std::size_t l = 0; l < springs.size(); ++l)
+    decided_springs[l] = part[sp.i[springs[l]]] == rank ? 1 : 0;
+  const LedgerShare share{
+      .points = &owned_local, .triangles = &decided_local_triangles, .contacts = &decided_springs};
+  std::vector<std::int64_t> row_words(LedgerSums::words + 1);
+  bool points_failed = false;  // at this row, on some rank
+  // A row's collective part (every rank): the ledger's sums and the guard's test of each
+  // rank's points, reduced in one MPI_Allreduce of integers; then the probes' points gathered
+  // to rank 0, or every point when the guard failed somewhere (its message names the point).
+  auto collect_row = [&] {
+    const bool rot = p.lattice.has_rotation();
+    const std::array<const double*, 3> x = {lat.nodes.u.data(), lat.nodes.v.data(),
+                                            lat.nodes.phi.data()};
+    const std::array<const double*, 3> vel = {sim.velocity(0).data(), sim.velocity(1).data(),
+                                              sim.velocity(2).data()};
+    LedgerSums sums;
+    add_ledger_terms(
+        sums, lat, sim.triangle_energy(), fracture ? &*fracture : nullptr, x, vel,
+        {sim.internal_force(0).data(), sim.internal_force(1).data(), sim.internal_force(2).data()},
+        share);
+    const auto words = sums.pack();
+    std::copy(words.begin(), words.end(), row_words.begin());
+    row_words.back() =
+        guard->points_within(owned_local.data(), static_cast<int>(owned_local.size()), x[0], x[1],
+                             rot ? x[2] : nullptr, vel[0], vel[1], rot ? vel[2] : nullptr)
+            ? 0
+            : 1;
+    MPI_Allreduce(MPI_IN_PLACE, row_words.data(), static_cast<int>(row_words.size()), MPI_INT64_T,
+                  MPI_SUM, comm);
+    const LedgerEnergies le =
+        ledger_energies(LedgerSums::unpack(row_words.data()), sim.triangle_energy());
+    energy = EnergyLedger{};
+    energy.time = sim.time();
+    energy.kinetic_translational = le.kinetic_translational;
+    energy.kinetic_rotational = le.kinetic_rotational;
+    energy.elastic = le.elastic;
+    energy.fracture_dissipation = fracture_dissipation;  // rank 0's, as the next two
+    energy.external_work = external_work;
+    energy.initial_total = initial_total;
+    points_failed = row_words.back() > 0;
+    gather_state(n_arrays, points_failed ? all_owned : probe_owned);
   };
   auto probes_now = [&] {
     if (!read_forces) return evaluate_probes(p);
@@ -614,13 +646,14 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   // A row of timeseries.csv (rank 0): the ledger's checks, the guard, the probe rules. Returns
   // the first probe rule that holds (-1: none).
   auto row = [&](long step) {
-    energy = ledger();
     if (step == 0) initial_total = energy.initial_total = energy.total();
+    // The points' rule only where some rank's points failed it: the arrays are then gathered.
     const auto& nodes = p.lattice.nodes;
-    const bool rot = p.lattice.has_rotation();
-    if (auto trip = guard->check(step, energy, nodes.u.data(), nodes.v.data(),
-                                 rot ? nodes.phi.data() : nullptr, velocity[0].data(),
-                                 velocity[1].data(), rot ? velocity[2].data() : nullptr))
+    const bool rot = p.lattice.has_rotation(), arrays = points_failed;
+    auto at = [&](const double* a, bool read = true) { return arrays && read ? a : nullptr; };
+    if (auto trip = guard->check(step, energy, at(nodes.u.data()), at(nodes.v.data()),
+                                 at(nodes.phi.data(), rot), at(velocity[0].data()),
+                                 at(velocity[1].data()), at(velocity[2].data(), rot)))
       throw RunFailure(trip->message());
     r.ledger_check.observe(energy);
     if (r.ledger_check.scale() > 0)
@@ -672,6 +705,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
           try {
             if (csv) csv->flush();
             flush_breaks();
+            probe_values = probes_now();  // at the step it failed, as one process's summary
             summary();
           } catch (...) {  // the first error is the one to report
           }
@@ -719,10 +753,9 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
 
   const auto t_loop = std::chrono::steady_clock::now();
   auto t_report = t_loop;
-  gather_state(n_arrays);
+  collect_row();
   if (resume) {  // its folder has the row and frame of step 0
     on_root([&] {
-      energy = ledger();
       probe_values = probes_now();
       return 0;
     });
@@ -757,7 +790,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
           unbroken_forces.reset();
         else if (out.checkpoint_interval > 0)
           unbroken_forces = {sim.internal_force(0), sim.internal_force(1), sim.internal_force(2)};
-        gather_state(3);
+        gather_state(3, all_owned);
         break_rule = on_root([&] { return break_step(count); });
       }
     }
@@ -771,10 +804,10 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
            k >= static_cast<long>(std::ceil(stops[s].at_time / dt - 1e-9))))
         rule = static_cast<int>(s);
     const bool is_row = k % out.csv_interval == 0 || rule >= 0 || k == total;
-    if (is_row) gather_state(n_arrays);
     if (is_row) {
-      gather_work(k - last_row);
+      gather_work(k - last_row);  // the row's external work, before its ledger
       last_row = k;
+      collect_row();
       // The first rule that holds, in deck order: those decided here, or a probe rule at the row.
       const int probe_rule = on_root([&] { return row(k); });
       if (probe_rule >= 0 && (rule < 0 || probe_rule < rule)) rule = probe_rule;

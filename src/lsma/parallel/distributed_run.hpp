@@ -9,11 +9,12 @@
 // points. After the positions of every step the halo exchange writes the ghosts' (u, v, phi)
 // (parallel/halo_exchange.hpp); each owned point's force is then the one-process force. No
 // force is ever sent.
-// The global sums are taken on rank 0 over gathered terms, in one process's order (docs/
-// parallel.md, "Global sums"): at each row of timeseries.csv (and each frame) the owned
-// values of u, v, phi, the velocities and the internal forces (and the supports' reactions
-// where a probe reads them) are gathered into global arrays, and the unchanged sums run over
-// them (kinetic_energies, linear_elastic_energy, evaluate_probes, the run guard, the frames).
+// The ledger's global sums are exact sums (core/exact_sum.hpp; docs/parallel.md, "Global
+// sums"): at each row of timeseries.csv every rank adds the terms of its owned points and of
+// the triangles and contacts it decides (dynamics/ledger_sums.hpp) and tests its points for
+// the run guard, and one MPI_Allreduce of integers combines them into one process's bits.
+// Rank 0 receives the values at the probes' points alone (every point's when the guard failed
+// somewhere, for its message).
 // The external work's terms of every step (ExplicitDynamics, work_terms) are gathered at the
 // rows too, and rank 0 adds them step by step in the one-process order of the driven and
 // loaded DOFs. Rank 0 alone writes the files; its verdict at each row (go on, a stop rule

@@ -70,6 +70,21 @@ RunGuard::RunGuard(const Lattice& lat)
   size_ = std::hypot(*xmax - *xmin, *ymax - *ymin);
 }
 
+bool RunGuard::points_within(const int* at, int n, const double* u, const double* v,
+                             const double* phi, const double* vu, const double* vv,
+                             const double* vphi) const {
+  const double lim = displacement_limit();
+  bool ok = true;
+  for (int k = 0; k < n; ++k) {
+    const int a = at[k];
+    ok &= std::abs(u[a]) <= lim && std::abs(v[a]) <= lim;  // false for NaN
+    ok &= vu[a] - vu[a] == 0.0 && vv[a] - vv[a] == 0.0;    // false for inf and NaN
+    if (phi) ok &= phi[a] - phi[a] == 0.0;
+    if (vphi) ok &= vphi[a] - vphi[a] == 0.0;
+  }
+  return ok;
+}
+
 std::optional<GuardTrip> RunGuard::check(long step, const EnergyLedger& e, const double* u,
                                          const double* v, const double* phi, const double* vu,
                                          const double* vv, const double* vphi) {

@@ -72,6 +72,11 @@ class RunGuard {
                                  const double* phi, const double* vu, const double* vv,
                                  const double* vphi);
 
+  /// Whether the points at[0] ... at[n - 1] pass rule 1 (phi and vphi may be null): the
+  /// cheap test a distributed run's ranks make on the points they own before any gather.
+  bool points_within(const int* at, int n, const double* u, const double* v, const double* phi,
+                     const double* vu, const double* vv, const double* vphi) const;
+
   double body_size() const { return size_; }
   double displacement_limit() const { return displacement_factor * size_; }
   /// W of the rows seen so far [J].

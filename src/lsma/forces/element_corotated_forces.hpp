@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "lsma/core/exact_sum.hpp"
 #include "lsma/forces/node_frame_forces.hpp"
 #include "lsma/lattice/lattice.hpp"
 
@@ -103,10 +104,15 @@ CorotatedFrame<T> corotated_frame(const ElementBlocks& eb, const NodeArrays& nod
 /// positive semi-definite), and 1/2 d^T K d of the intact triangles in the linear limit:
 /// the energy of the element co-rotated forces, and the ledger's elastic energy for the
 /// node-frame forces, which derive from no potential (docs/fracture.md §3). Whole triangles:
-/// the edges' broken flags are not read. Summed in fixed blocks of triangles
-/// (core/deterministic_sum.hpp): the same value for any thread count.
+/// the edges' broken flags are not read. Summed exactly (core/deterministic_sum.hpp): the
+/// same value for any thread count or split of the triangles.
 double element_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, const double* u,
                                 const double* v, const double* phi, const double* weight = nullptr);
+/// The same as an exact sum, unrounded, over the listed triangles only (null: all): a share of
+/// the ledger (dynamics/ledger_sums.hpp). Each term has triangle_corotated_energy's bits.
+ExactSum element_corotated_energy_sum(const ElementBlocks& eb, const NodeArrays& nodes,
+                                      const double* u, const double* v, const double* phi,
+                                      const double* weight, const std::vector<int>* triangles);
 /// The same for triangle e alone, unweighted.
 double triangle_corotated_energy(const ElementBlocks& eb, const NodeArrays& nodes, std::size_t e,
                                  const double* u, const double* v, const double* phi);

@@ -47,21 +47,17 @@ class ExactSum {
     } else {
       significand |= std::uint64_t{1} << 52;
     }
-    // x = significand * 2^(exponent - 1075): its lowest bit is bit `exponent` of the total.
-    const int k = exponent >> 5;
-    const ExactSumWide shifted = static_cast<ExactSumWide>(significand) << (exponent & 31);
-    const auto lo = static_cast<std::int64_t>(static_cast<std::uint32_t>(shifted));
-    const auto mid = static_cast<std::int64_t>(static_cast<std::uint32_t>(shifted >> 32));
-    const auto hi = static_cast<std::int64_t>(shifted >> 64);
-    if (bits >> 63) {
-      w_[k] -= lo;
-      w_[k + 1] -= mid;
-      w_[k + 2] -= hi;
-    } else {
-      w_[k] += lo;
-      w_[k + 1] += mid;
-      w_[k + 2] += hi;
-    }
+    // x = significand * 2^(exponent - 1075): its lowest bit is bit `exponent` of the total,
+    // bit r of digit k. The 53 bits shifted by r < 32 span three digits.
+    const int k = exponent >> 5, r = exponent & 31;
+    const std::uint64_t low = significand << r;  // the shifted value's low 64 bits
+    const auto hi = static_cast<std::int64_t>((significand >> 32) >> (32 - r));
+    const auto lo = static_cast<std::int64_t>(low & 0xffffffffu);
+    const auto mid = static_cast<std::int64_t>(low >> 32);
+    const std::int64_t sign = -static_cast<std::int64_t>(bits >> 63);  // 0 or -1
+    w_[k] += (lo ^ sign) - sign;
+    w_[k + 1] += (mid ^ sign) - sign;
+    w_[k + 2] += (hi ^ sign) - sign;
     if (++pending_ == carry_interval) normalize();
   }
   /// Merges another partial sum (the same total as adding its terms here).

@@ -1,9 +1,11 @@
-// The shortcuts of the softening fracture step decide nothing: the filter of the softening
-// update (fracture/softening.cpp) leaves every history and damage where the plain rule
-// kappa = max(kappa, eps_eq) puts them, the node-frame forces at a subset of nodes are the
-// whole pass's (forces/node_frame_forces.hpp), and a step whose only change is damage leaves
-// the forces a whole evaluation gives after it (dynamics/explicit_dynamics.cpp).
+// The shortcuts of the softening fracture step decide nothing: the softening update's batches
+// (fracture/softening.cpp: SSE2 lanes, a history of +inf for the triangles it leaves alone)
+// leave every history and damage where the plain rule kappa = max(kappa, eps_eq) puts them, the
+// node-frame forces at a subset of nodes are the whole pass's (forces/node_frame_forces.hpp),
+// and a step whose only change is damage leaves the forces a whole evaluation gives after it
+// (dynamics/explicit_dynamics.cpp).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -50,11 +52,11 @@ std::string concrete_deck(int nx, int ny, bool softening, const std::string& mor
 // far, some by a hair (1e-13 relative, and exactly at it), some above, some compressed hard
 // with a tiny history, a quarter of the plate at rest (no displacement: G = 0 exactly), and
 // every seventh triangle skipped (released). The update's histories and damage must be the
-// plain rule's, evaluated here with the public eps_eq and omega(kappa), for both measures
-// (each with its own filters, fracture/softening.cpp), in a field with shear and in a pure
-// stretch (G12 = 0: the filters' bound max(G11, G22) + |G12| is then g1 itself, and the hair's
-// breadth cases test their margins).
-void filter_decides_nothing(SofteningMeasure measure, double shear) {
+// plain rule's, evaluated here with the public eps_eq and omega(kappa), for both measures, in
+// a field with shear and in a pure stretch (G12 = 0). On 1 thread the share of 600 triangles
+// ends in a batch of 24; on 7 threads the shares of 85 and 86 end in batches of 21 and 22,
+// whose odd last triangle takes the scalar code instead of an SSE2 lane.
+void update_follows_the_plain_rule(SofteningMeasure measure, double shear) {
   Problem p = test::scene(concrete_deck(30, 10, false));
   add_element_blocks(p.mesh, p.fe, p.lattice);
   const auto& nd = p.lattice.nodes;
@@ -130,18 +132,25 @@ void filter_decides_nothing(SofteningMeasure measure, double shear) {
   }
 }
 
-TEST(SofteningStep, TheUpdatesFilterLeavesEveryHistoryWhereThePlainRulePutsIt) {
-  for (double shear : {1.0, 0.0}) {
-    SCOPED_TRACE(shear);
-    filter_decides_nothing(SofteningMeasure::principal_strain, shear);
-  }
+// The plain-rule test in a field with shear and in a pure stretch, on 1 and 7 threads.
+void plain_rule_on_threads(SofteningMeasure measure) {
+  const int before = omp_get_max_threads();
+  for (double shear : {1.0, 0.0})
+    for (int threads : {1, 7}) {
+      SCOPED_TRACE(shear);
+      SCOPED_TRACE(threads);
+      omp_set_num_threads(threads);
+      update_follows_the_plain_rule(measure, shear);
+    }
+  omp_set_num_threads(before);
 }
 
-TEST(SofteningStep, TheUpdatesRankineFilterLeavesEveryHistoryWhereThePlainRulePutsIt) {
-  for (double shear : {1.0, 0.0}) {
-    SCOPED_TRACE(shear);
-    filter_decides_nothing(SofteningMeasure::rankine, shear);
-  }
+TEST(SofteningStep, TheUpdateLeavesEveryHistoryWhereThePlainRulePutsIt) {
+  plain_rule_on_threads(SofteningMeasure::principal_strain);
+}
+
+TEST(SofteningStep, TheRankineUpdateLeavesEveryHistoryWhereThePlainRulePutsIt) {
+  plain_rule_on_threads(SofteningMeasure::rankine);
 }
 
 // A deck in the crack band's state: stretched at 0.6 eps_0, a column of cells at 1.5 eps_0,

@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 #include "lsma/core/error.hpp"
 
@@ -69,7 +72,11 @@ TriangleSoftening::TriangleSoftening(const ElementBlocks& eb, const NodeArrays& 
   inverse_.assign(4 * static_cast<std::size_t>(nt), 0.0);
   for (const SofteningLaw& law : laws_) {
     const RankineCoefficients c = rankine_coefficients(law);
-    measure_.push_back({law.measure == SofteningMeasure::rankine, c});
+    const bool rankine = law.measure == SofteningMeasure::rankine;
+    const std::uint64_t all = rankine ? ~std::uint64_t{0} : 0;
+    double lanes;
+    std::memcpy(&lanes, &all, sizeof lanes);
+    measure_.push_back({rankine, c, lanes});
   }
   for (int e = 0; e < nt; ++e) {
     const int r = tri_region[e];
@@ -159,28 +166,48 @@ double TriangleSoftening::equivalent_strain_rate(int e, const double* u, const d
 }
 
 namespace {
-// g1 = lambda_1^2 - 1 (largest) and the principal strain's eps_eq = stretch_minus_one(g1) of n
-// triangles' G, two at a time in SSE2: each lane does the scalar code's operations in its
-// order, so the bits are those of largest and stretch_minus_one.
-void principal_strains(int n, const double* G11, const double* G22, const double* G12, double* g1,
-                       double* eq) {
+// The equivalent strains of n <= 64 triangles from their G (and, for the Rankine measure, its
+// coefficients), two at a time in SSE2, and which of them pass their history: bit q of the
+// result is set where eps_eq > history[q]. Each lane does the scalar code's operations in its order
+// (largest, stretch_minus_one, rankine_strain), so eq[q] has the bits equivalent_strain gives.
+// rankine[q]: all bits set for a triangle of the Rankine measure, 0 for the principal strain.
+std::uint64_t equivalent_strains(int n, const double* G11, const double* G22, const double* G12,
+                                 const double* ca, const double* cb, const double* rankine,
+                                 const double* history, double* eq) {
+  std::uint64_t pass = 0;
   int k = 0;
 #if defined(__SSE2__)
-  const __m128d half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0);
+  const __m128d half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0), zero = _mm_setzero_pd();
   for (; k + 2 <= n; k += 2) {
     const __m128d a = _mm_loadu_pd(G11 + k), b = _mm_loadu_pd(G22 + k), c = _mm_loadu_pd(G12 + k);
-    const __m128d mean = _mm_mul_pd(half, _mm_add_pd(a, b));
+    const __m128d trace = _mm_add_pd(a, b);
+    const __m128d mean = _mm_mul_pd(half, trace);
     const __m128d h = _mm_mul_pd(half, _mm_sub_pd(a, b));
     const __m128d g = _mm_add_pd(mean, _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(h, h), _mm_mul_pd(c, c))));
-    _mm_storeu_pd(g1 + k, g);
-    _mm_storeu_pd(eq + k, _mm_div_pd(g, _mm_add_pd(one, _mm_sqrt_pd(_mm_add_pd(one, g)))));
+    const __m128d principal = _mm_div_pd(g, _mm_add_pd(one, _mm_sqrt_pd(_mm_add_pd(one, g))));
+    // std::max(0.0, x) is x where 0 < x, else 0 (also for NaN): maxpd(x, 0) alike
+    const __m128d stress =
+        _mm_max_pd(_mm_mul_pd(half, _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(ca + k), trace),
+                                               _mm_mul_pd(_mm_loadu_pd(cb + k), g))),
+                   zero);
+    const __m128d r = _mm_loadu_pd(rankine + k);
+    const __m128d value = _mm_or_pd(_mm_and_pd(r, stress), _mm_andnot_pd(r, principal));
+    _mm_storeu_pd(eq + k, value);
+    const int above = _mm_movemask_pd(_mm_cmpgt_pd(value, _mm_loadu_pd(history + k)));
+    pass |= static_cast<std::uint64_t>(above) << k;
   }
 #endif
   for (; k < n; ++k) {
-    g1[k] = largest({G11[k], G22[k], G12[k]});
-    eq[k] = stretch_minus_one(g1[k]);
+    const Green g{G11[k], G22[k], G12[k]};
+    const double g1 = largest(g);
+    std::uint64_t bits;
+    std::memcpy(&bits, rankine + k, sizeof bits);
+    eq[k] = bits ? rankine_strain(g, g1, {ca[k], cb[k]}) : stretch_minus_one(g1);
+    if (eq[k] > history[k]) pass |= std::uint64_t{1} << k;
   }
+  return pass;
 }
+
 }  // namespace
 
 // Everything a triangle's update changes (kappa, the band width at the onset, omega) depends
@@ -190,11 +217,14 @@ void principal_strains(int n, const double* G11, const double* G22, const double
 // id and, like every value, the same for any thread count. (A serial pass over all softening
 // triangles after the strains, as before, cost as much as the strains while loading: every
 // history grows then, 2e6 triangles at 1e6 nodes, docs/performance.md.)
-// The pass is bound by its square roots and divisions (two and one per triangle whose strain
-// is taken; as fast in cache as out of it), not by its loads. So each share goes in batches:
-// the strain tensors G of a batch, with the filters below, then the square roots and the
-// divisions of the triangles that passed them, two triangles per SSE2 instruction, then their
-// decisions in order.
+// Each share goes in batches of 64 without a branch per triangle: the strain tensors G of a
+// batch (a triangle the update leaves alone, released or fully damaged, gets an infinite
+// history), then every triangle's eps_eq, two per SSE2 instruction, and its test against the
+// history as one bit of a mask, then the raises of the mask's bits in order. (The filters that
+// skipped the square roots of triangles surely below their history cost more in mispredicted
+// branches than the roots they saved: the vibration of a loaded body puts about half of the
+// triangles on either side of their history, in patterns no predictor follows; docs/performance.md,
+// "Fourth pass".)
 void TriangleSoftening::update(const double* u, const double* v,
                                const std::vector<std::uint8_t>& skip,
                                std::vector<DamageStep>& grown, const double* vu, const double* vv) {
@@ -210,58 +240,35 @@ void TriangleSoftening::update(const double* u, const double* v,
     teams = nt;
     std::vector<DamageStep>& mine = parts_[static_cast<std::size_t>(t)];
     mine.clear();
-    constexpr int batch = 32;
-    int candidate[batch];
-    double G11[batch], G22[batch], G12[batch], g1[batch], eq_principal[batch];
+    constexpr int batch = 64;
+    double G11[batch], G22[batch], G12[batch], ca[batch], cb[batch], rankine[batch];
+    double history[batch], eq[batch];
     const long end = m * (t + 1) / nt;
     for (long k0 = m * t / nt; k0 < end; k0 += batch) {
-      const long k1 = std::min(end, k0 + batch);
-      int n = 0;
-      for (long k = k0; k < k1; ++k) {
-        const int e = softening_[k];
-        if (!(omega_[e] < 1.0) || skip[e]) continue;
-        const Green g = green(eb_.tri[e], &inverse_[4 * static_cast<std::size_t>(e)], u, v);
-        // At rest (G = 0) both measures give eps_eq = 0 exactly, and kappa >= 0.
-        if (g.G11 == 0.0 && g.G22 == 0.0 && g.G12 == 0.0) continue;
-        // Filters that decide nothing: they leave a triangle only where, in exact arithmetic,
-        // eps_eq stays below kappa by 1e-12 of kappa and of G's entries -- thousands of the
-        // round-offs of g1, of the bounds below and of eps_eq(g1) -- so that the computed
-        // eps_eq cannot pass kappa either: the triangle is left as the full test would leave
-        // it, without its two square roots. Both use g1 <= max(G11, G22) + |G12|.
-        const Measure& measure = measure_[law_of_[e]];
-        const double kappa = kappa_[e];
-        const double bound = std::max(g.G11, g.G22) + std::abs(g.G12);
-        const double size = std::abs(g.G11) + std::abs(g.G22) + std::abs(g.G12);
-        if (measure.rankine) {
-          // eps_eq = max(0, (a tr G + b g1) / 2) with b > 0: at most (a tr G + b bound) / 2.
-          const RankineCoefficients& c = measure.c;
-          const double top = 0.5 * (c.a * (g.G11 + g.G22) + c.b * bound);
-          if (top < kappa - 1e-12 * (kappa + (std::abs(c.a) + c.b) * size)) continue;
-        } else {
-          // eps_eq > kappa needs g1 > gk = kappa (kappa + 2); g1 = mean + sqrt(half^2 + G12^2)
-          // < below is tested without the root as half^2 + G12^2 < (below - mean)^2.
-          const double gk = kappa * (kappa + 2.0);
-          const double below = gk - 1e-12 * (gk + size);
-          if (bound < below) continue;
-          const double mean = 0.5 * (g.G11 + g.G22), half = 0.5 * (g.G11 - g.G22);
-          const double room = below - mean;
-          if (room > 0 && half * half + g.G12 * g.G12 < room * room) continue;
-        }
-        candidate[n] = e;
-        G11[n] = g.G11;
-        G22[n] = g.G22;
-        G12[n] = g.G12;
-        ++n;
-      }
-      principal_strains(n, G11, G22, G12, g1, eq_principal);
+      const int n = static_cast<int>(std::min<long>(end - k0, batch));
+      const int* ids = &softening_[static_cast<std::size_t>(k0)];
+      bool strained = false;
       for (int q = 0; q < n; ++q) {
-        const int e = candidate[q];
+        const int e = ids[q];
+        const Green g = green(eb_.tri[e], &inverse_[4 * static_cast<std::size_t>(e)], u, v);
+        G11[q] = g.G11;
+        G22[q] = g.G22;
+        G12[q] = g.G12;
+        strained |= (g.G11 != 0.0) | (g.G22 != 0.0) | (g.G12 != 0.0);
         const Measure& measure = measure_[law_of_[e]];
-        // the plain rule: kappa = max(kappa, eps_eq), eps_eq as equivalent_strain gives it
-        const double eq = measure.rankine
-                              ? rankine_strain({G11[q], G22[q], G12[q]}, g1[q], measure.c)
-                              : eq_principal[q];
-        if (eq > kappa_[e]) raise(e, eq, u, v, vu, vv, mine, capped);
+        ca[q] = measure.c.a;
+        cb[q] = measure.c.b;
+        rankine[q] = measure.lanes;
+        history[q] = omega_[e] < 1.0 && !skip[e] ? kappa_[e] : HUGE_VAL;
+      }
+      // A batch at rest (G = 0 exactly: eps_eq = 0 <= kappa for both measures) decides nothing.
+      if (!strained) continue;
+      // the plain rule: kappa = max(kappa, eps_eq), eps_eq as equivalent_strain gives it; the
+      // triangles that pass, in increasing id
+      for (std::uint64_t pass = equivalent_strains(n, G11, G22, G12, ca, cb, rankine, history, eq);
+           pass != 0; pass &= pass - 1) {
+        const int q = std::countr_zero(pass);
+        raise(ids[q], eq[q], u, v, vu, vv, mine, capped);
       }
     }
   }

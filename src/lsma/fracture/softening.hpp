@@ -128,6 +128,7 @@ class TriangleSoftening {
   struct Measure {
     bool rankine;
     RankineCoefficients c;
+    double lanes;  // the update's select mask: all bits set for rankine, 0 for the principal strain
   };
   // The onset, band width and damage of triangle e at the equivalent strain eq > kappa_e.
   void raise(int e, double eq, const double* u, const double* v, const double* vu, const double* vv,

@@ -220,11 +220,11 @@ std::uint64_t equivalent_strains(int n, const double* G11, const double* G22, co
 // Each share goes in batches of 64 without a branch per triangle: the strain tensors G of a
 // batch (a triangle the update leaves alone, released or fully damaged, gets an infinite
 // history), then every triangle's eps_eq, two per SSE2 instruction, and its test against the
-// history as one bit of a mask, then the raises of the mask's bits in order. (The filters that
-// skipped the square roots of triangles surely below their history cost more in mispredicted
-// branches than the roots they saved: the vibration of a loaded body puts about half of the
-// triangles on either side of their history, in patterns no predictor follows; docs/performance.md,
-// "Fourth pass".)
+// history as one bit of a mask, then the raises of the mask's bits in order. (Filters that
+// skipped the square roots of triangles surely below their history cost more than the roots:
+// their bounds, the compaction of the triangles left, and branches that a vibrating body, with
+// about half of its triangles on either side of their history, makes unpredictable;
+// docs/performance.md, "Fourth pass".)
 void TriangleSoftening::update(const double* u, const double* v,
                                const std::vector<std::uint8_t>& skip,
                                std::vector<DamageStep>& grown, const double* vu, const double* vv) {

@@ -3,7 +3,7 @@
 (docs/performance.md, "Scaling model").
 
 Usage: scaling_model.py PARTITION.json --point-step-ns C [--latency-us A] [--bandwidth-gbps B]
-                        [--csv-interval K] [--weak-points N]
+                        [--csv-interval K] [--weak-points N] [--exact-sum-ns S]
 
 PARTITION.json is `lsma partition DECK --ranks 1,2,4,...,1024 --json PARTITION.json`: the
 partition each rank count gets (the halo of every rank, counted, not modelled). C is the
@@ -14,12 +14,14 @@ bandwidth (bench/bench_mpi_pingpong.cpp). Per step, on p ranks with n = N/p poin
             boundary points of the busiest rank);
   halo      m A + s / B: m messages to the neighbour ranks, s bytes (the busiest rank's);
             overlapped with the first force pass, so only max(0, halo - C (n - b)) shows;
-  rows      every K steps rank 0 gathers 9 doubles of every point (72 N bytes) and sums
-            them: (72 N / B + C_row N) / K, C_row = C / 10 (sums, not forces), as the
-            bit-identical global sums do today (docs/parallel.md, "Global sums").
+  rows      every K steps each rank adds the ledger's terms of its n points exactly (three
+            per point: two kinetic, one elastic; S ns each, bench/bench_sums.cpp) and the
+            ranks reduce their sums in one MPI_Allreduce of 5 x 70 + 1 int64 words (2 808
+            bytes, log2 p rounds of A + 2808 / B): (3 S n + ceil(log2 p) (A + 2808 / B)) / K
+            (docs/parallel.md, "Global sums").
 Strong scaling (N fixed, the partition's): E(p) = T(1) / (p T(p)). Weak scaling (n fixed):
 the halo of n points at the partition's measured ratios g / sqrt(n), b / sqrt(n) of the same
-rank count, and the rows' gather of p n points.
+rank count.
 Prints two markdown tables.
 """
 import argparse
@@ -35,23 +37,25 @@ def main():
     ap.add_argument("--bandwidth-gbps", type=float, default=2.2)
     ap.add_argument("--csv-interval", type=int, default=100)
     ap.add_argument("--weak-points", type=float, default=1e6)
+    ap.add_argument("--exact-sum-ns", type=float, default=3.0)
     a = ap.parse_args()
     rows = json.load(open(a.partition))
     c = a.point_step_ns * 1e-9
     alpha = a.latency_us * 1e-6
     beta = a.bandwidth_gbps * 1e9
 
-    def step_time(n, g, b, m, s, total, p):
+    def step_time(n, g, b, m, s, p):
         compute = c * (n + (g + b if p > 1 else 0))
         halo = m * alpha + s / beta if p > 1 else 0.0
         exposed = max(0.0, halo - c * (n - b))
-        gather = (72 * total / beta if p > 1 else 0.0) + 0.1 * c * total
-        return compute, halo, exposed, gather / a.csv_interval
+        sums = 3 * n * a.exact_sum_ns * 1e-9
+        reduce = math.ceil(math.log2(p)) * (alpha + 2808 / beta) if p > 1 else 0.0
+        return compute, halo, exposed, (sums + reduce) / a.csv_interval
 
     base = rows[0]
     assert base["ranks"] == 1, "the partition list starts with --ranks 1"
     N = base["points"]
-    t1 = sum(step_time(N, 0, 0, 0, 0, N, 1)[i] for i in (0, 2, 3))
+    t1 = sum(step_time(N, 0, 0, 0, 0, 1)[i] for i in (0, 2, 3))
     print(f"Strong scaling, N = {N} points, rows every {a.csv_interval} steps "
           f"(C = {a.point_step_ns} ns, A = {a.latency_us} us, B = {a.bandwidth_gbps} GB/s)\n")
     print("| ranks | points per rank | ghosts | neighbours | halo bytes | compute [us] | halo [us] "
@@ -62,7 +66,7 @@ def main():
         p = r["ranks"]
         n, g, b = r["owned"]["max"], r["ghosts"]["max"], r["boundary"]["max"]
         m, s = r["neighbour_ranks"]["max"], r["max_rank_bytes_per_step"]
-        compute, halo, exposed, rowt = step_time(n, g, b, m, s, N, p)
+        compute, halo, exposed, rowt = step_time(n, g, b, m, s, p)
         tp = compute + exposed + rowt
         t1_no_rows = c * N
         print(f"| {p} | {n} | {g} | {m} | {s} | {compute * 1e6:.1f} | {halo * 1e6:.1f} "
@@ -75,12 +79,12 @@ def main():
     print("| ranks | total points | ghosts | compute [ms] | exposed halo [us] | rows [ms] | E "
           "| E without rows |")
     print("|---|---|---|---|---|---|---|---|")
-    t1 = sum(step_time(n, 0, 0, 0, 0, n, 1)[i] for i in (0, 2, 3))
+    t1 = sum(step_time(n, 0, 0, 0, 0, 1)[i] for i in (0, 2, 3))
     for p in [1] + sorted(ratios):
         kg, kb, m = ratios.get(p, (0, 0, 0))
         g, b = kg * math.sqrt(n), kb * math.sqrt(n)
         s = g * 3 * 8  # what the busiest rank receives, about what it sends
-        compute, halo, exposed, rowt = step_time(n, g, b, m, s, n * p, p)
+        compute, halo, exposed, rowt = step_time(n, g, b, m, s, p)
         print(f"| {p} | {n * p:.3g} | {g:.0f} | {compute * 1e3:.2f} | {exposed * 1e6:.1f} "
               f"| {rowt * 1e3:.3f} | {t1 / (compute + exposed + rowt):.3f} "
               f"| {c * n / (compute + exposed):.3f} |")

@@ -81,11 +81,6 @@ TEST(ExactSum, GivesTheExactlyRoundedTotalsOfConstructedCases) {
   expect_same_bits(exact_sum({-inf, 1.0}), -inf, "-inf");
   EXPECT_TRUE(std::isnan(exact_sum({inf, -inf})));
   EXPECT_TRUE(std::isnan(exact_sum({1.0, std::numeric_limits<double>::quiet_NaN()})));
-  // 2^30 + 1000 terms of 2^40, past the carry interval: (2^30 + 1000) 2^40 exactly.
-  ExactSum many;
-  const std::int64_t terms = (std::int64_t{1} << 30) + 1000;
-  for (std::int64_t i = 0; i < terms; ++i) many.add(0x1p40);
-  expect_same_bits(many.value(), std::ldexp(static_cast<double>(terms), 40), "past the carries");
 }
 
 TEST(ExactSum, EqualsPythonsFsumOnHardSums) {

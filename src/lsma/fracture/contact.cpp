@@ -54,13 +54,6 @@ double BrokenSpringContact::energy_at(const Lattice& lat, const double* u, const
   return energy.value();
 }
 
-double BrokenSpringContact::dot_displacement(const Lattice& lat, const double* u,
-                                             const double* v) const {
-  ExactSum energy, work;
-  add_ledger_terms(lat, u, v, nullptr, energy, work);
-  return work.value();
-}
-
 void BrokenSpringContact::add_ledger_terms(const Lattice& lat, const double* u, const double* v,
                                            const std::vector<std::uint8_t>* counted,
                                            ExactSum& energy, ExactSum& work) const {

@@ -33,22 +33,20 @@ class BrokenSpringContact {
   /// Starts acting on spring s (call when it breaks or is released) with normal stiffness
   /// k_n [N/m] and contact length min(L0, chord) at the displacements (u, v) of that moment.
   void add(const Lattice& lat, int s, double k_n, const double* u, const double* v);
-  /// Adds the contact forces at displacements (u, v) to fu, fv. Remembers them and their
-  /// energy for the ledger (energy(), dot_displacement()).
+  /// Adds the contact forces at displacements (u, v) to fu, fv. Remembers them (for the
+  /// ledger's f . d, add_ledger_terms) and their energy (energy()).
   void add_forces(const Lattice& lat, const double* u, const double* v, double* fu, double* fv);
   /// The contact energy sum psi_s at displacements (u, v) [J] (forces are minus its gradient).
   double energy_at(const Lattice& lat, const double* u, const double* v) const;
-  /// The ledger's contact terms, added exactly: psi_s at (u, v) to `energy`, and f . d of the
-  /// last add_forces (as dot_displacement) to `work`, for the contacts whose spring s has
-  /// counted[s] != 0 (null: every contact). A distributed run's rank adds those it decides.
+  /// The ledger's contact terms, added exactly: psi_s at (u, v) to `energy`, and the sum of the
+  /// last add_forces' f . d at (u, v) to `work` (what the linear springs' -1/2 f . d formula
+  /// must not count), for the contacts whose spring s has counted[s] != 0 (null: every
+  /// contact). A distributed run's rank adds those it decides.
   void add_ledger_terms(const Lattice& lat, const double* u, const double* v,
                         const std::vector<std::uint8_t>* counted, ExactSum& energy,
                         ExactSum& work) const;
   /// Contact energy of the last add_forces [J].
   double energy() const { return energy_; }
-  /// sum over contact forces of f . d at displacements (u, v) -- what the ledger's
-  /// -1/2 f . d formula, exact for the linear springs only, must not count.
-  double dot_displacement(const Lattice& lat, const double* u, const double* v) const;
   int size() const { return static_cast<int>(springs_.size()); }
   int active() const { return active_; }
   /// Contact length of the k-th spring handed to add() [m].

@@ -7,6 +7,8 @@ namespace lsma {
 
 namespace {
 constexpr std::int64_t digit_base = std::int64_t{1} << 32;
+// GCC's and Clang's 128-bit integer: the rounding reads three 32-bit digits at once.
+__extension__ using ExactSumWide = unsigned __int128;
 }  // namespace
 
 // Carries move up until every digit but the top one is in [0, 2^32); the top one keeps the

@@ -23,9 +23,6 @@
 
 namespace lsma {
 
-// GCC's and Clang's 128-bit integer (a term's 53 bits shifted by up to 31 places).
-__extension__ using ExactSumWide = unsigned __int128;
-
 class ExactSum {
  public:
   /// 67 digits of 32 bits span the doubles' 2^-1075 ... 2^1024 and a sign; three counters of

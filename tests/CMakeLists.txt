@@ -194,7 +194,6 @@ if(LSMA_MPI)
   set(step_load_deck ${PROJECT_SOURCE_DIR}/examples/step_load/step_load.toml)
   set(step_load_sets "analysis.end_time=1.5e-4;output.vtu_interval=100")
   set(step_load_refusals
-      "analysis.mass_damping=10.0|key 'analysis.mass_damping': mass damping does not run distributed"
       "fracture={}|material.1.tensile_strength=3e6|material.1.fracture_energy=100.0|softening (tensile_strength and fracture_energy) does not run distributed"
       "analysis={type = \"relaxation\"}|a relaxation analysis does not run distributed")
   if(NOT LSMA_PETSC)  # without PETSc a static deck is refused too
@@ -204,6 +203,11 @@ if(LSMA_MPI)
   lsma_distributed_test(step_load_np2 2 ${step_load_deck} SETS ${step_load_sets}
                         REFUSE ${step_load_refusals})
   lsma_distributed_test(step_load_np3 3 ${step_load_deck} SETS ${step_load_sets})
+  # Mass damping: each point's dissipation is its own sum over the steps, and the ledger's
+  # damping term the exact sum of the points' (dynamics/ledger_sums.hpp), so the ranks' share
+  # gives one process's bits. alpha = 2e4 1/s dissipates most of the work within the run.
+  lsma_distributed_test(step_load_damped_np3 3 ${step_load_deck}
+                        SETS ${step_load_sets} "analysis.mass_damping=2e4")
   # The runaway guard (run/run_guard.hpp) stops both runs at the same row with the same
   # message: a point beyond 1e3 body sizes, and a velocity gone NaN. The ranks test only their
   # own points at a row; where one fails, the arrays are gathered for the guard's message.
@@ -225,6 +229,8 @@ if(LSMA_MPI)
   lsma_distributed_test(ct_np2 2 ${ct_deck} MIN_BREAKS 50 REFUSE
       "fracture.measure=\"principal\"|model.element=\"cst\"|key 'fracture.measure': the principal measure of element \"cst\" does not run distributed")
   lsma_distributed_test(ct_np3 3 ${ct_deck} MIN_BREAKS 50)
+  lsma_distributed_test(ct_damped_np2 2 ${ct_deck} MIN_BREAKS 50
+                        SETS "analysis.mass_damping=300.0" "output.vtu_interval=0")
   lsma_distributed_test(ct_cst_weibull_np3 3 ${ct_deck} MIN_BREAKS 50
                         SETS "model.element=\"cst\"" "fracture.weibull_modulus=5")
   lsma_distributed_test(ct_principal_np2 2 ${ct_deck} MIN_BREAKS 50
@@ -257,6 +263,11 @@ if(LSMA_MPI)
                    SETS ${step_load_sets}
                         "load.1={set = \"top\", type = \"traction\", ty = 5e5, time = {kind = \"step\", t0 = 0.0}}"
                    SHORT 1.0e-4 INTERVAL 137 CHECKPOINT_STEP 137 REFUSE)
+  # With mass damping: the points' dissipation travels in the checkpoint per point (records
+  # dynamics.damping_dissipation.*), gathered from 2 ranks and cut again for 1 and 3.
+  lsma_resume_test(step_load_damped_resume ${step_load_deck}
+                   SETS ${step_load_sets} "analysis.mass_damping=2e4"
+                   SHORT 1.0e-4 INTERVAL 137 CHECKPOINT_STEP 137)
   lsma_resume_test(ct_resume ${ct_deck} SHORT 1.37e-4 INTERVAL 730 CHECKPOINT_STEP 1460
                    MIN_BREAKS 50)
   # The P-wave deck: a tabulated displacement history drives one end (the work of driven DOFs

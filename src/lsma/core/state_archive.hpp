@@ -21,7 +21,7 @@
 
 namespace lsma {
 
-inline constexpr std::uint32_t state_archive_version = 1;
+inline constexpr std::uint32_t state_archive_version = 2;
 
 class StateReader;
 

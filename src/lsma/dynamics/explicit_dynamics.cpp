@@ -12,8 +12,7 @@
 namespace lsma {
 
 namespace {
-// Node blocks of the velocity pass; the damping power is summed per block, and the blocks
-// in order, so that its value does not depend on the thread count.
+// Node blocks of the velocity pass (its parallel loop's unit).
 constexpr int node_block = 1024;
 int node_blocks(int n) { return (n + node_block - 1) / node_block; }
 }  // namespace
@@ -80,7 +79,8 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
     if (nd_ == 3) inv_inertia_[a] = 1.0 / lat.nodes.inertia[a];
   }
   inv_m_ = {inv_mass_.data(), inv_mass_.data(), inv_inertia_.data()};
-  damping_partial_.assign(3 * static_cast<std::size_t>(node_blocks(n)), 0.0);
+  if (alpha_ > 0)
+    for (int k = 0; k < nd_; ++k) damping_[k].assign(n, 0.0);
   is_driven_.assign(3 * static_cast<std::size_t>(n), 0);
   // Each driven DOF in driven_dofs() order, with the last motion that names it (a later motion
   // of the same DOF replaces the earlier one); phi is no DOF of cst.
@@ -250,13 +250,6 @@ void ExplicitDynamics::start() {
                           : 0.0;
     reaction_[r] = reaction(d, a0);
   }
-  damping_power_ = 0;
-  for (int k = 0; k < nd_; ++k)
-    damping_power_ += deterministic_sum(n, [&](int a) {
-      return is_driven_[3 * static_cast<std::size_t>(a) + k]
-                 ? 0.0
-                 : alpha_ * m_[k][a] * vel_[k][a] * vel_[k][a];
-    });
   initial_total_ = energy().total();
 }
 
@@ -290,15 +283,16 @@ void ExplicitDynamics::move() {
 // Beeman's velocity update of every free DOF, block by block of nodes:
 //   v_p = v + (3 a - a_prev) dt / 2,   a_new = (f_int + f_ext - alpha m v_p) / m,
 //   v  += (2 a_new + 5 a - a_prev) dt / 6,   a_prev = a,   a = a_new,
-// and, with damping, alpha m v^2 summed per DOF and block into damping_partial_ (the
-// blocks do not depend on the thread count, so neither does the damping power).
+// and, with damping, each DOF's dissipation by the trapezoid of its power alpha m v^2 over the
+// step, d += alpha m (v^2 + v_new^2) dt / 2, kept per DOF: what a DOF dissipated depends on
+// that DOF alone, so the ledger's exact sum of them (dynamics/ledger_sums.hpp) is the same for
+// any thread count or split between ranks.
 template <int ND, bool Loads, bool Damping>
 void ExplicitDynamics::accelerate() {
   const int n = lat_.n_nodes();
   const int blocks = node_blocks(n);
   const char* __restrict driven = is_driven_.data();
-  const double alpha = alpha_, c_pred = 0.5 * dt_, c_v = dt_ / 6.0;
-  double* __restrict partial = damping_partial_.data();
+  const double alpha = alpha_, c_pred = 0.5 * dt_, c_v = dt_ / 6.0, c_d = 0.5 * alpha_ * dt_;
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < blocks; ++b) {
     const int begin = b * node_block, end = std::min(n, begin + node_block);
@@ -310,20 +304,20 @@ void ExplicitDynamics::accelerate() {
       const double* __restrict fx = fext_new_[k].data();
       const double* __restrict m = m_[k];
       const double* __restrict minv = inv_m_[k];
-      double power = 0;
+      double* __restrict dissipated = Damping ? damping_[k].data() : nullptr;
       for (int i = begin; i < end; ++i) {
         if (driven[3 * static_cast<std::size_t>(i) + k]) continue;
         double force = f[i];
         if constexpr (Loads) force += fx[i];
         if constexpr (Damping) force -= alpha * m[i] * (v[i] + (3.0 * a[i] - ap[i]) * c_pred);
         const double a_new = force * minv[i];
-        const double v_new = v[i] + (2.0 * a_new + 5.0 * a[i] - ap[i]) * c_v;
+        const double v_old = v[i];
+        const double v_new = v_old + (2.0 * a_new + 5.0 * a[i] - ap[i]) * c_v;
         v[i] = v_new;
         ap[i] = a[i];
         a[i] = a_new;
-        if constexpr (Damping) power += alpha * m[i] * v_new * v_new;
+        if constexpr (Damping) dissipated[i] += c_d * m[i] * (v_old * v_old + v_new * v_new);
       }
-      if constexpr (Damping) partial[static_cast<std::size_t>(k) * blocks + b] = power;
     }
   }
 }
@@ -425,7 +419,6 @@ void ExplicitDynamics::restart_after_break() {
 }
 
 void ExplicitDynamics::step() {
-  const int n = lat_.n_nodes();
   const double dt = dt_, t_new = time_ + dt;
 
   // Work of loads and supports over the step needs the old positions of their DOFs.
@@ -604,19 +597,6 @@ void ExplicitDynamics::step() {
   std::swap(load_now_, load_new_);
   external_work_ += work;
 
-  // 5. damping dissipation, trapezoid in time of alpha m v^2
-  if (alpha_ > 0) {
-    const int blocks = node_blocks(n);
-    double power = 0;
-    for (int k = 0; k < nd_; ++k) {
-      double p = 0;
-      for (int b = 0; b < blocks; ++b)
-        p += damping_partial_[static_cast<std::size_t>(k) * blocks + b];
-      power += p;
-    }
-    damping_dissipation_ += 0.5 * (damping_power_ + power) * dt;
-    damping_power_ = power;
-  }
   time_ = t_new;
   ++steps_;
 }
@@ -632,7 +612,8 @@ LedgerEnergies ExplicitDynamics::ledger_energies_now(bool kinetic) const {
   LedgerSums sums;
   add_ledger_terms(sums, lat_, triangle_energy_, fracture_, {x_[0], x_[1], x_[2]},
                    {vel_[0].data(), vel_[1].data(), vel_[2].data()},
-                   {fint_[0].data(), fint_[1].data(), fint_[2].data()}, {.kinetic = kinetic});
+                   {fint_[0].data(), fint_[1].data(), fint_[2].data()}, damping_arrays(),
+                   {.kinetic = kinetic});
   return ledger_energies(sums, triangle_energy_);
 }
 
@@ -650,7 +631,7 @@ EnergyLedger ExplicitDynamics::energy() const {
   e.external_work = external_work_;
   e.fracture_dissipation = fracture_dissipation_;
   e.softening_dissipation = softening_dissipation_;
-  e.damping_dissipation = damping_dissipation_;
+  e.damping_dissipation = now.damping;
   if (walls_) {
     const WallEnergies w = walls_->energies();
     e.contact_energy = w.contact;
@@ -665,7 +646,7 @@ EnergyLedger ExplicitDynamics::energy() const {
 }
 
 // Every member that step() carries from one step to the next; scratch (old_loaded_,
-// old_driven_, damping_partial_) is rewritten before it is read and is left out.
+// old_driven_) is rewritten before it is read and is left out.
 void ExplicitDynamics::save_state(StateWriter& out) const {
   static const char* dof[3] = {"u", "v", "phi"};
   out.put("dynamics.time", time_);
@@ -683,6 +664,7 @@ void ExplicitDynamics::save_state(StateWriter& out) const {
     out.put("dynamics.internal_force_other." + d, fint_other_[k]);
     out.put("dynamics.external_force." + d, fext_[k]);
     out.put("dynamics.external_force_new." + d, fext_new_[k]);
+    out.put("dynamics.damping_dissipation." + d, damping_[k]);
   }
   out.put("dynamics.reactions", reaction_);
   out.put("dynamics.load_now", load_now_);
@@ -690,8 +672,6 @@ void ExplicitDynamics::save_state(StateWriter& out) const {
   out.put("dynamics.fracture_dissipation", fracture_dissipation_);
   out.put("dynamics.softening_dissipation", softening_dissipation_);
   out.put("dynamics.external_work", external_work_);
-  out.put("dynamics.damping_dissipation", damping_dissipation_);
-  out.put("dynamics.damping_power", damping_power_);
   out.put("dynamics.initial_total", initial_total_);
 }
 
@@ -717,6 +697,7 @@ void ExplicitDynamics::restore_state(const StateReader& in) {
     in.get("dynamics.external_force." + d, fext_[k], static_cast<long>(fext_[k].size()));
     in.get("dynamics.external_force_new." + d, fext_new_[k],
            static_cast<long>(fext_new_[k].size()));
+    in.get("dynamics.damping_dissipation." + d, damping_[k], static_cast<long>(damping_[k].size()));
   }
   in.get("dynamics.reactions", reaction_, static_cast<long>(reaction_.size()));
   in.get("dynamics.load_now", load_now_, static_cast<long>(load_now_.size()));
@@ -724,8 +705,6 @@ void ExplicitDynamics::restore_state(const StateReader& in) {
   fracture_dissipation_ = in.get_double("dynamics.fracture_dissipation");
   softening_dissipation_ = in.get_double("dynamics.softening_dissipation");
   external_work_ = in.get_double("dynamics.external_work");
-  damping_dissipation_ = in.get_double("dynamics.damping_dissipation");
-  damping_power_ = in.get_double("dynamics.damping_power");
   initial_total_ = in.get_double("dynamics.initial_total");
 }
 

@@ -24,7 +24,8 @@ LedgerSums LedgerSums::unpack(const std::int64_t* w) {
 void add_ledger_terms(LedgerSums& sums, const Lattice& lat, bool triangle_energy,
                       const Fracture* fracture, const std::array<const double*, 3>& x,
                       const std::array<const double*, 3>& vel,
-                      const std::array<const double*, 3>& f, const LedgerShare& share) {
+                      const std::array<const double*, 3>& f,
+                      const std::array<const double*, 3>& damping, const LedgerShare& share) {
   const int n = share.points ? static_cast<int>(share.points->size()) : lat.n_nodes();
   auto point = [&](int k) { return share.points ? (*share.points)[k] : k; };
   const bool rot = lat.dofs_per_node == 3;
@@ -42,6 +43,8 @@ void add_ledger_terms(LedgerSums& sums, const Lattice& lat, bool triangle_energy
       sums.sum[LedgerSums::kinetic_rotational] +=
           over_points([&](int a) { return J[a] * vel[2][a] * vel[2][a]; });
   }
+  for (const double* d : damping)
+    if (d) sums.sum[LedgerSums::damping] += over_points([&](int a) { return d[a]; });
   if (triangle_energy) {
     const double* weight = fracture ? fracture->triangle_weights().data() : nullptr;
     sums.sum[LedgerSums::elastic] += element_corotated_energy_sum(
@@ -63,6 +66,7 @@ LedgerEnergies ledger_energies(const LedgerSums& sums, bool triangle_energy) {
   LedgerEnergies e;
   e.kinetic_translational = 0.5 * sums.sum[LedgerSums::kinetic_translational].value();
   e.kinetic_rotational = 0.5 * sums.sum[LedgerSums::kinetic_rotational].value();
+  e.damping = sums.sum[LedgerSums::damping].value();
   const double elastic = sums.sum[LedgerSums::elastic].value();
   const double psi = sums.sum[LedgerSums::contact_energy].value();
   // Linear springs: U = 1/2 d^T K d = -1/2 f_int . d, with the contact forces in f_int taken

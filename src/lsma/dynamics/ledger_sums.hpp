@@ -1,4 +1,4 @@
-// The energy ledger's kinetic and elastic terms (docs/fracture.md §3) as exact sums
+// The energy ledger's kinetic, elastic and damping terms (docs/fracture.md §3) as exact sums
 // (core/exact_sum.hpp) over a share of the lattice. One process adds every point, triangle
 // and contact; a distributed run's rank adds the points it owns and the triangles and contacts
 // it decides, and the ranks' sums are reduced (their words, one MPI_Allreduce) before
@@ -35,6 +35,7 @@ struct LedgerSums {
     elastic,                // sum of triangle energies, or sum f_int . d (linear springs)
     contact_energy,         // sum psi_s of the broken springs' contacts
     contact_work,           // sum f_c . d of their last forces
+    damping,                // sum of the points' damping dissipation, every DOF
     terms
   };
   std::array<ExactSum, terms> sum;
@@ -48,18 +49,20 @@ struct LedgerSums {
 /// internal forces f (f_int, contact forces included). With `triangle_energy` (objective
 /// forces, ExplicitDynamics::triangle_energy()) the elastic terms are the co-rotated
 /// triangles' energies at the fracture's weights, else the linear springs' f_int . d, whose
-/// contact part contact_work takes back out. fracture may be null.
+/// contact part contact_work takes back out. fracture may be null. `damping`: per DOF the
+/// points' damping dissipation (ExplicitDynamics::damping_dissipated), null where there is none.
 void add_ledger_terms(LedgerSums& sums, const Lattice& lat, bool triangle_energy,
                       const Fracture* fracture, const std::array<const double*, 3>& x,
                       const std::array<const double*, 3>& vel,
-                      const std::array<const double*, 3>& f, const LedgerShare& share = {});
+                      const std::array<const double*, 3>& f,
+                      const std::array<const double*, 3>& damping, const LedgerShare& share = {});
 
 struct LedgerEnergies {
-  double kinetic_translational = 0, kinetic_rotational = 0, elastic = 0;
+  double kinetic_translational = 0, kinetic_rotational = 0, elastic = 0, damping = 0;
 };
 /// The ledger's energies of the summed terms: 1/2 sum m v^2, 1/2 sum J w^2, and the elastic
 /// energy (the triangles' plus the contacts', or -1/2 f . d less the contacts' -1/2 f_c . d
-/// plus their energy).
+/// plus their energy), and the damping dissipation.
 LedgerEnergies ledger_energies(const LedgerSums& sums, bool triangle_energy);
 
 }  // namespace lsma

@@ -25,15 +25,12 @@ constexpr std::string_view forces_before_break = "dynamics.internal_force_other.
 bool per_load(std::string_view name) {
   return name == "dynamics.load_now" || name == "dynamics.load_new";
 }
-// The ledger's sums the run keeps on rank 0 (distributed_run.cpp), and those of what a
-// distributed run refuses (damping, softening): zero on every rank.
+// The ledger's sums the run keeps on rank 0 (distributed_run.cpp), and that of what a
+// distributed run refuses (softening): zero on every rank. (The damping's are per node.)
 constexpr std::string_view external_work = "dynamics.external_work",
                            fracture_dissipation = "dynamics.fracture_dissipation",
                            initial_total = "dynamics.initial_total";
-bool zero_sum(std::string_view name) {
-  return name == "dynamics.softening_dissipation" || name == "dynamics.damping_dissipation" ||
-         name == "dynamics.damping_power";
-}
+bool zero_sum(std::string_view name) { return name == "dynamics.softening_dissipation"; }
 
 // The number of the piece's driven DOFs: its work terms come driven first.
 int local_driven(const DistributedPiece& piece) {

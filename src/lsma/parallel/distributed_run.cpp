@@ -62,9 +62,6 @@ void refuse_unsupported(const Problem& p) {
                                             not_yet("the principal measure of element \"cst\""));
   }
   if (!d.walls.empty()) throw InputError(d.walls.front().pos, not_yet("[[wall]]"));
-  if (d.analysis.dynamic.mass_damping > 0)
-    throw InputError(d.analysis.dynamic.mass_damping_pos,
-                     "key 'analysis.mass_damping': " + not_yet("mass damping"));
 }
 
 // The positions, in `order`, of the (local node, dof) pairs `local` (local numbering, mapped to
@@ -150,6 +147,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   DynamicsOptions options;
   options.dt = an.dynamic.dt;
   options.dt_safety = an.dynamic.dt_safety;
+  options.mass_damping = an.dynamic.mass_damping;
   TimeStepBound bound;
   double dt = 0;
   try {
@@ -505,7 +503,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     add_ledger_terms(
         sums, lat, sim.triangle_energy(), fracture ? &*fracture : nullptr, x, vel,
         {sim.internal_force(0).data(), sim.internal_force(1).data(), sim.internal_force(2).data()},
-        share);
+        sim.damping_arrays(), share);
     const auto words = sums.pack();
     std::copy(words.begin(), words.end(), row_words.begin());
     row_words.back() =
@@ -522,6 +520,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     energy.kinetic_translational = le.kinetic_translational;
     energy.kinetic_rotational = le.kinetic_rotational;
     energy.elastic = le.elastic;
+    energy.damping_dissipation = le.damping;
     energy.fracture_dissipation = fracture_dissipation;  // rank 0's, as the next two
     energy.external_work = external_work;
     energy.initial_total = initial_total;

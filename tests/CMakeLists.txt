@@ -59,6 +59,11 @@ add_executable(lsma_tests
   output/test_vtu_readback.cpp
 )
 target_link_libraries(lsma_tests PRIVATE lsma_studies GTest::gtest GTest::gtest_main)
+# The headers most test files include, parsed once per build instead of once per file (GoogleTest
+# and nlohmann/json take 2.6 and 3.7 s a file under the sanitizers, measured with g++ 12).
+set(lsma_test_headers <gtest/gtest.h> <nlohmann/json.hpp> <filesystem> <fstream> <sstream>
+                      <string> <vector> <algorithm> <cmath>)
+target_precompile_headers(lsma_tests PRIVATE ${lsma_test_headers})
 target_compile_definitions(lsma_tests PRIVATE
   LSMA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   LSMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -88,7 +88,14 @@ int cmd_run_dynamic(lsma::Problem& p, const std::string& deck_path, const std::s
   const lsma::ProgressFn progress = quiet ? lsma::ProgressFn{} : progress_printer();
 #ifdef LSMA_MPI
   if (distributed()) {
+    // SIGINT and SIGTERM on any rank end the run at its next row, with a checkpoint
+    // (docs/parallel.md, "Interrupts"); every rank then exits with 128 + the signal.
+    lsma::install_interrupt_handlers();
     const auto r = lsma::run_dynamic_distributed(p, {out_dir, mode}, progress);
+    if (r.status == "interrupted") {
+      if (mpi_rank == 0) std::fprintf(stderr, "%s: %s\n", out_dir.c_str(), r.reason.c_str());
+      return 128 + r.signal;
+    }
     if (mpi_rank != 0) return 0;
     if (!r.ledger_check.ok())
       std::fprintf(stderr, "warning: %s", r.ledger_check.violations_text().c_str());

@@ -275,6 +275,26 @@ if(LSMA_MPI)
                    SHORT 1.0e-4 INTERVAL 137 CHECKPOINT_STEP 137)
   lsma_resume_test(ct_resume ${ct_deck} SHORT 1.37e-4 INTERVAL 730 CHECKPOINT_STEP 1460
                    MIN_BREAKS 50)
+  # SIGTERM and SIGINT sent to the ranks (parallel/distributed_interrupt.sh): the run ends at
+  # its next row with a checkpoint, every rank exits with 128 + the signal, and the folder
+  # continued on 3 ranks gives one process's files; the step-load deck, and the compact
+  # tension deck interrupted as its crack runs.
+  find_program(LSMA_BASH bash)
+  foreach(case "step_load_interrupt_term;${step_load_deck};TERM;50;output.csv_interval=5"
+               "ct_interrupt_int;${ct_deck};INT;150;output.csv_interval=10")
+    list(GET case 0 name)
+    list(GET case 1 deck)
+    list(GET case 2 signal)
+    list(GET case 3 rows)
+    list(GET case 4 sets)
+    add_test(NAME parallel.${name}
+             COMMAND ${LSMA_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/parallel/distributed_interrupt.sh
+                     $<TARGET_FILE:lsma> ${MPIEXEC_EXECUTABLE} ${deck}
+                     ${CMAKE_CURRENT_BINARY_DIR}/parallel_${name} ${signal} ${rows}
+                     output.vtu_interval=0 ${sets})
+    set_tests_properties(parallel.${name} PROPERTIES LABELS mpi TIMEOUT 90
+      ENVIRONMENT "${mpi_test_env}")
+  endforeach()
   # The P-wave deck: a tabulated displacement history drives one end (the work of driven DOFs
   # on every rank), a row every step, a strip cut across by every partition.
   lsma_distributed_test(wave_p_np3 3 ${PROJECT_SOURCE_DIR}/examples/waves/wave_p.toml

@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -26,6 +27,7 @@
 #include "lsma/parallel/mpi_session.hpp"
 #include "lsma/parallel/partition.hpp"
 #include "lsma/run/checkpoint.hpp"
+#include "lsma/run/interrupt.hpp"
 #include "lsma/run/run_guard.hpp"
 #include "lsma/run/streamed_file.hpp"
 #include "lsma/run/vtu_frame.hpp"
@@ -488,8 +490,13 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     decided_springs[l] = part[sp.i[springs[l]]] == rank ? 1 : 0;
   const LedgerShare share{
       .points = &owned_local, .triangles = &decided_local_triangles, .contacts = &decided_springs};
-  std::vector<std::int64_t> row_words(LedgerSums::words + 1);
+  // The row's words: the ledger's sums, then the ranks whose points failed the guard and those
+  // that received SIGINT and SIGTERM (run/interrupt.hpp) since the run began.
+  constexpr int guard_word = LedgerSums::words, sigint_word = guard_word + 1,
+                sigterm_word = guard_word + 2;
+  std::vector<std::int64_t> row_words(LedgerSums::words + 3);
   bool points_failed = false;  // at this row, on some rank
+  int agreed_signal = 0;       // at this row, the signal some rank received (SIGINT first)
   // A row's collective part (every rank): the ledger's sums and the guard's test of each
   // rank's points, reduced in one MPI_Allreduce of integers; then the probes' points gathered
   // to rank 0, or every point when the guard failed somewhere (its message names the point).
@@ -506,11 +513,13 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
         sim.damping_arrays(), share);
     const auto words = sums.pack();
     std::copy(words.begin(), words.end(), row_words.begin());
-    row_words.back() =
+    row_words[guard_word] =
         guard->points_within(owned_local.data(), static_cast<int>(owned_local.size()), x[0], x[1],
                              rot ? x[2] : nullptr, vel[0], vel[1], rot ? vel[2] : nullptr)
             ? 0
             : 1;
+    row_words[sigint_word] = interrupt_signal() == SIGINT ? 1 : 0;
+    row_words[sigterm_word] = interrupt_signal() == SIGTERM ? 1 : 0;
     MPI_Allreduce(MPI_IN_PLACE, row_words.data(), static_cast<int>(row_words.size()), MPI_INT64_T,
                   MPI_SUM, comm);
     const LedgerEnergies le =
@@ -524,7 +533,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     energy.fracture_dissipation = fracture_dissipation;  // rank 0's, as the next two
     energy.external_work = external_work;
     energy.initial_total = initial_total;
-    points_failed = row_words.back() > 0;
+    points_failed = row_words[guard_word] > 0;
+    agreed_signal = row_words[sigint_word] > 0 ? SIGINT : row_words[sigterm_word] > 0 ? SIGTERM : 0;
     gather_state(n_arrays, points_failed ? all_owned : probe_owned);
   };
   auto probes_now = [&] {
@@ -785,9 +795,10 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
         broken += count;
         // For the checkpoint (parallel/distributed_checkpoint.hpp): the forces before this
         // break, the piece's forces if it broke nothing.
-        if (out.checkpoint_interval > 0 && fracture->last_broken() > 0)
+        // (Kept whenever there are files: an interrupt writes a checkpoint too.)
+        if (files && fracture->last_broken() > 0)
           unbroken_forces.reset();
-        else if (out.checkpoint_interval > 0)
+        else if (files)
           unbroken_forces = {sim.internal_force(0), sim.internal_force(1), sim.internal_force(2)};
         gather_state(3, all_owned);
         break_rule = on_root([&] { return break_step(count); });
@@ -817,6 +828,27 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     }
     last = rule >= 0 || k == total;
     if (series && (k % out.vtu_interval == 0 || last)) frame(k);
+    // SIGINT / SIGTERM (run/interrupt.hpp) on some rank: every rank learns it at the next row
+    // (the row's MPI_Allreduce), and the run ends there, resumable, as one process ends it
+    // after its step.
+    if (is_row && !last && agreed_signal != 0) {
+      r.signal = agreed_signal;
+      r.status = "interrupted";
+      r.reason = std::string(r.signal == SIGINT ? "SIGINT" : "SIGTERM") + " received; stopped " +
+                 "after step " + std::to_string(k) + " with a checkpoint (lsma run --resume)";
+      r.stopped_by = "interrupt";
+      p.times.solve = seconds_since(t_loop);
+      if (files) write_checkpoint(k);  // and summary.json, "interrupted"
+      r.steps = k;
+      r.end_time = sim.time();
+      on_root([&] {
+        r.energy = energy;
+        r.probes = probe_values;
+        if (shadow) r.breaks = shadow->log();
+        return 0;
+      });
+      return r;
+    }
     if (files && out.checkpoint_interval > 0 && k % out.checkpoint_interval == 0 && !last)
       write_checkpoint(k);
     if (root && progress && (seconds_since(t_report) > 0.5 || last)) {

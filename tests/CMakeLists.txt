@@ -275,6 +275,19 @@ if(LSMA_MPI)
                    SHORT 1.0e-4 INTERVAL 137 CHECKPOINT_STEP 137)
   lsma_resume_test(ct_resume ${ct_deck} SHORT 1.37e-4 INTERVAL 730 CHECKPOINT_STEP 1460
                    MIN_BREAKS 50)
+  # Rigid walls (bc/rigid_wall.hpp, "Distributed"): the disc between platens (a held platen
+  # and a driven one, both with friction; the disc cracks), on 3 ranks, and with the top
+  # platen free (a mass on a ground spring, thrown at the disc) on 2; the walls' motion,
+  # forces, contact energy, friction and work in every row, their probes and summary.json's
+  # "walls" block as one process's. Continued across rank counts from a checkpoint taken
+  # while the disc cracks.
+  set(disc_deck ${PROJECT_SOURCE_DIR}/examples/brazilian_disc/disc_platens.toml)
+  set(disc_sets "analysis.end_time=60e-6;output.vtu_interval=800")
+  lsma_distributed_test(disc_platens_np3 3 ${disc_deck} MIN_BREAKS 100 SETS ${disc_sets})
+  lsma_distributed_test(disc_free_wall_np2 2 ${disc_deck} MIN_BREAKS 100 SETS ${disc_sets}
+    "wall=[{name = \"bottom_platen\", point = [0.0, -0.05], normal = [0.0, 1.0], friction = 0.1}, {name = \"top_platen\", point = [0.0, 0.05], normal = [0.0, -1.0], friction = 0.2, mass = 0.05, ground_stiffness = 1e5, initial_velocity = [0.0, -2.0]}]")
+  lsma_resume_test(disc_platens_resume ${disc_deck} SETS ${disc_sets}
+                   SHORT 30e-6 INTERVAL 300 CHECKPOINT_STEP 600 MIN_BREAKS 100)
   # SIGTERM and SIGINT sent to the ranks (parallel/distributed_interrupt.sh): the run ends at
   # its next row with a checkpoint, every rank exits with 128 + the signal, and the folder
   # continued on 3 ranks gives one process's files; the step-load deck, and the compact

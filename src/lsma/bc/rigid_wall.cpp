@@ -53,11 +53,13 @@ int RigidWalls::find(const std::string& name) const {
 double RigidWalls::add_stiffness_bounds(const Lattice& lat,
                                         std::vector<double>& lambda_rows) const {
   double wall_lambda = 0;
-  for (const RigidWall& w : walls_) {
+  for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
+    const RigidWall& w = walls_[wi];
     const double tangential = w.friction > 0 ? 1.0 : 0.0;
     double sum = w.ground_stiffness, coupling = 0;
     for (std::size_t i = 0; i < w.nodes.size(); ++i) {
-      const int a = w.nodes[i];
+      const int a = local_node(static_cast<int>(wi), i);
+      if (a < 0) continue;
       const double k = (1.0 + tangential) * w.k[i], m = lat.nodes.mass[a];
       if (!(m > 0)) continue;  // a massless point is refused by the time step itself
       double row = k / m;
@@ -120,18 +122,18 @@ void RigidWalls::move(double t) {
 void RigidWalls::add_forces(const Lattice& lat, const double* u, const double* v, double* fu,
                             double* fv) {
   const auto& nd = lat.nodes;
+  // The trial at each candidate this rank holds, its force added to the point.
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const RigidWall& wall = walls_[w];
-    State& s = state_[w];
+    const State& s = state_[w];
     const auto n = wall.normal, t = wall.tangent();
     const double ax = wall.a[0] + s.x[0], ay = wall.a[1] + s.x[1];
     const double dx = wall.b[0] - wall.a[0], dy = wall.b[1] - wall.a[1];
     const double len2 = dx * dx + dy * dy;
-    s.force = {0.0, 0.0};
-    s.touching = 0;
     for (std::size_t i = 0; i < wall.nodes.size(); ++i) {
+      const int p = local_node(static_cast<int>(w), i);
+      if (p < 0) continue;
       Point& pt = points_[w][i];
-      const int p = wall.nodes[i];
       const double rx = nd.x0[p] + u[p] - ax, ry = nd.y0[p] + v[p] - ay;
       const double g = -(rx * n[0] + ry * n[1]);
       bool in = g > 0;
@@ -140,7 +142,7 @@ void RigidWalls::add_forces(const Lattice& lat, const double* u, const double* v
         in = q >= 0 && q <= len2;
       }
       pt.trial_active = in;
-      pt.energy = pt.slip_work = 0;
+      pt.energy = pt.slip_work = pt.fx = pt.fy = 0;
       if (!in) continue;
       const double k = wall.k[i], f_n = k * g, sc = rx * t[0] + ry * t[1];
       double e = 0;  // the tangential spring's stretch after the return mapping
@@ -154,12 +156,42 @@ void RigidWalls::add_forces(const Lattice& lat, const double* u, const double* v
           pt.slip_work = wall.friction * f_n * std::abs(pt.trial_s0 - s0);
         }
       }
-      const double fx = f_n * n[0] - k * e * t[0], fy = f_n * n[1] - k * e * t[1];
-      fu[p] += fx;
-      fv[p] += fy;
-      s.force[0] += fx;
-      s.force[1] += fy;
+      pt.fx = f_n * n[0] - k * e * t[0];
+      pt.fy = f_n * n[1] - k * e * t[1];
+      fu[p] += pt.fx;
+      fv[p] += pt.fy;
       pt.energy = 0.5 * k * (g * g + e * e);
+    }
+  }
+  // A distributed run: the other ranks' trials.
+  if (exchange_) {
+    trials_.clear();
+    for (const auto& points : points_)
+      for (const Point& q : points)
+        trials_.insert(trials_.end(),
+                       {q.trial_active ? 1.0 : 0.0, q.trial_s0, q.energy, q.slip_work, q.fx, q.fy});
+    exchange_(trials_);
+    std::size_t at = 0;
+    for (auto& points : points_)
+      for (Point& q : points) {
+        q.trial_active = trials_[at] != 0.0;
+        q.trial_s0 = trials_[at + 1];
+        q.energy = trials_[at + 2];
+        q.slip_work = trials_[at + 3];
+        q.fx = trials_[at + 4];
+        q.fy = trials_[at + 5];
+        at += trial_values;
+      }
+  }
+  // Each wall's force on the body, over all its candidates in their order.
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    State& s = state_[w];
+    s.force = {0.0, 0.0};
+    s.touching = 0;
+    for (const Point& pt : points_[w]) {
+      if (!pt.trial_active) continue;
+      s.force[0] += pt.fx;
+      s.force[1] += pt.fy;
       ++s.touching;
     }
   }

@@ -28,9 +28,17 @@
 // at the lattice's new positions (a trial: calling it again at the same positions gives the
 // same forces), then commit() (friction anchors, dissipation, the free walls' velocities, the
 // prescribed walls' work). Serial over the candidate points, in a fixed order: deterministic.
+//
+// Distributed (parallel/distributed_run.hpp): every rank holds every wall and every candidate.
+// A rank forms the trial only at the candidates it owns (RigidWall::local), an exchange
+// (set_exchange) gives every rank the others' trials, and each rank then sums the walls' forces
+// over all candidates in their order, as one process does: the walls' motion, energies and
+// records are one process's on every rank, and each rank applies the contact forces to its
+// own points.
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -61,6 +69,10 @@ struct RigidWall {
   // Contact candidates: lattice points and their penalty k = stiffness * tributary length [N/m].
   std::vector<int> nodes;
   std::vector<double> k;
+  // A distributed run's walls (parallel/distributed_run.hpp): per candidate its index in the
+  // rank's local lattice where the rank owns the point, else -1. Empty: the candidates are the
+  // points of the lattice the walls act on (one process).
+  std::vector<int> local;
 
   std::array<double, 2> tangent() const { return {-normal[1], normal[0]}; }
 };
@@ -103,6 +115,20 @@ class RigidWalls {
   void move(double t);
   /// Adds the contact forces at displacements (u, v) to fu, fv (a trial, see the header).
   void add_forces(const Lattice& lat, const double* u, const double* v, double* fu, double* fv);
+
+  /// The index of wall w's candidate i in the lattice the walls act on; -1 where another rank
+  /// owns the point (RigidWall::local).
+  int local_node(int w, std::size_t i) const {
+    const RigidWall& wall = walls_[w];
+    return wall.local.empty() ? wall.nodes[i] : wall.local[i];
+  }
+  /// The values of one candidate's trial that an exchange carries.
+  static constexpr int trial_values = 6;  // in contact, anchor, energy, slip work, fx, fy
+  /// Called inside every add_forces with the trials of all walls' candidates (walls in order,
+  /// candidates in order, trial_values each), formed at the candidates this rank holds
+  /// (local_node >= 0); it must fill in the others. Every rank calls it alike.
+  using Exchange = std::function<void(std::vector<double>& trials)>;
+  void set_exchange(Exchange exchange) { exchange_ = std::move(exchange); }
   /// Accepts the last add_forces: friction anchors and dissipation, the free walls' Beeman
   /// velocity update (first call: their start accelerations), the prescribed walls' work.
   void commit();
@@ -133,6 +159,7 @@ class RigidWalls {
     double s0 = 0, trial_s0 = 0;  // friction anchor, committed and trial
     double energy = 0;            // psi_n + psi_t of the trial
     double slip_work = 0;         // mu f_n |trial_s0 - s0| of the trial
+    double fx = 0, fy = 0;        // the trial's force on the point
   };
   std::array<double, 2> prescribed(const RigidWall& w, double t) const;
 
@@ -142,6 +169,8 @@ class RigidWalls {
   double dt_ = 0, time_ = 0;
   bool started_ = false;
   double friction_ = 0, work_ = 0;
+  Exchange exchange_;
+  std::vector<double> trials_;  // the exchange's scratch
 };
 
 }  // namespace lsma

@@ -104,9 +104,11 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
   if (walls_) {
     std::vector<char> pushed(2 * static_cast<std::size_t>(n), 0);
     for (int w = 0; w < walls_->size(); ++w)
-      for (int a : walls_->wall(w).nodes)
-        for (int k = 0; k < 2; ++k)
+      for (std::size_t i = 0; i < walls_->wall(w).nodes.size(); ++i) {
+        const int a = walls_->local_node(w, i);  // -1: another rank's point
+        for (int k = 0; a >= 0 && k < 2; ++k)
           if (!pushed[2 * static_cast<std::size_t>(a) + k]++) wall_dofs_.emplace_back(a, k);
+      }
   }
   start();
 }

@@ -186,6 +186,7 @@ std::string distributed_checkpoint(const DistributedPiece& piece, const Deck& de
                                      scratch[0].data(), scratch[1].data());
     piece.shadow->save_state(out);
   }
+  if (piece.walls) piece.walls->save_state(out);
   check->save_state(out);
   save_run_records(out, *run);
   return out.bytes();
@@ -298,6 +299,7 @@ RunSums restore_distributed(const StateReader& in, const Deck& deck, Lattice& wh
   piece.sim.restore_state(local);
   if (piece.fracture) piece.fracture->restore_state(local);
   if (piece.shadow) piece.shadow->restore_state(in);
+  if (piece.walls) piece.walls->restore_state(in);
   return {.external_work = in.get_double(std::string(external_work)),
           .fracture_dissipation = in.get_double(std::string(fracture_dissipation)),
           .initial_total = in.get_double(std::string(initial_total))};

@@ -16,6 +16,7 @@
 //                           over its piece, not the run's;
 //   fracture.*, contact.*   the shadow's, its contact forces formed at the current positions
 //                           first (one process's contact last formed them there, in the step);
+//   walls.*                 the rigid walls', which every rank holds whole (bc/rigid_wall.hpp);
 //   ledger_check.*, run.*   rank 0's.
 // Resuming (every rank): the whole lattice restored from the file (restore_lattice), the local
 // lattice's arrays cut from it, and the local integrator and fracture restored from records
@@ -56,6 +57,7 @@ struct DistributedPiece {
   ExplicitDynamics& sim;           // on lat
   Fracture* fracture = nullptr;    // on lat; null without fracture
   Fracture* shadow = nullptr;      // rank 0's, on the whole lattice; null elsewhere
+  RigidWalls* walls = nullptr;     // every rank's, whole; null without walls
   // With fracture the integrator keeps the forces before the last break in its records
   // "dynamics.internal_force_other.*" (no later step reads them: the next break overwrites
   // them first). One process's are those of the last step in which the whole lattice broke;

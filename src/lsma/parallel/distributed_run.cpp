@@ -63,7 +63,6 @@ void refuse_unsupported(const Problem& p) {
       throw InputError(d.fracture->pos, "key 'fracture.measure': " +
                                             not_yet("the principal measure of element \"cst\""));
   }
-  if (!d.walls.empty()) throw InputError(d.walls.front().pos, not_yet("[[wall]]"));
 }
 
 // The positions, in `order`, of the (local node, dof) pairs `local` (local numbering, mapped to
@@ -153,7 +152,14 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   TimeStepBound bound;
   double dt = 0;
   try {
-    bound = stable_time_step(p.lattice);
+    if (p.walls.empty()) {
+      bound = stable_time_step(p.lattice);
+    } else {  // with the walls' penalties at their points, as one process's integrator
+      const RigidWalls whole_walls(p.walls);
+      std::vector<double> rows(3 * static_cast<std::size_t>(n), 0.0);
+      const double wall_lambda = whole_walls.add_stiffness_bounds(p.lattice, rows);
+      bound = stable_time_step(p.lattice, rows, wall_lambda);
+    }
     dt = ExplicitDynamics::time_step(bound, options);
   } catch (const InputError& e) {
     throw InputError(an.pos, std::string(an.dynamic.dt > 0          ? "key 'analysis.dt': "
@@ -219,6 +225,48 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     options.forces = SpringForceModel::node_frame;  // as in one process (run/dynamic_run.cpp)
     options.frame = NodeFrame::chords;
     if (root) shadow.emplace(p.lattice, p.mesh, critical, fracture_opts);
+  }
+  // Rigid walls (bc/rigid_wall.hpp, "Distributed"): every rank holds every wall and candidate
+  // and forms the trials at the candidates it owns; in every step one MPI_Allgatherv gives
+  // every rank all the trials, and each sums the walls' forces as one process does.
+  std::vector<RigidWall> wall_list = p.walls;
+  std::vector<std::vector<int>> trials_of(ranks);  // per rank, its candidates' flat positions
+  {
+    int flat = 0;
+    for (RigidWall& w : wall_list) {
+      w.local.clear();
+      for (int a : w.nodes) {
+        w.local.push_back(part[a] == rank ? mine.local_index(a) : -1);
+        trials_of[part[a]].push_back(flat++);
+      }
+    }
+  }
+  RigidWalls walls(std::move(wall_list));
+  std::vector<int> trial_counts(ranks), trial_displs(ranks, 0);
+  for (int q = 0; q < ranks; ++q) {
+    trial_counts[q] = RigidWalls::trial_values * static_cast<int>(trials_of[q].size());
+    if (q > 0) trial_displs[q] = trial_displs[q - 1] + trial_counts[q - 1];
+  }
+  std::vector<double> trial_send, trial_recv;
+  if (!walls.empty()) {
+    constexpr int tv = RigidWalls::trial_values;
+    walls.set_exchange([&](std::vector<double>& trials) {
+      trial_send.clear();
+      for (int f : trials_of[rank])
+        trial_send.insert(trial_send.end(), trials.begin() + tv * f, trials.begin() + tv * f + tv);
+      trial_recv.resize(
+          static_cast<std::size_t>(trial_displs[ranks - 1] + trial_counts[ranks - 1]));
+      MPI_Allgatherv(trial_send.data(), trial_counts[rank], MPI_DOUBLE, trial_recv.data(),
+                     trial_counts.data(), trial_displs.data(), MPI_DOUBLE, comm);
+      for (int q = 0; q < ranks; ++q) {
+        const double* in = trial_recv.data() + trial_displs[q];
+        for (int f : trials_of[q]) {
+          std::copy(in, in + tv, trials.begin() + tv * f);
+          in += tv;
+        }
+      }
+    });
+    options.walls = &walls;
   }
   ExplicitDynamics sim(lat, loads, motions, options);
 
@@ -369,7 +417,6 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   const bool files = !output.dir.empty();
   const bool series = files && out.vtu && out.vtu_interval > 0;
   const fs::path dir = output.dir;
-  RigidWalls walls;  // none (refused above)
   std::optional<StreamedFile> csv, breaks_csv;
   std::size_t breaks_written = 0;  // shadow log entries in breaks.csv
   double fracture_dissipation = 0;
@@ -422,6 +469,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                                .sim = sim,
                                .fracture = fracture ? &*fracture : nullptr,
                                .shadow = shadow ? &*shadow : nullptr,
+                               .walls = walls.empty() ? nullptr : &walls,
                                .forces_before_break = &unbroken_forces};
   RunRecords resumed;
   if (checkpoint) {
@@ -532,6 +580,15 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     energy.damping_dissipation = le.damping;
     energy.fracture_dissipation = fracture_dissipation;  // rank 0's, as the next two
     energy.external_work = external_work;
+    if (!walls.empty()) {  // every rank's walls are one process's (see above)
+      const WallEnergies w = walls.energies();
+      energy.contact_energy = w.contact;
+      energy.friction_dissipation = w.friction;
+      energy.wall_kinetic = w.kinetic;
+      energy.wall_spring = w.spring;
+      energy.wall_work = w.work;
+      energy.external_work += w.work;
+    }
     energy.initial_total = initial_total;
     points_failed = row_words[guard_word] > 0;
     agreed_signal = row_words[sigint_word] > 0 ? SIGINT : row_words[sigterm_word] > 0 ? SIGTERM : 0;
@@ -541,7 +598,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     if (!read_forces) return evaluate_probes(p);
     const ProbeForces f{{force[0].data(), force[1].data(), force[2].data()},
                         {reaction[0].data(), reaction[1].data(), reaction[2].data()},
-                        nullptr};
+                        walls.empty() ? nullptr : &walls};
     return evaluate_probes(p, &f);
   };
   // Frames in pieces (docs/parallel.md, "Outputs"): each rank writes STEM_pK.vtu with its

@@ -603,6 +603,16 @@ void ExplicitDynamics::step() {
   ++steps_;
 }
 
+void set_wall_terms(EnergyLedger& e, const RigidWalls& walls) {
+  const WallEnergies w = walls.energies();
+  e.contact_energy = w.contact;
+  e.friction_dissipation = w.friction;
+  e.wall_kinetic = w.kinetic;
+  e.wall_spring = w.spring;
+  e.wall_work = w.work;
+  e.external_work += w.work;
+}
+
 double ledger_triangle_energy(const Lattice& lat, bool triangle_energy, int e, const double* u,
                               const double* v, const double* phi) {
   return triangle_energy ? triangle_corotated_energy(lat.elements, lat.nodes, e, u, v, phi)
@@ -634,15 +644,7 @@ EnergyLedger ExplicitDynamics::energy() const {
   e.fracture_dissipation = fracture_dissipation_;
   e.softening_dissipation = softening_dissipation_;
   e.damping_dissipation = now.damping;
-  if (walls_) {
-    const WallEnergies w = walls_->energies();
-    e.contact_energy = w.contact;
-    e.friction_dissipation = w.friction;
-    e.wall_kinetic = w.kinetic;
-    e.wall_spring = w.spring;
-    e.wall_work = w.work;
-    e.external_work += w.work;
-  }
+  if (walls_) set_wall_terms(e, *walls_);
   e.initial_total = initial_total_;
   return e;
 }

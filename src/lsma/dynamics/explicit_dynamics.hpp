@@ -119,6 +119,10 @@ struct EnergyLedger {
   }
 };
 
+/// Sets the walls' terms of a ledger (contact energy, friction, the free walls' kinetic and
+/// spring energies, the prescribed walls' work) and adds their work to external_work.
+void set_wall_terms(EnergyLedger& e, const RigidWalls& walls);
+
 /// The energy of triangle e that the ledger's fracture and softening terms count for the
 /// stiffness it gives up (undamaged, >= 0): co-rotated with `triangle_energy`, else linear.
 double ledger_triangle_energy(const Lattice& lat, bool triangle_energy, int e, const double* u,

@@ -580,15 +580,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     energy.damping_dissipation = le.damping;
     energy.fracture_dissipation = fracture_dissipation;  // rank 0's, as the next two
     energy.external_work = external_work;
-    if (!walls.empty()) {  // every rank's walls are one process's (see above)
-      const WallEnergies w = walls.energies();
-      energy.contact_energy = w.contact;
-      energy.friction_dissipation = w.friction;
-      energy.wall_kinetic = w.kinetic;
-      energy.wall_spring = w.spring;
-      energy.wall_work = w.work;
-      energy.external_work += w.work;
-    }
+    if (!walls.empty()) set_wall_terms(energy, walls);  // every rank's are one process's
     energy.initial_total = initial_total;
     points_failed = row_words[guard_word] > 0;
     agreed_signal = row_words[sigint_word] > 0 ? SIGINT : row_words[sigterm_word] > 0 ? SIGTERM : 0;

@@ -1,7 +1,8 @@
 // Rigid walls and platens in penalty contact (bc/rigid_wall.hpp): the penalty forces are minus
 // the gradient of their potential, a block between two frictionless platens takes the
 // uniaxial solution, the ledger closes with the walls' terms, Coulomb friction dissipates
-// mu N slip, a free wall's impact keeps momentum and energy, and the threads do not matter.
+// mu N slip, a free wall's impact keeps momentum and energy, the threads do not matter, and
+// candidates split between ranks with an exchange give the whole walls' sums.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -378,6 +379,92 @@ TEST(RigidWalls, ResultsAreBitIdenticalForOneAndTwoThreads) {
   ASSERT_EQ(results[0].size(), results[1].size());
   EXPECT_EQ(std::memcmp(results[0].data(), results[1].data(), results[0].size() * sizeof(double)),
             0);
+}
+
+// --- candidates split between ranks ----------------------------------------------------------
+
+// A distributed run's walls (bc/rigid_wall.hpp, "Distributed"), without MPI: two copies of
+// the walls each hold half of every wall's candidates (alternately) and take the other half's
+// trials from an exchange; along a run of the platens with friction, each copy's walls have
+// the whole walls' forces, contact counts and energies bit for bit, and the two copies' forces
+// on the points add up to the whole walls' forces.
+TEST(RigidWalls, CandidatesSplitWithAnExchangeGiveTheWholeWallsSums) {
+  std::string deck = platens_deck();
+  for (const std::string name : {"name = \"bottom\"\n", "name = \"top\"\n"})
+    deck.replace(deck.find(name), name.size(), name + "friction = 0.3\n");
+  WallRun r(deck, alpha);
+  const Lattice& lat = r.p.lattice;
+  const int n = lat.n_nodes();
+  // The whole walls, recording the trials of every candidate as their exchange sees them.
+  std::vector<double> whole_trials;
+  RigidWalls whole(r.p.walls);
+  whole.set_exchange([&](std::vector<double>& t) { whole_trials = t; });
+  // The halves: candidate i of every wall held by half i % 2.
+  std::array<std::optional<RigidWalls>, 2> half;
+  std::array<std::vector<std::vector<char>>, 2> held;  // per half, wall, candidate
+  for (int h = 0; h < 2; ++h) {
+    std::vector<RigidWall> walls = r.p.walls;
+    for (RigidWall& w : walls) {
+      held[h].emplace_back();
+      for (std::size_t i = 0; i < w.nodes.size(); ++i) {
+        w.local.push_back(static_cast<int>(i % 2) == h ? w.nodes[i] : -1);
+        held[h].back().push_back(static_cast<int>(i % 2) == h);
+      }
+    }
+    half[h].emplace(std::move(walls));
+    half[h]->set_exchange([&, h](std::vector<double>& t) {
+      ASSERT_EQ(t.size(), whole_trials.size());
+      std::size_t f = 0;
+      for (const auto& wall : held[h])
+        for (char mine : wall) {
+          for (int c = 0; c < RigidWalls::trial_values; ++c) {
+            const std::size_t at = RigidWalls::trial_values * f + c;
+            if (mine)  // what this half formed is what the whole formed
+              EXPECT_EQ(t[at], whole_trials[at]) << "candidate " << f << ", value " << c;
+            else
+              t[at] = whole_trials[at];
+          }
+          ++f;
+        }
+    });
+  }
+  std::array<RigidWalls*, 3> all = {&whole, &*half[0], &*half[1]};
+  std::array<std::vector<double>, 6> f;  // fu, fv of the whole and the two halves
+  auto contact = [&] {
+    for (int c = 0; c < 3; ++c) {
+      f[2 * c].assign(n, 0.0);
+      f[2 * c + 1].assign(n, 0.0);
+      all[c]->add_forces(lat, lat.nodes.u.data(), lat.nodes.v.data(), f[2 * c].data(),
+                         f[2 * c + 1].data());
+      all[c]->commit();
+    }
+  };
+  for (RigidWalls* w : all) w->start(r.sim->dt());
+  contact();
+  int touching = 0;
+  for (int k = 0; k < 600; ++k) {
+    r.sim->step();
+    for (RigidWalls* w : all) w->move(r.sim->time());
+    contact();
+    for (int h = 1; h <= 2; ++h) {
+      for (int w = 0; w < whole.size(); ++w) {
+        ASSERT_EQ(all[h]->force_on_body(w), whole.force_on_body(w)) << "step " << k;
+        ASSERT_EQ(all[h]->in_contact(w), whole.in_contact(w));
+      }
+      const WallEnergies a = all[h]->energies(), b = whole.energies();
+      ASSERT_EQ(a.contact, b.contact);
+      ASSERT_EQ(a.friction, b.friction);
+      ASSERT_EQ(a.work, b.work);
+    }
+    for (int a = 0; a < n; ++a)
+      for (int d = 0; d < 2; ++d) ASSERT_EQ(f[2 + d][a] + f[4 + d][a], f[d][a]);
+    // The whole walls follow the run's own (the same positions, the same protocol).
+    for (int w = 0; w < whole.size(); ++w)
+      ASSERT_EQ(whole.force_on_body(w), r.walls.force_on_body(w));
+    touching = std::max(touching, whole.in_contact(1));
+  }
+  EXPECT_GT(touching, 0) << "the top platen never touched the block";
+  EXPECT_GT(whole.energies().friction, 0.0) << "nothing slipped";
 }
 
 }  // namespace

@@ -3,6 +3,9 @@
 //   BM_Kernel/<model>  SpringForceKernel::compute (internal forces only)
 //   BM_Step/<model>    ExplicitDynamics::step (Beeman positions, kernel, accelerations and
 //                      velocities, energy bookkeeping), free lattice, no damping, no loads
+//   BM_StepFull/lsma   the same step in Beeman's full state (v, a, a_prev kept), undamped
+//   BM_StepDamped/lsma the full state with mass damping (alpha = 100 1/s): the damping force
+//                      and each DOF's dissipation; against BM_StepFull, what damping costs
 //
 // Arguments: nodes (about 1e4, 1e5, 1e6) and OpenMP threads (1, 2). The lattice is a
 // structured square of side x side nodes whose cells are all cut the same way
@@ -42,10 +45,10 @@ void BM_Kernel(benchmark::State& state, ElementModel model) {
   lsma_bench::time_force_kernel(state, lat, kernel);
 }
 
-void BM_Step(benchmark::State& state, ElementModel model) {
+void BM_Step(benchmark::State& state, ElementModel model, lsma::DynamicsOptions options) {
   omp_set_num_threads(static_cast<int>(state.range(1)));
   lsma::Lattice lat = lattice(model, state.range(0));  // a copy: the step moves it
-  lsma::ExplicitDynamics sim(lat, {}, {}, lsma::DynamicsOptions{});
+  lsma::ExplicitDynamics sim(lat, {}, {}, options);
   sim.step();  // warm-up
   double seconds = 0;
   for (auto _ : state) {
@@ -68,9 +71,19 @@ int main(int argc, char** argv) {
     for (long nodes : sizes)
       for (int threads : {1, 2}) {
         // Step first: it copies the lattice, the kernel then reuses the cached one.
-        for (auto* b :
-             {benchmark::RegisterBenchmark(("BM_Step/" + name).c_str(), BM_Step, model),
-              benchmark::RegisterBenchmark(("BM_Kernel/" + name).c_str(), BM_Kernel, model)})
+        std::vector<benchmark::internal::Benchmark*> runs = {
+            benchmark::RegisterBenchmark(("BM_Step/" + name).c_str(), BM_Step, model,
+                                         lsma::DynamicsOptions{}),
+            benchmark::RegisterBenchmark(("BM_Kernel/" + name).c_str(), BM_Kernel, model)};
+        if (model == ElementModel::lsma) {
+          lsma::DynamicsOptions full, damped;
+          full.full_beeman_state = damped.full_beeman_state = true;
+          damped.mass_damping = 100.0;
+          runs.push_back(benchmark::RegisterBenchmark("BM_StepFull/lsma", BM_Step, model, full));
+          runs.push_back(
+              benchmark::RegisterBenchmark("BM_StepDamped/lsma", BM_Step, model, damped));
+        }
+        for (auto* b : runs)
           b->Args({nodes, threads})
               ->ArgNames({"nodes", "threads"})
               ->UseManualTime()

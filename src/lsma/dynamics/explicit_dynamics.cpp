@@ -79,8 +79,7 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
     if (nd_ == 3) inv_inertia_[a] = 1.0 / lat.nodes.inertia[a];
   }
   inv_m_ = {inv_mass_.data(), inv_mass_.data(), inv_inertia_.data()};
-  if (alpha_ > 0)
-    for (int k = 0; k < nd_; ++k) damping_[k].assign(n, 0.0);
+  if (alpha_ > 0) damping_.assign(n, 0.0);
   is_driven_.assign(3 * static_cast<std::size_t>(n), 0);
   // Each driven DOF in driven_dofs() order, with the last motion that names it (a later motion
   // of the same DOF replaces the earlier one); phi is no DOF of cst.
@@ -285,10 +284,11 @@ void ExplicitDynamics::move() {
 // Beeman's velocity update of every free DOF, block by block of nodes:
 //   v_p = v + (3 a - a_prev) dt / 2,   a_new = (f_int + f_ext - alpha m v_p) / m,
 //   v  += (2 a_new + 5 a - a_prev) dt / 6,   a_prev = a,   a = a_new,
-// and, with damping, each DOF's dissipation by the trapezoid of its power alpha m v^2 over the
-// step, d += alpha m (v^2 + v_new^2) dt / 2, kept per DOF: what a DOF dissipated depends on
-// that DOF alone, so the ledger's exact sum of them (dynamics/ledger_sums.hpp) is the same for
-// any thread count or split between ranks.
+// and, with damping, each node's dissipation: the trapezoid of each DOF's power alpha m v^2
+// over the step, d += alpha m (v^2 + v_new^2) dt / 2, added for u, v, phi in turn. What a node
+// dissipated depends on that node alone, so the ledger's exact sum of them
+// (dynamics/ledger_sums.hpp) is the same for any thread count or split between ranks. (The
+// block's slice of d stays in cache over the DOFs: one read and write of d per node and step.)
 template <int ND, bool Loads, bool Damping>
 void ExplicitDynamics::accelerate() {
   const int n = lat_.n_nodes();
@@ -306,7 +306,7 @@ void ExplicitDynamics::accelerate() {
       const double* __restrict fx = fext_new_[k].data();
       const double* __restrict m = m_[k];
       const double* __restrict minv = inv_m_[k];
-      double* __restrict dissipated = Damping ? damping_[k].data() : nullptr;
+      double* __restrict dissipated = Damping ? damping_.data() : nullptr;
       for (int i = begin; i < end; ++i) {
         if (driven[3 * static_cast<std::size_t>(i) + k]) continue;
         double force = f[i];
@@ -624,7 +624,7 @@ LedgerEnergies ExplicitDynamics::ledger_energies_now(bool kinetic) const {
   LedgerSums sums;
   add_ledger_terms(sums, lat_, triangle_energy_, fracture_, {x_[0], x_[1], x_[2]},
                    {vel_[0].data(), vel_[1].data(), vel_[2].data()},
-                   {fint_[0].data(), fint_[1].data(), fint_[2].data()}, damping_arrays(),
+                   {fint_[0].data(), fint_[1].data(), fint_[2].data()}, damping_dissipated(),
                    {.kinetic = kinetic});
   return ledger_energies(sums, triangle_energy_);
 }
@@ -668,8 +668,8 @@ void ExplicitDynamics::save_state(StateWriter& out) const {
     out.put("dynamics.internal_force_other." + d, fint_other_[k]);
     out.put("dynamics.external_force." + d, fext_[k]);
     out.put("dynamics.external_force_new." + d, fext_new_[k]);
-    out.put("dynamics.damping_dissipation." + d, damping_[k]);
   }
+  out.put("dynamics.damping_dissipation.node", damping_);
   out.put("dynamics.reactions", reaction_);
   out.put("dynamics.load_now", load_now_);
   out.put("dynamics.load_new", load_new_);
@@ -701,8 +701,8 @@ void ExplicitDynamics::restore_state(const StateReader& in) {
     in.get("dynamics.external_force." + d, fext_[k], static_cast<long>(fext_[k].size()));
     in.get("dynamics.external_force_new." + d, fext_new_[k],
            static_cast<long>(fext_new_[k].size()));
-    in.get("dynamics.damping_dissipation." + d, damping_[k], static_cast<long>(damping_[k].size()));
   }
+  in.get("dynamics.damping_dissipation.node", damping_, static_cast<long>(damping_.size()));
   in.get("dynamics.reactions", reaction_, static_cast<long>(reaction_.size()));
   in.get("dynamics.load_now", load_now_, static_cast<long>(load_now_.size()));
   in.get("dynamics.load_new", load_new_, static_cast<long>(load_new_.size()));

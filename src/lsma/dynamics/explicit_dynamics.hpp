@@ -151,14 +151,9 @@ class ExplicitDynamics {
   /// fetch them again after each step() (the reference stays valid, its contents go stale).
   const std::vector<double>& velocity(int dof) const;
   const std::vector<double>& internal_force(int dof) const { return fint_[dof]; }
-  /// Per DOF (u, v, phi), what the mass damping has dissipated so far at each node [J]; null
-  /// without damping (and for phi where it is no DOF). The ledger's damping term is their
-  /// exact sum (dynamics/ledger_sums.hpp).
-  std::array<const double*, 3> damping_arrays() const {
-    std::array<const double*, 3> d{};
-    for (int k = 0; k < 3; ++k) d[k] = damping_[k].empty() ? nullptr : damping_[k].data();
-    return d;
-  }
+  /// What the mass damping has dissipated so far at each node, all its DOFs [J]; null without
+  /// damping. The ledger's damping term is their exact sum (dynamics/ledger_sums.hpp).
+  const double* damping_dissipated() const { return damping_.empty() ? nullptr : damping_.data(); }
   /// The force each driven DOF's history exerts on it at the current time,
   /// R = m a - f_int - f_ext (the reactions the external work integrates), written into
   /// out[dof][node] (resized to n, zero at the DOFs no history drives).
@@ -239,9 +234,9 @@ class ExplicitDynamics {
   std::array<const double*, 3> m_{};
   std::vector<double> inv_mass_, inv_inertia_;  // 1/m and 1/J, set up once
   std::array<const double*, 3> inv_m_{};
-  // With damping, per DOF (u, v, phi) and node: what its damping has dissipated so far [J]
-  // (accelerate()); the ledger's damping term is their exact sum.
-  std::array<std::vector<double>, 3> damping_;
+  // With damping, per node: what its damping has dissipated so far [J] (accelerate()); the
+  // ledger's damping term is their exact sum.
+  std::vector<double> damping_;
   // The lean form (no damping, no fracture): drift_ holds w, acc_ and acc_prev_ stay empty,
   // vel_ of the free DOFs is formed from w and the forces when asked for.
   bool lean_ = false;

@@ -24,8 +24,8 @@ LedgerSums LedgerSums::unpack(const std::int64_t* w) {
 void add_ledger_terms(LedgerSums& sums, const Lattice& lat, bool triangle_energy,
                       const Fracture* fracture, const std::array<const double*, 3>& x,
                       const std::array<const double*, 3>& vel,
-                      const std::array<const double*, 3>& f,
-                      const std::array<const double*, 3>& damping, const LedgerShare& share) {
+                      const std::array<const double*, 3>& f, const double* damping,
+                      const LedgerShare& share) {
   const int n = share.points ? static_cast<int>(share.points->size()) : lat.n_nodes();
   auto point = [&](int k) { return share.points ? (*share.points)[k] : k; };
   const bool rot = lat.dofs_per_node == 3;
@@ -43,8 +43,7 @@ void add_ledger_terms(LedgerSums& sums, const Lattice& lat, bool triangle_energy
       sums.sum[LedgerSums::kinetic_rotational] +=
           over_points([&](int a) { return J[a] * vel[2][a] * vel[2][a]; });
   }
-  for (const double* d : damping)
-    if (d) sums.sum[LedgerSums::damping] += over_points([&](int a) { return d[a]; });
+  if (damping) sums.sum[LedgerSums::damping] += over_points([&](int a) { return damping[a]; });
   if (triangle_energy) {
     const double* weight = fracture ? fracture->triangle_weights().data() : nullptr;
     sums.sum[LedgerSums::elastic] += element_corotated_energy_sum(

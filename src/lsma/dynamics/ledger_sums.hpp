@@ -35,7 +35,7 @@ struct LedgerSums {
     elastic,                // sum of triangle energies, or sum f_int . d (linear springs)
     contact_energy,         // sum psi_s of the broken springs' contacts
     contact_work,           // sum f_c . d of their last forces
-    damping,                // sum of the points' damping dissipation, every DOF
+    damping,                // sum of the points' damping dissipation
     terms
   };
   std::array<ExactSum, terms> sum;
@@ -49,13 +49,13 @@ struct LedgerSums {
 /// internal forces f (f_int, contact forces included). With `triangle_energy` (objective
 /// forces, ExplicitDynamics::triangle_energy()) the elastic terms are the co-rotated
 /// triangles' energies at the fracture's weights, else the linear springs' f_int . d, whose
-/// contact part contact_work takes back out. fracture may be null. `damping`: per DOF the
-/// points' damping dissipation (ExplicitDynamics::damping_dissipated), null where there is none.
+/// contact part contact_work takes back out. fracture may be null. `damping`: the points'
+/// damping dissipation (ExplicitDynamics::damping_dissipated), null without damping.
 void add_ledger_terms(LedgerSums& sums, const Lattice& lat, bool triangle_energy,
                       const Fracture* fracture, const std::array<const double*, 3>& x,
                       const std::array<const double*, 3>& vel,
-                      const std::array<const double*, 3>& f,
-                      const std::array<const double*, 3>& damping, const LedgerShare& share = {});
+                      const std::array<const double*, 3>& f, const double* damping,
+                      const LedgerShare& share = {});
 
 struct LedgerEnergies {
   double kinetic_translational = 0, kinetic_rotational = 0, elastic = 0, damping = 0;

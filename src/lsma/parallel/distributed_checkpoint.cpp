@@ -13,10 +13,10 @@ namespace lsma {
 namespace {
 
 // ExplicitDynamics::save_state's records by how they are laid out: per node (the names of
-// its per-DOF arrays end in the DOF), per driven DOF, per loaded DOF; everything else is one
-// value.
+// its per-DOF arrays end in the DOF, those of its per-node sums in ".node"), per driven DOF,
+// per loaded DOF; everything else is one value.
 bool per_node(std::string_view name) {
-  for (std::string_view dof : {".u", ".v", ".phi"})
+  for (std::string_view dof : {".u", ".v", ".phi", ".node"})
     if (name.size() > dof.size() && name.substr(name.size() - dof.size()) == dof) return true;
   return false;
 }

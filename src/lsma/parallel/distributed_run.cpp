@@ -558,7 +558,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     add_ledger_terms(
         sums, lat, sim.triangle_energy(), fracture ? &*fracture : nullptr, x, vel,
         {sim.internal_force(0).data(), sim.internal_force(1).data(), sim.internal_force(2).data()},
-        sim.damping_arrays(), share);
+        sim.damping_dissipated(), share);
     const auto words = sums.pack();
     std::copy(words.begin(), words.end(), row_words.begin());
     row_words[guard_word] =

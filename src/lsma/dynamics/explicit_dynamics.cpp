@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <string>
 
-#include "lsma/core/deterministic_sum.hpp"
 #include "lsma/core/error.hpp"
 #include "lsma/dynamics/ledger_sums.hpp"
 #include "lsma/fracture/fracture.hpp"
@@ -624,13 +623,13 @@ LedgerEnergies ExplicitDynamics::ledger_energies_now(bool kinetic) const {
   LedgerSums sums;
   add_ledger_terms(sums, lat_, triangle_energy_, fracture_, {x_[0], x_[1], x_[2]},
                    {vel_[0].data(), vel_[1].data(), vel_[2].data()},
-                   {fint_[0].data(), fint_[1].data(), fint_[2].data()}, damping_dissipated(),
-                   {.kinetic = kinetic});
+                   {fint_[0].data(), fint_[1].data(), fint_[2].data()},
+                   kinetic ? damping_dissipated() : nullptr, {.kinetic = kinetic});
   return ledger_energies(sums, triangle_energy_);
 }
 
 // Also inside a step (the break's drop of the elastic term), where the velocities are not
-// formed.
+// formed; neither the kinetic nor the damping terms are summed there.
 double ExplicitDynamics::elastic_energy() const { return ledger_energies_now(false).elastic; }
 
 EnergyLedger ExplicitDynamics::energy() const {

@@ -199,7 +199,7 @@ if(LSMA_MPI)
   set(step_load_deck ${PROJECT_SOURCE_DIR}/examples/step_load/step_load.toml)
   set(step_load_sets "analysis.end_time=1.5e-4;output.vtu_interval=100")
   set(step_load_refusals
-      "fracture={}|material.1.tensile_strength=3e6|material.1.fracture_energy=100.0|softening (tensile_strength and fracture_energy) does not run distributed"
+      "fracture={}|material.1.tensile_strength=3e6|material.1.fracture_energy=100.0|material.1.rate_law=\"fib_mc2010\"|softening with a rate law (rate_law) does not run distributed"
       "analysis={type = \"relaxation\"}|a relaxation analysis does not run distributed")
   if(NOT LSMA_PETSC)  # without PETSc a static deck is refused too
     list(APPEND step_load_refusals
@@ -240,6 +240,16 @@ if(LSMA_MPI)
                         SETS "model.element=\"cst\"" "fracture.weibull_modulus=5")
   lsma_distributed_test(ct_principal_np2 2 ${ct_deck} MIN_BREAKS 50
                         SETS "fracture.measure=\"principal\"" "output.vtu_interval=0")
+  # Softening (the fracture-energy law): the compact tension deck of the mesh study, whose
+  # concrete triangles grow in damage in most steps once the crack starts, to 1 ms (its first
+  # 11 700 steps: 56 springs released); rank 0's shadow is stepped in each of those steps. On 2
+  # ranks also the refusal of softening beside brittle springs.
+  set(ct_fe_deck ${PROJECT_SOURCE_DIR}/examples/compact_tension/ct_fracture_energy.toml)
+  lsma_distributed_test(ct_softening_np2 2 ${ct_fe_deck} MIN_BREAKS 50
+      SETS "analysis.end_time=1.0e-3" "output.vtu_interval=4000"
+      REFUSE "material.2.critical_strain=1e-3|softening materials (tensile_strength and fracture_energy) beside brittle ones (critical_strain) in one deck does not run distributed")
+  lsma_distributed_test(ct_softening_np3 3 ${ct_fe_deck} MIN_BREAKS 50
+                        SETS "analysis.end_time=1.0e-3" "output.vtu_interval=0")
   # Restart across rank counts (parallel/distributed_resume.cmake): a checkpoint written on 2
   # ranks (the bytes of one process's) resumed on 1 and on 3 to the uninterrupted one-process
   # run's files. The step-load deck loaded along its top edge by a traction (loaded DOFs on
@@ -275,6 +285,12 @@ if(LSMA_MPI)
                    SHORT 1.0e-4 INTERVAL 137 CHECKPOINT_STEP 137)
   lsma_resume_test(ct_resume ${ct_deck} SHORT 1.37e-4 INTERVAL 730 CHECKPOINT_STEP 1460
                    MIN_BREAKS 50)
+  # Softening: the checkpoint taken after the crack started (29 springs released, a process
+  # zone of damaged triangles; the histories below the onset gathered from the ranks), more
+  # releases after it.
+  lsma_resume_test(ct_softening_resume ${ct_fe_deck}
+                   SETS "analysis.end_time=1.0e-3" "output.vtu_interval=2000"
+                   SHORT 6.0e-4 INTERVAL 3000 CHECKPOINT_STEP 6000 MIN_BREAKS 50)
   # Rigid walls (bc/rigid_wall.hpp, "Distributed"): the disc between platens (a held platen
   # and a driven one, both with friction; the disc cracks), on 3 ranks, and with the top
   # platen free (a mass on a ground spring, thrown at the disc) on 2; the walls' motion,

@@ -292,6 +292,41 @@ TEST_P(Checkpoint, ACorruptTruncatedOrForeignCheckpointIsRefusedSayingWhy) {
   EXPECT_EQ(run(out, OutputMode::resume, 1).status, "completed");  // and whole again, it goes on
 }
 
+// The full form (damping, fracture) uses the forces before a break only inside the step: its
+// checkpoint leaves their records empty. A file of before, which holds one value per point
+// there, still continues to the uninterrupted run's files; a record of another length is
+// refused, named.
+TEST_P(Checkpoint, TheFullFormsForcesBeforeABreakAreLeftOutAndAnOlderFileWithThemContinues) {
+  const fs::path whole = dir_ / "whole", parts = dir_ / "parts";
+  ASSERT_EQ(run(whole, OutputMode::fresh, 1).status, "completed");
+  ASSERT_EQ(run(parts, OutputMode::fresh, 1, 500).status, "interrupted");
+  const fs::path ck = parts / checkpoint_file_name;
+  const StateReader in = read_checkpoint(parts.string());
+  const std::string record = "dynamics.internal_force_other.u";
+  ASSERT_TRUE(in.has(record));
+  EXPECT_EQ(in.count(record), 0);
+  const long n = in.count("dynamics.velocity.u");
+  ASSERT_GT(n, 100);
+  auto with_record = [&](long values) {
+    StateWriter out;
+    for (const std::string& name : in.names()) {
+      if (name == record)
+        out.put(name, std::vector<double>(static_cast<std::size_t>(values), 1.5));
+      else
+        out.copy(in, name);
+    }
+    return out.bytes();
+  };
+  const std::string good = read_text(ck);
+  write_text(ck, with_record(3));
+  const std::string message = error_of([&] { run(parts, OutputMode::resume, 1); });
+  EXPECT_NE(message.find("'" + record + "' holds 3 values, not one per point"), std::string::npos)
+      << message;
+  write_text(ck, with_record(n));
+  EXPECT_EQ(run(parts, OutputMode::resume, 1).status, "completed");
+  expect_same_outputs(whole, parts);
+}
+
 // Without damping or fracture the integrator runs its lean form (drift velocities, the
 // velocities formed on demand: dynamics/explicit_dynamics.hpp), whose state is another set of
 // arrays; a support and a step load, frames at every 40 steps.

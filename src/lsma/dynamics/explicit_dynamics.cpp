@@ -664,7 +664,9 @@ void ExplicitDynamics::save_state(StateWriter& out) const {
     out.put("dynamics.acceleration." + d, acc_[k]);
     out.put("dynamics.acceleration_previous." + d, acc_prev_[k]);
     out.put("dynamics.internal_force." + d, fint_[k]);
-    out.put("dynamics.internal_force_other." + d, fint_other_[k]);
+    // The full form uses fint_other_ only inside a step (the forces before a break): across
+    // steps it holds nothing a continuation reads, and it is left empty.
+    out.put("dynamics.internal_force_other." + d, lean_ ? fint_other_[k] : std::vector<double>{});
     out.put("dynamics.external_force." + d, fext_[k]);
     out.put("dynamics.external_force_new." + d, fext_new_[k]);
   }
@@ -695,8 +697,17 @@ void ExplicitDynamics::restore_state(const StateReader& in) {
     in.get("dynamics.acceleration_previous." + d, acc_prev_[k],
            static_cast<long>(acc_prev_[k].size()));
     in.get("dynamics.internal_force." + d, fint_[k], static_cast<long>(fint_[k].size()));
-    in.get("dynamics.internal_force_other." + d, fint_other_[k],
-           static_cast<long>(fint_other_[k].size()));
+    if (lean_) {
+      in.get("dynamics.internal_force_other." + d, fint_other_[k],
+             static_cast<long>(fint_other_[k].size()));
+    } else {  // scratch of the full form: empty, or (files of before) one value per point
+      std::vector<double> scratch;
+      in.get("dynamics.internal_force_other." + d, scratch);
+      if (!scratch.empty() && scratch.size() != fint_other_[k].size())
+        throw InputError(in.source() + ": checkpoint record 'dynamics.internal_force_other." + d +
+                         "' holds " + std::to_string(scratch.size()) +
+                         " values, not one per point");
+    }
     in.get("dynamics.external_force." + d, fext_[k], static_cast<long>(fext_[k].size()));
     in.get("dynamics.external_force_new." + d, fext_new_[k],
            static_cast<long>(fext_new_[k].size()));

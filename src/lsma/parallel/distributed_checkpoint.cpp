@@ -21,16 +21,15 @@ bool per_node(std::string_view name) {
   return false;
 }
 constexpr std::string_view reactions = "dynamics.reactions";
-constexpr std::string_view forces_before_break = "dynamics.internal_force_other.";
 bool per_load(std::string_view name) {
   return name == "dynamics.load_now" || name == "dynamics.load_new";
 }
-// The ledger's sums the run keeps on rank 0 (distributed_run.cpp), and that of what a
-// distributed run refuses (softening): zero on every rank. (The damping's are per node.)
+// The ledger's sums the run keeps on rank 0 (distributed_run.cpp). (The damping's are per
+// node.)
 constexpr std::string_view external_work = "dynamics.external_work",
                            fracture_dissipation = "dynamics.fracture_dissipation",
+                           softening_dissipation = "dynamics.softening_dissipation",
                            initial_total = "dynamics.initial_total";
-bool zero_sum(std::string_view name) { return name == "dynamics.softening_dissipation"; }
 
 // The number of the piece's driven DOFs: its work terms come driven first.
 int local_driven(const DistributedPiece& piece) {
@@ -72,9 +71,6 @@ std::string distributed_checkpoint(const DistributedPiece& piece, const Deck& de
     if (!per_node(name)) continue;
     std::vector<double> v;
     local.get(name, v);
-    const auto* before = piece.forces_before_break;
-    if (before && *before && name.rfind(forces_before_break, 0) == 0)
-      v = (**before)[name.back() == 'u' ? 0 : name.back() == 'v' ? 1 : 2];
     LSMA_REQUIRE(v.empty() || static_cast<int>(v.size()) == n_local,
                  "distributed checkpoint: record '" + name + "' is not per node");
     node_records.push_back(name);
@@ -131,6 +127,35 @@ std::string distributed_checkpoint(const DistributedPiece& piece, const Deck& de
   }
   MPI_Gatherv(term_send.data(), static_cast<int>(term_send.size()), MPI_DOUBLE, term_values.data(),
               term_counts.data(), term_displs.data(), MPI_DOUBLE, 0, comm);
+
+  // The softening triangles' histories from the ranks that decide them (see the header), in
+  // increasing triangle id per rank.
+  const TriangleSoftening* softening = piece.fracture ? piece.fracture->softening() : nullptr;
+  std::vector<double> histories;  // rank 0: per triangle of the whole lattice
+  if (softening) {
+    std::vector<double> history_send;
+    for (std::size_t t = 0; t < mine.triangles.size(); ++t)
+      if (std::binary_search(mine.decided_triangles.begin(), mine.decided_triangles.end(),
+                             mine.triangles[t]))
+        history_send.push_back(softening->history(static_cast<int>(t)));
+    const int my_count = static_cast<int>(history_send.size());
+    std::vector<int> history_counts(ranks), history_displs(ranks, 0);
+    MPI_Gather(&my_count, 1, MPI_INT, history_counts.data(), 1, MPI_INT, 0, comm);
+    const int n_tris = static_cast<int>(whole.elements.tri.size());
+    std::vector<double> received_histories(root ? n_tris : 0);
+    for (int q = 1; q < ranks && root; ++q)
+      history_displs[q] = history_displs[q - 1] + history_counts[q - 1];
+    MPI_Gatherv(history_send.data(), my_count, MPI_DOUBLE, received_histories.data(),
+                history_counts.data(), history_displs.data(), MPI_DOUBLE, 0, comm);
+    if (root) {
+      histories.resize(static_cast<std::size_t>(n_tris));
+      std::vector<int> next = history_displs;
+      for (int e = 0; e < n_tris; ++e) {
+        const auto& t = whole.elements.tri[e];
+        histories[e] = received_histories[next[piece.part[std::min({t[0], t[1], t[2]})]]++];
+      }
+    }
+  }
   if (!root) return {};
 
   // Rank 0: the global arrays, then the records in one process's order.
@@ -171,10 +196,12 @@ std::string distributed_checkpoint(const DistributedPiece& piece, const Deck& de
       out.put(name, sums.external_work);
     } else if (name == fracture_dissipation) {
       out.put(name, sums.fracture_dissipation);
+    } else if (name == softening_dissipation) {
+      out.put(name, sums.softening_dissipation);
     } else if (name == initial_total) {
       out.put(name, sums.initial_total);
     } else {
-      LSMA_REQUIRE(local.count(name) == 1 && (!zero_sum(name) || local.get_double(name) == 0.0),
+      LSMA_REQUIRE(local.count(name) == 1,
                    "distributed checkpoint: record '" + name + "' has no place in the run's");
       out.copy(local, name);  // time, step count, dt, the integrator's form: alike everywhere
     }
@@ -184,7 +211,15 @@ std::string distributed_checkpoint(const DistributedPiece& piece, const Deck& de
     scratch.fill(std::vector<double>(n, 0.0));
     piece.shadow->add_contact_forces(whole, whole.nodes.u.data(), whole.nodes.v.data(),
                                      scratch[0].data(), scratch[1].data());
-    piece.shadow->save_state(out);
+    StateWriter shadow_out;
+    piece.shadow->save_state(shadow_out);
+    const StateReader records(shadow_out.bytes(), "the shadow's state");
+    for (const std::string& name : records.names()) {
+      if (name == "softening.kappa")
+        out.put(name, histories);
+      else
+        out.copy(records, name);
+    }
   }
   if (piece.walls) piece.walls->save_state(out);
   check->save_state(out);
@@ -294,6 +329,16 @@ RunSums restore_distributed(const StateReader& in, const Deck& deck, Lattice& wh
     cut.put("contact.fy", fy);
     cut.put("contact.energy", 0.0);  // the piece's own: formed again with its next forces
     cut.put("contact.active", 0);
+    if (piece.fracture->softening()) {  // per triangle, at the piece's triangles
+      for (const char* name : {"softening.kappa", "softening.omega", "softening.width",
+                               "softening.eps_f", "softening.onset"}) {
+        std::vector<double> all, values;
+        in.get(name, all, n_tris);
+        for (int e : mine.triangles) values.push_back(all[e]);
+        cut.put(name, values);
+      }
+      cut.copy(in, "softening.capped");
+    }
   }
   const StateReader local(cut.bytes(), in.source());
   piece.sim.restore_state(local);
@@ -302,6 +347,7 @@ RunSums restore_distributed(const StateReader& in, const Deck& deck, Lattice& wh
   if (piece.walls) piece.walls->restore_state(in);
   return {.external_work = in.get_double(std::string(external_work)),
           .fracture_dissipation = in.get_double(std::string(fracture_dissipation)),
+          .softening_dissipation = in.get_double(std::string(softening_dissipation)),
           .initial_total = in.get_double(std::string(initial_total))};
 }
 

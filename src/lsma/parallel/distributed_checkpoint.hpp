@@ -12,10 +12,13 @@
 //                           per-loaded-DOF load values put at their places in the one-process
 //                           order (the work terms' places), the scalars as every rank has them,
 //                           and the ledger's sums that rank 0 keeps (the external work, the
-//                           fracture dissipation, the initial total): a rank's own sums are
-//                           over its piece, not the run's;
-//   fracture.*, contact.*   the shadow's, its contact forces formed at the current positions
-//                           first (one process's contact last formed them there, in the step);
+//                           fracture and softening dissipation, the initial total): a rank's
+//                           own sums are over its piece, not the run's;
+//   fracture.*, contact.*,  the shadow's, its contact forces formed at the current positions
+//   softening.*             first (one process's contact last formed them there, in the step),
+//                           and the softening triangles' histories gathered from the ranks that
+//                           decide them (the shadow raises a history only in the steps where
+//                           some damage grew; below the onset one process raises it in others);
 //   walls.*                 the rigid walls', which every rank holds whole (bc/rigid_wall.hpp);
 //   ledger_check.*, run.*   rank 0's.
 // Resuming (every rank): the whole lattice restored from the file (restore_lattice), the local
@@ -58,19 +61,12 @@ struct DistributedPiece {
   Fracture* fracture = nullptr;    // on lat; null without fracture
   Fracture* shadow = nullptr;      // rank 0's, on the whole lattice; null elsewhere
   RigidWalls* walls = nullptr;     // every rank's, whole; null without walls
-  // With fracture the integrator keeps the forces before the last break in its records
-  // "dynamics.internal_force_other.*" (no later step reads them: the next break overwrites
-  // them first). One process's are those of the last step in which the whole lattice broke;
-  // a piece that broke nothing in that step keeps older ones, and its forces then (unchanged
-  // by the break) are the ones: the run keeps them here (per DOF, per local point; empty:
-  // the piece broke in that step too, or nothing broke yet).
-  const std::optional<std::array<std::vector<double>, 3>>* forces_before_break = nullptr;
 };
 
 /// The ledger's sums that rank 0 keeps for the whole run (the ranks' integrators keep their
 /// pieces' own).
 struct RunSums {
-  double external_work = 0, fracture_dissipation = 0, initial_total = 0;
+  double external_work = 0, fracture_dissipation = 0, softening_dissipation = 0, initial_total = 0;
 };
 
 /// Collective over MPI_COMM_WORLD. Returns on rank 0 the checkpoint's bytes, those one process

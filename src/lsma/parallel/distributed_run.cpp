@@ -51,14 +51,24 @@ std::string not_yet(const std::string& what) {
 void refuse_unsupported(const Problem& p) {
   const Deck& d = p.deck;
   if (d.fracture) {
-    // Softening reads the ghosts' velocities (rate laws) and damages triangles step by step;
-    // cst's principal measure reads both triangles of a spring, which a rank lacks at the
-    // springs between two of its ghosts.
-    for (const Material& m : p.fe.region_material)
-      if (softening_law(m, d.plane).softens())
+    // Softening runs with rank 0's shadow stepped in every step in which damage grew
+    // (docs/parallel.md, "Fracture as it runs"). Not yet: a rate law, which reads the ghosts'
+    // velocities at the start of the step; and softening beside brittle springs, where one
+    // process restarts Beeman's history at every changed force once any spring broke anywhere
+    // (a decision each rank would take on its own breaks alone).
+    bool softens = false, brittle = false;
+    for (const Material& m : p.fe.region_material) {
+      const SofteningLaw law = softening_law(m, d.plane);
+      softens = softens || law.softens();
+      brittle = brittle || m.critical_strain > 0;
+      if (law.softens() && law.rate_law != RateLaw::none)
         throw InputError(d.fracture->pos, "material '" + m.name + "': " +
-                                              not_yet("softening (tensile_strength "
-                                                      "and fracture_energy)"));
+                                              not_yet("softening with a rate law (rate_law)"));
+    }
+    if (softens && brittle)
+      throw InputError(d.fracture->pos,
+                       not_yet("softening materials (tensile_strength and fracture_energy) beside "
+                               "brittle ones (critical_strain) in one deck"));
     if (d.fracture->measure == StrainMeasure::principal && d.model == ElementModel::cst)
       throw InputError(d.fracture->pos, "key 'fracture.measure': " +
                                             not_yet("the principal measure of element \"cst\""));
@@ -87,7 +97,7 @@ constexpr int stat_count = 8;  // owned, ghosts, neighbours, springs, sent, rece
 
 // summary.json "distributed": the partition and, per rank, what it held and what its halo
 // exchange sent each step.
-nlohmann::json distributed_json(const std::vector<double>& stats, int ranks) {
+nlohmann::json distributed_json(const std::vector<double>& stats, int ranks, long shadow_steps) {
   constexpr int values_per_point = 3;  // u, v, phi: the exchange sends all three arrays
   nlohmann::json j = {{"ranks", ranks},
                       {"partition", "METIS_PartGraphKway (parallel/partition.hpp)"},
@@ -110,6 +120,9 @@ nlohmann::json distributed_json(const std::vector<double>& stats, int ranks) {
          {"step_loop_seconds", s[7]}});
   }
   j["halo_bytes_per_step"] = bytes;  // all ranks' messages of one exchange
+  // The steps of this run (a continuation: since it resumed) in which something broke or grew
+  // in damage: rank 0 gathered every point and stepped the whole lattice's fracture then.
+  j["shadow_steps"] = shadow_steps;
   return j;
 }
 
@@ -213,10 +226,12 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   // Fracture: the unchanged Fracture on the local lattice, with the whole lattice's critical
   // strains at its springs. Each spring it holds has exact end positions after the exchange,
   // so it breaks where and when the whole lattice's does, and it releases the same triangles
-  // at the owned points, in the same order: their forces keep the one-process bits. Rank 0
-  // keeps the whole lattice's Fracture too (the shadow), stepped only in the steps where
-  // something broke, on the gathered positions: the break log, the triangles' weights, the
-  // contacts and the fracture dissipation of one process, for the outputs.
+  // at the owned points, in the same order; a softening triangle with an owned corner has all
+  // its corners there and grows in damage as the whole lattice's: the owned points' forces
+  // keep the one-process bits. Rank 0 keeps the whole lattice's Fracture too (the shadow),
+  // stepped only in the steps where something broke or grew in damage, on the gathered
+  // positions: the break log, the triangles' weights, the contacts and the fracture and
+  // softening dissipation of one process, for the outputs.
   std::optional<Fracture> fracture, shadow;
   if (fractures) {
     fracture.emplace(lat, local_mesh(p.mesh, mine), local_spring_values(critical, springs),
@@ -418,8 +433,9 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   const bool series = files && out.vtu && out.vtu_interval > 0;
   const fs::path dir = output.dir;
   std::optional<StreamedFile> csv, breaks_csv;
-  std::size_t breaks_written = 0;  // shadow log entries in breaks.csv
-  double fracture_dissipation = 0;
+  std::size_t breaks_written = 0;                              // shadow log entries in breaks.csv
+  double fracture_dissipation = 0, softening_dissipation = 0;  // rank 0's, from the shadow
+  long shadow_steps = 0;
   long broken = 0;  // springs broken by their strain, on every rank alike
   std::optional<RunGuard> guard;
   // The frames' pieces: this rank's triangles (all local ones, for the points' damage; the
@@ -458,7 +474,6 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   // A continuation: every rank's piece and rank 0's shadow and run loop at the checkpoint's
   // step (parallel/distributed_checkpoint.hpp). The piece was built, as the first run built
   // it, from the intact lattice at rest.
-  std::optional<std::array<std::vector<double>, 3>> unbroken_forces;
   const DistributedPiece piece{.mine = mine,
                                .part = part,
                                .springs = springs,
@@ -469,13 +484,13 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
                                .sim = sim,
                                .fracture = fracture ? &*fracture : nullptr,
                                .shadow = shadow ? &*shadow : nullptr,
-                               .walls = walls.empty() ? nullptr : &walls,
-                               .forces_before_break = &unbroken_forces};
+                               .walls = walls.empty() ? nullptr : &walls};
   RunRecords resumed;
   if (checkpoint) {
     const RunSums sums = restore_distributed(*checkpoint, p.deck, p.lattice, piece);
     external_work = sums.external_work;
     fracture_dissipation = sums.fracture_dissipation;
+    softening_dissipation = sums.softening_dissipation;
     initial_total = sums.initial_total;
     resumed = restore_run_records(*checkpoint, stops.size());
     if (resumed.step != sim.step_count())
@@ -529,10 +544,13 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   // triangles it decides (lowest corner owned), the contacts of the springs it decides (node i
   // owned). Their sums, reduced over the ranks, are one process's sums bit for bit.
   std::vector<int> decided_local_triangles;
+  std::vector<std::uint8_t> decides_triangle(mine.triangles.size(), 0);  // per local triangle
   for (std::size_t t = 0; t < mine.triangles.size(); ++t)
     if (std::binary_search(mine.decided_triangles.begin(), mine.decided_triangles.end(),
-                           mine.triangles[t]))
+                           mine.triangles[t])) {
       decided_local_triangles.push_back(static_cast<int>(t));
+      decides_triangle[t] = 1;
+    }
   std::vector<std::uint8_t> decided_springs(springs.size());
   for (std::size_t l = 0; l < springs.size(); ++l)
     decided_springs[l] = part[sp.i[springs[l]]] == rank ? 1 : 0;
@@ -578,7 +596,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     energy.kinetic_rotational = le.kinetic_rotational;
     energy.elastic = le.elastic;
     energy.damping_dissipation = le.damping;
-    energy.fracture_dissipation = fracture_dissipation;  // rank 0's, as the next two
+    energy.fracture_dissipation = fracture_dissipation;  // rank 0's, as the next three
+    energy.softening_dissipation = softening_dissipation;
     energy.external_work = external_work;
     if (!walls.empty()) set_wall_terms(energy, walls);  // every rank's are one process's
     energy.initial_total = initial_total;
@@ -659,7 +678,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     r.frames = static_cast<long>(frame_steps.size());
     r.seconds = seconds_since(t_start);
     nlohmann::json j = run_summary(p, r, sim, shadow ? &*shadow : nullptr, walls, ranks);
-    if (!rank_stats.empty()) j["distributed"] = distributed_json(rank_stats, ranks);
+    if (!rank_stats.empty()) j["distributed"] = distributed_json(rank_stats, ranks, shadow_steps);
     write_file_atomically((dir / "summary.json").string(), j.dump(2) + "\n");
   };
   // breaks.csv up to date with the shadow's log (rank 0).
@@ -675,22 +694,30 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     breaks_written = log.size();
     breaks_csv->flush();
   };
-  // A step in which `count` springs broke by their strain (on some rank): rank 0 runs the
-  // whole lattice's pass on the gathered positions, as ExplicitDynamics::step runs it, and
-  // adds the released triangles' energy to the fracture term in their order. Returns the
-  // first break_in rule a new log entry falls in (-1: none).
-  auto break_step = [&](int count) {
+  // A step in which `count` springs broke by their strain and `damaged` softening triangles
+  // grew in damage (on some rank): rank 0 runs the whole lattice's pass on the gathered
+  // positions, as ExplicitDynamics::step runs it, and adds to the fracture term the released
+  // triangles' energy and to the softening term the damaged ones', each in their order, as
+  // the step adds them. Returns the first break_in rule a new log entry falls in (-1: none).
+  auto break_step = [&](int count, int damaged) {
     const auto& nodes = p.lattice.nodes;
     const std::size_t first = shadow->log().size();
     shadow->break_pass(p.lattice, nodes.u.data(), nodes.v.data(), nodes.phi.data(), sim.time(),
                        sim.step_count());
-    LSMA_REQUIRE(shadow->last_broken() == count,
-                 "distributed run: the ranks broke " + std::to_string(count) +
-                     " springs, the whole lattice " + std::to_string(shadow->last_broken()));
+    LSMA_REQUIRE(shadow->last_broken() == count &&
+                     static_cast<int>(shadow->last_damaged().size()) == damaged,
+                 "distributed run: the ranks broke " + std::to_string(count) + " springs and " +
+                     "damaged " + std::to_string(damaged) + " triangles, the whole lattice " +
+                     std::to_string(shadow->last_broken()) + " and " +
+                     std::to_string(shadow->last_damaged().size()));
+    auto energy_of = [&](int e) {
+      return ledger_triangle_energy(p.lattice, sim.triangle_energy(), e, nodes.u.data(),
+                                    nodes.v.data(), nodes.phi.data());
+    };
     for (const auto& [e, weight] : shadow->last_released())
-      fracture_dissipation +=
-          weight * ledger_triangle_energy(p.lattice, sim.triangle_energy(), e, nodes.u.data(),
-                                          nodes.v.data(), nodes.phi.data());
+      fracture_dissipation += weight * energy_of(e);
+    for (const DamageStep& d : shadow->last_damaged())
+      softening_dissipation += (d.after - d.before) * energy_of(d.triangle);
     const auto& log = shadow->log();
     for (std::size_t s = 0; s < stops.size(); ++s) {
       if (stops[s].criterion != StopCriterion::break_in) continue;
@@ -799,9 +826,13 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
              .breaks_crc = breaks_csv ? static_cast<long>(breaks_csv->crc()) : 0L};
       return 0;
     });
-    const std::string bytes = distributed_checkpoint(
-        piece, p.deck, p.lattice, {external_work, fracture_dissipation, initial_total},
-        root ? &r.ledger_check : nullptr, root ? &now : nullptr);
+    const std::string bytes =
+        distributed_checkpoint(piece, p.deck, p.lattice,
+                               {.external_work = external_work,
+                                .fracture_dissipation = fracture_dissipation,
+                                .softening_dissipation = softening_dissipation,
+                                .initial_total = initial_total},
+                               root ? &r.ledger_check : nullptr, root ? &now : nullptr);
     on_root([&] {
       write_file_atomically((dir / checkpoint_file_name).string(), bytes);
       summary();  // still "running": it names the checkpoint's step
@@ -831,26 +862,23 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   for (bool last = k >= total; !last;) {
     sim.step();
     ++k;
-    // Breaks: each rank counts those it decides (the springs whose node i it owns), and in a
-    // step where the ranks' sum is > 0 rank 0 steps the shadow on the gathered positions.
+    // Breaks and damage: each rank counts those it decides (the springs whose node i it
+    // owns, the softening triangles whose lowest corner it owns), and in a step where the
+    // ranks' sum is > 0 rank 0 steps the shadow on the gathered positions.
     int break_rule = -1;
     if (fractures) {
-      int decided = 0, count = 0;
+      std::array<int, 2> decided = {0, 0}, count = {0, 0};  // springs broken, triangles damaged
       for (const auto& log = fracture->log(); seen < log.size(); ++seen)
         if (log[seen].mode != BreakMode::released && part[sp.i[springs[log[seen].spring]]] == rank)
-          ++decided;
-      MPI_Allreduce(&decided, &count, 1, MPI_INT, MPI_SUM, comm);
-      if (count > 0) {
-        broken += count;
-        // For the checkpoint (parallel/distributed_checkpoint.hpp): the forces before this
-        // break, the piece's forces if it broke nothing.
-        // (Kept whenever there are files: an interrupt writes a checkpoint too.)
-        if (files && fracture->last_broken() > 0)
-          unbroken_forces.reset();
-        else if (files)
-          unbroken_forces = {sim.internal_force(0), sim.internal_force(1), sim.internal_force(2)};
+          ++decided[0];
+      for (const DamageStep& d : fracture->last_damaged())
+        decided[1] += decides_triangle[d.triangle];
+      MPI_Allreduce(decided.data(), count.data(), 2, MPI_INT, MPI_SUM, comm);
+      if (count[0] + count[1] > 0) {
+        broken += count[0];
+        ++shadow_steps;
         gather_state(3, all_owned);
-        break_rule = on_root([&] { return break_step(count); });
+        break_rule = on_root([&] { return break_step(count[0], count[1]); });
       }
     }
     // The rules every rank decides alike, and rank 0's break_in rules: the first that holds.

@@ -199,7 +199,6 @@ if(LSMA_MPI)
   set(step_load_deck ${PROJECT_SOURCE_DIR}/examples/step_load/step_load.toml)
   set(step_load_sets "analysis.end_time=1.5e-4;output.vtu_interval=100")
   set(step_load_refusals
-      "fracture={}|material.1.tensile_strength=3e6|material.1.fracture_energy=100.0|material.1.rate_law=\"fib_mc2010\"|softening with a rate law (rate_law) does not run distributed"
       "analysis={type = \"relaxation\"}|a relaxation analysis does not run distributed")
   if(NOT LSMA_PETSC)  # without PETSc a static deck is refused too
     list(APPEND step_load_refusals
@@ -242,14 +241,23 @@ if(LSMA_MPI)
                         SETS "fracture.measure=\"principal\"" "output.vtu_interval=0")
   # Softening (the fracture-energy law): the compact tension deck of the mesh study, whose
   # concrete triangles grow in damage in most steps once the crack starts, to 1 ms (its first
-  # 11 700 steps: 56 springs released); rank 0's shadow is stepped in each of those steps. On 2
-  # ranks also the refusal of softening beside brittle springs.
+  # 11 700 steps: 56 springs released); rank 0's shadow is stepped in each of those steps. On 3
+  # ranks also with fib Model Code 2010's rate law (the ghosts' velocities at the start of the
+  # step go along in the exchange, the shadow's pass reads the gathered ones), and on 2 with
+  # brittle steel (critical strain 2e-5: 47 steel springs break while the concrete softens;
+  # every rank restarts Beeman's history where any spring broke).
   set(ct_fe_deck ${PROJECT_SOURCE_DIR}/examples/compact_tension/ct_fracture_energy.toml)
+  set(ct_fe_sets "analysis.end_time=1.0e-3")
   lsma_distributed_test(ct_softening_np2 2 ${ct_fe_deck} MIN_BREAKS 50
-      SETS "analysis.end_time=1.0e-3" "output.vtu_interval=4000"
-      REFUSE "material.2.critical_strain=1e-3|softening materials (tensile_strength and fracture_energy) beside brittle ones (critical_strain) in one deck does not run distributed")
+                        SETS ${ct_fe_sets} "output.vtu_interval=4000")
   lsma_distributed_test(ct_softening_np3 3 ${ct_fe_deck} MIN_BREAKS 50
-                        SETS "analysis.end_time=1.0e-3" "output.vtu_interval=0")
+                        SETS ${ct_fe_sets} "output.vtu_interval=0")
+  lsma_distributed_test(ct_softening_rate_np3 3 ${ct_fe_deck} MIN_BREAKS 50
+                        SETS ${ct_fe_sets} "output.vtu_interval=0"
+                             "material.1.rate_law=\"fib_mc2010\"")
+  lsma_distributed_test(ct_softening_brittle_steel_np2 2 ${ct_fe_deck} MIN_BREAKS 100
+                        SETS ${ct_fe_sets} "output.vtu_interval=0"
+                             "material.2.critical_strain=2e-5")
   # Restart across rank counts (parallel/distributed_resume.cmake): a checkpoint written on 2
   # ranks (the bytes of one process's) resumed on 1 and on 3 to the uninterrupted one-process
   # run's files. The step-load deck loaded along its top edge by a traction (loaded DOFs on

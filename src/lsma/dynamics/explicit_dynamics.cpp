@@ -30,7 +30,8 @@ ExplicitDynamics::ExplicitDynamics(Lattice& lat, std::vector<TimedLoad> loads,
       after_positions_(options.after_positions),
       finish_positions_(options.finish_positions),
       overlap_nodes_(options.overlap_nodes),
-      work_terms_(options.work_terms) {
+      work_terms_(options.work_terms),
+      any_spring_broke_(options.any_spring_broke) {
   LSMA_REQUIRE(!(fracture_ && force_model_ == SpringForceModel::element_corotated),
                "dynamics: fracture works with the linear or node-frame spring forces, not element "
                "co-rotation");
@@ -389,6 +390,11 @@ void ExplicitDynamics::reactions(std::array<std::vector<double>, 3>& out) const 
     out[driven_[r].dof][driven_[r].node] = reaction_[r];
 }
 
+double* ExplicitDynamics::exchanged_velocity(int dof) {
+  LSMA_REQUIRE(!lean_, "exchanged_velocity: the lean form forms its velocities on demand");
+  return vel_[dof].data();
+}
+
 const std::vector<double>& ExplicitDynamics::velocity(int dof) const {
   form_velocities();
   return vel_[dof];
@@ -397,7 +403,7 @@ const std::vector<double>& ExplicitDynamics::velocity(int dof) const {
 // After a break: the forces after it take over. Where a spring broke and they jumped,
 // Beeman's history restarts as at t = 0 (a_prev = a): extrapolating a(t) and a(t - dt) across the
 // jump would put an O(dt) error into the energy with every break. Supports' reactions follow.
-void ExplicitDynamics::restart_after_break() {
+void ExplicitDynamics::restart_after_break(bool jump) {
   const int n = lat_.n_nodes();
   for (std::size_t r = 0; r < driven_.size(); ++r) {
     const Driven& d = driven_[r];
@@ -405,8 +411,8 @@ void ExplicitDynamics::restart_after_break() {
   }
   // Softening alone changes the forces continuously (the damage grows by small steps): the
   // history stays valid, and restarting it at every step of a softening zone would make the
-  // velocity update first order (an energy error that grows with every step).
-  const bool jump = fracture_->last_broken() > 0;
+  // velocity update first order (an energy error that grows with every step). `jump`: a
+  // spring broke by its strain somewhere.
   for (int k = 0; k < nd_ && jump; ++k) {
     const double* f_old = fint_[k].data();
     const double* f_new = fint_other_[k].data();
@@ -469,6 +475,8 @@ void ExplicitDynamics::step() {
   const bool broke =
       fracture_ && fracture_->break_pass(lat_, x_[0], x_[1], x_[2], t_new, steps_ + 1,
                                          vel_[0].data(), vel_[1].data()) > 0;
+  bool spring_broke = fracture_ && fracture_->last_broken() > 0;
+  if (fracture_ && any_spring_broke_) spring_broke = any_spring_broke_(spring_broke);
   // A step whose only change is damage growing below 1 (no spring broken, no triangle
   // released, no contact acting) changes the node-frame forces only at the nodes of the
   // damaged triangles: each node's force reads only its own springs' blocks and frame weights
@@ -478,7 +486,7 @@ void ExplicitDynamics::step() {
   std::vector<int> damaged_nodes;
   const bool local_change =
       broke && fracture_->releases_triangles() && force_model_ == SpringForceModel::node_frame &&
-      lat_.has_rotation() && fracture_->last_broken() == 0 && fracture_->last_released().empty() &&
+      lat_.has_rotation() && !spring_broke && fracture_->last_released().empty() &&
       fracture_->contact().active() == 0 &&
       std::all_of(fracture_->last_damaged().begin(), fracture_->last_damaged().end(),
                   [](const DamageStep& d) { return d.after < 1.0; });
@@ -586,7 +594,7 @@ void ExplicitDynamics::step() {
     for (std::size_t r = 0; r < driven_.size(); ++r)
       reaction_[r] += before[r] - fint_[driven_[r].dof][driven_[r].node];
   } else if (broke) {
-    restart_after_break();
+    restart_after_break(spring_broke);
   }
   // Loads: trapezoid (f_old + f_new)/2 . (x_new - x_old).
   for (std::size_t r = 0; r < loaded_.size(); ++r) {

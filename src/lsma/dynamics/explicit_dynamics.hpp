@@ -80,6 +80,11 @@ struct DynamicsOptions {
   /// (the driven DOFs in driven_dofs() order, then the loaded DOFs in loaded_dofs() order), so
   /// that a distributed run can add the terms of all ranks in one process's order. Not owned.
   std::vector<double>* work_terms = nullptr;
+  /// With fracture, called in every step after the break pass with whether this lattice broke
+  /// a spring by its strain, and returning whether any piece of the body did: a distributed
+  /// run's collective (one process restarts Beeman's history at every changed force once a
+  /// spring broke anywhere, also where softening alone changed it). Empty: this lattice's own.
+  std::function<bool(bool)> any_spring_broke;
 };
 
 /// Energies at one time [J]. balance = kinetic + elastic + damping + fracture - external -
@@ -150,6 +155,10 @@ class ExplicitDynamics {
   /// Velocities of one DOF at the current time. In the lean form they are formed on demand:
   /// fetch them again after each step() (the reference stays valid, its contents go stale).
   const std::vector<double>& velocity(int dof) const;
+  /// The full form's velocity array of one DOF, writable between steps and inside them: a
+  /// distributed run's halo exchange writes its ghosts' entries there (after the positions,
+  /// before the break pass reads them for a rate law). InternalError in the lean form.
+  double* exchanged_velocity(int dof);
   const std::vector<double>& internal_force(int dof) const { return fint_[dof]; }
   /// What the mass damping has dissipated so far at each node, all its DOFs [J]; null without
   /// damping. The ledger's damping term is their exact sum (dynamics/ledger_sums.hpp).
@@ -198,7 +207,7 @@ class ExplicitDynamics {
   double elastic_energy() const;
   // The ledger's energies of the whole lattice now (dynamics/ledger_sums.hpp).
   LedgerEnergies ledger_energies_now(bool kinetic = true) const;
-  void restart_after_break();
+  void restart_after_break(bool jump);
   double reaction(const Driven& d, double acceleration) const;
   template <int ND>
   void move();
@@ -230,6 +239,7 @@ class ExplicitDynamics {
   std::function<void()> after_positions_, finish_positions_;
   const std::vector<int>* overlap_nodes_ = nullptr;
   std::vector<double>* work_terms_ = nullptr;
+  std::function<bool(bool)> any_spring_broke_;
   std::array<double*, 3> x_{};
   std::array<const double*, 3> m_{};
   std::vector<double> inv_mass_, inv_inertia_;  // 1/m and 1/J, set up once

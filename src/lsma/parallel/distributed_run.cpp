@@ -26,6 +26,7 @@
 #include "lsma/parallel/local_lattice.hpp"
 #include "lsma/parallel/mpi_session.hpp"
 #include "lsma/parallel/partition.hpp"
+#include "lsma/parallel/partition_report.hpp"
 #include "lsma/run/checkpoint.hpp"
 #include "lsma/run/interrupt.hpp"
 #include "lsma/run/run_guard.hpp"
@@ -51,24 +52,6 @@ std::string not_yet(const std::string& what) {
 void refuse_unsupported(const Problem& p) {
   const Deck& d = p.deck;
   if (d.fracture) {
-    // Softening runs with rank 0's shadow stepped in every step in which damage grew
-    // (docs/parallel.md, "Fracture as it runs"). Not yet: a rate law, which reads the ghosts'
-    // velocities at the start of the step; and softening beside brittle springs, where one
-    // process restarts Beeman's history at every changed force once any spring broke anywhere
-    // (a decision each rank would take on its own breaks alone).
-    bool softens = false, brittle = false;
-    for (const Material& m : p.fe.region_material) {
-      const SofteningLaw law = softening_law(m, d.plane);
-      softens = softens || law.softens();
-      brittle = brittle || m.critical_strain > 0;
-      if (law.softens() && law.rate_law != RateLaw::none)
-        throw InputError(d.fracture->pos, "material '" + m.name + "': " +
-                                              not_yet("softening with a rate law (rate_law)"));
-    }
-    if (softens && brittle)
-      throw InputError(d.fracture->pos,
-                       not_yet("softening materials (tensile_strength and fracture_energy) beside "
-                               "brittle ones (critical_strain) in one deck"));
     if (d.fracture->measure == StrainMeasure::principal && d.model == ElementModel::cst)
       throw InputError(d.fracture->pos, "key 'fracture.measure': " +
                                             not_yet("the principal measure of element \"cst\""));
@@ -97,8 +80,8 @@ constexpr int stat_count = 8;  // owned, ghosts, neighbours, springs, sent, rece
 
 // summary.json "distributed": the partition and, per rank, what it held and what its halo
 // exchange sent each step.
-nlohmann::json distributed_json(const std::vector<double>& stats, int ranks, long shadow_steps) {
-  constexpr int values_per_point = 3;  // u, v, phi: the exchange sends all three arrays
+nlohmann::json distributed_json(const std::vector<double>& stats, int ranks, int values_per_point,
+                                long shadow_steps) {
   nlohmann::json j = {{"ranks", ranks},
                       {"partition", "METIS_PartGraphKway (parallel/partition.hpp)"},
                       {"halo_values_per_point", values_per_point},
@@ -204,8 +187,12 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   const int n_local = lat.n_nodes();
 
   HaloExchange halo(comm, halo_pattern(mine, true));
-  const std::array<double*, 3> positions = {lat.nodes.u.data(), lat.nodes.v.data(),
-                                            lat.nodes.phi.data()};
+  // The arrays of the step's exchange: u, v, phi, and with a softening rate law the
+  // velocities at the start of the step (the strain rate of a triangle reads its corners').
+  const int exchanged_arrays = halo_values_per_point(p);
+  const bool rate_law = exchanged_arrays == 5;
+  std::array<double*, 5> positions = {lat.nodes.u.data(), lat.nodes.v.data(), lat.nodes.phi.data(),
+                                      nullptr, nullptr};
   std::vector<double> terms;  // this rank's external-work terms since the last row
   options.dt = dt;            // the whole lattice's: a local lattice's own bound is its ghosts'
   options.dt_safety = 0;
@@ -215,7 +202,9 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   std::vector<int> boundary_local;
   for (int a : mine.boundary) boundary_local.push_back(mine.local_index(a));
   double halo_wait = 0;  // seconds in finish(): the messages not yet there when the forces are
-  options.after_positions = [&] { halo.start(positions); };
+  options.after_positions = [&] {
+    halo.start(std::span<double* const>(positions.data(), exchanged_arrays));
+  };
   options.finish_positions = [&] {
     const auto t0 = std::chrono::steady_clock::now();
     halo.finish();
@@ -283,7 +272,22 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     });
     options.walls = &walls;
   }
+  // Softening beside brittle springs: whether a spring broke anywhere, in every step (the
+  // restart of Beeman's history, DynamicsOptions::any_spring_broke).
+  bool softens = false, brittle = false;
+  for (const Material& m : p.fe.region_material) {
+    softens = softens || (fractures && softening_law(m, p.deck.plane).softens());
+    brittle = brittle || (fractures && m.critical_strain > 0);
+  }
+  if (softens && brittle)
+    options.any_spring_broke = [comm](bool here) {
+      int mine_broke = here ? 1 : 0, any = 0;
+      MPI_Allreduce(&mine_broke, &any, 1, MPI_INT, MPI_MAX, comm);
+      return any > 0;
+    };
   ExplicitDynamics sim(lat, loads, motions, options);
+  if (rate_law)
+    for (int c = 0; c < 2; ++c) positions[3 + c] = sim.exchanged_velocity(c);
 
   // The external work's terms: this rank's, by their place in the one-process order (driven
   // DOFs, then loaded DOFs); rank 0 learns every rank's places once.
@@ -678,7 +682,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     r.frames = static_cast<long>(frame_steps.size());
     r.seconds = seconds_since(t_start);
     nlohmann::json j = run_summary(p, r, sim, shadow ? &*shadow : nullptr, walls, ranks);
-    if (!rank_stats.empty()) j["distributed"] = distributed_json(rank_stats, ranks, shadow_steps);
+    if (!rank_stats.empty())
+      j["distributed"] = distributed_json(rank_stats, ranks, exchanged_arrays, shadow_steps);
     write_file_atomically((dir / "summary.json").string(), j.dump(2) + "\n");
   };
   // breaks.csv up to date with the shadow's log (rank 0).
@@ -694,6 +699,37 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     breaks_written = log.size();
     breaks_csv->flush();
   };
+  // With a rate law the shadow's pass reads the velocities at the start of the step, as one
+  // process's does: each rank keeps its owned points' before the step, and in a step with
+  // damage rank 0 gathers them (start_velocity, per point of the whole lattice).
+  std::vector<double> start_send;  // owned vu, then owned vv
+  std::array<std::vector<double>, 2> start_velocity;
+  std::vector<int> start_counts(ranks), start_displs(ranks, 0);
+  std::vector<double> start_received;
+  if (rate_law && root) {
+    for (auto& a : start_velocity) a.assign(n, 0.0);
+    for (int q = 0; q < ranks; ++q) {
+      start_counts[q] = 2 * static_cast<int>(all_owned.global_of[q].size());
+      if (q > 0) start_displs[q] = start_displs[q - 1] + start_counts[q - 1];
+    }
+    start_received.resize(2 * static_cast<std::size_t>(n));
+  }
+  auto keep_start_velocities = [&] {
+    start_send.clear();
+    for (int c = 0; c < 2; ++c)
+      for (int l : owned_local) start_send.push_back(sim.velocity(c)[l]);
+  };
+  auto gather_start_velocities = [&] {
+    MPI_Gatherv(start_send.data(), static_cast<int>(start_send.size()), MPI_DOUBLE,
+                start_received.data(), start_counts.data(), start_displs.data(), MPI_DOUBLE, 0,
+                comm);
+    if (!root) return;
+    for (int q = 0; q < ranks; ++q) {
+      const double* in = start_received.data() + start_displs[q];
+      for (int c = 0; c < 2; ++c)
+        for (int a : all_owned.global_of[q]) start_velocity[c][a] = *in++;
+    }
+  };
   // A step in which `count` springs broke by their strain and `damaged` softening triangles
   // grew in damage (on some rank): rank 0 runs the whole lattice's pass on the gathered
   // positions, as ExplicitDynamics::step runs it, and adds to the fracture term the released
@@ -703,7 +739,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     const auto& nodes = p.lattice.nodes;
     const std::size_t first = shadow->log().size();
     shadow->break_pass(p.lattice, nodes.u.data(), nodes.v.data(), nodes.phi.data(), sim.time(),
-                       sim.step_count());
+                       sim.step_count(), rate_law ? start_velocity[0].data() : nullptr,
+                       rate_law ? start_velocity[1].data() : nullptr);
     LSMA_REQUIRE(shadow->last_broken() == count &&
                      static_cast<int>(shadow->last_damaged().size()) == damaged,
                  "distributed run: the ranks broke " + std::to_string(count) + " springs and " +
@@ -860,6 +897,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   const long first = k;
   std::size_t seen = 0;  // entries of the local fracture's log counted
   for (bool last = k >= total; !last;) {
+    if (rate_law) keep_start_velocities();
     sim.step();
     ++k;
     // Breaks and damage: each rank counts those it decides (the springs whose node i it
@@ -878,6 +916,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
         broken += count[0];
         ++shadow_steps;
         gather_state(3, all_owned);
+        if (rate_law) gather_start_velocities();
         break_rule = on_root([&] { return break_step(count[0], count[1]); });
       }
     }

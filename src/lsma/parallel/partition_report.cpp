@@ -21,6 +21,15 @@ nlohmann::json spread(const std::vector<long>& per_rank) {
 
 }  // namespace
 
+int halo_values_per_point(const Problem& p) {
+  if (p.deck.fracture)
+    for (const Material& m : p.fe.region_material) {
+      const SofteningLaw law = softening_law(m, p.deck.plane);
+      if (law.softens() && law.rate_law != RateLaw::none) return 5;
+    }
+  return 3;
+}
+
 nlohmann::json partition_report(const Problem& p, int ranks) {
   const int n = p.lattice.n_nodes();
   if (ranks < 1 || ranks > n)
@@ -30,7 +39,7 @@ nlohmann::json partition_report(const Problem& p, int ranks) {
   // As the distributed run cuts it (parallel/distributed_run.cpp).
   const std::vector<int> part = partition_points(point_graph(n, sp.i, sp.j), ranks);
   const PartitionStats st = partition_stats(point_graph(n, sp.i, sp.j, p.mesh.tri), part, ranks);
-  constexpr long bytes_per_value = 3 * sizeof(double);  // u, v, phi
+  const long bytes_per_value = halo_values_per_point(p) * static_cast<long>(sizeof(double));
   const long sent = std::accumulate(st.sent.begin(), st.sent.end(), 0L);
   return {{"deck", p.deck.path},
           {"ranks", ranks},

@@ -14,8 +14,13 @@ namespace lsma {
 /// The partition of p's lattice into `ranks` parts and its per-rank counts: {"ranks", "points",
 /// "springs", "owned", "ghosts", "boundary", "neighbour_ranks", "sent_values" (each
 /// {"min", "mean", "max"} over the ranks), "halo_bytes_per_step" (all ranks' messages of one
-/// exchange: 3 doubles per value), "max_rank_bytes_per_step"}. Throws InputError when ranks
-/// is below 1 or above the lattice's points.
+/// exchange: halo_values_per_point doubles per value), "max_rank_bytes_per_step"}. Throws
+/// InputError when ranks is below 1 or above the lattice's points.
 nlohmann::json partition_report(const Problem& p, int ranks);
+
+/// The doubles per point that the halo exchange of a distributed run of p sends each step:
+/// u, v, phi, and with a softening material with a rate law the velocities u', v' too (the
+/// strain rate of a triangle reads its corners', docs/parallel.md).
+int halo_values_per_point(const Problem& p);
 
 }  // namespace lsma

@@ -119,6 +119,92 @@ TEST(SofteningTriangles, UniaxialPullToFullDamageDissipatesGfOverTheBandWidthPer
   for (int s = 0; s < lat.n_springs(); ++s) EXPECT_EQ(lat.springs.state[s], SpringState::broken);
 }
 
+// A distributed run's shadow takes the damage steps and states that the ranks' updates found
+// (Fracture::apply_damage) instead of running the update: the lattice it leaves (blocks,
+// states, frame weights), its log, contacts, weights and softening states must be those of the
+// pass that found them, at every step of a pull in which damage grows unevenly and triangles
+// are released; a step that does not start from the triangle's damage is refused.
+TEST(SofteningTriangles, DamageStepsAppliedAsGivenLeaveWhatThePassThatFoundThemLeft) {
+  const double h = 0.01;
+  test::PlateSpec spec;
+  spec.thickness = thickness;
+  spec.material = test::concrete();
+  spec.material.E = E;
+  spec.material.nu = nu;
+  spec.lx = 6 * h;
+  spec.ly = 3 * h;
+  spec.nx = 6;
+  spec.ny = 3;
+  Problem p = test::plate(spec);
+  add_element_blocks(p.mesh, p.fe, p.lattice);
+  Lattice found = p.lattice, given = p.lattice;
+  Fracture pass(found, p.mesh, softening_options()), shadow(given, p.mesh, softening_options());
+  const int n = found.n_nodes();
+  std::vector<double> u(n), v(n), phi(n, 0.0);
+  const double e0 = f_t / E;
+  int released = 0, damaged_steps = 0;
+  for (int k = 1; k <= 400; ++k) {
+    // A stretch that grows faster near x = 3h (the band), with a shear that varies along y.
+    for (int a = 0; a < n; ++a) {
+      const double x = found.nodes.x0[a], y = found.nodes.y0[a];
+      const double g = 1.0 + 2.0 * std::exp(-std::pow((x - 3 * h) / h, 2));
+      u[a] = 0.25 * k * e0 * g * x;
+      v[a] = -nu * 0.02 * k * e0 * y + 0.3 * e0 * x * std::sin(0.01 * k + y / h);
+      phi[a] = 1e-5 * std::sin(0.1 * k + x / h);
+    }
+    pass.break_pass(found, u.data(), v.data(), phi.data(), 1e-6 * k, k);
+    std::vector<TriangleSofteningState> states;
+    for (const DamageStep& d : pass.last_damaged())
+      states.push_back(pass.softening()->state(d.triangle));
+    if (pass.last_damaged().empty()) continue;
+    ++damaged_steps;
+    shadow.apply_damage(given, pass.last_damaged(), states, u.data(), v.data(), phi.data(),
+                        1e-6 * k, k);
+    ASSERT_EQ(shadow.last_damaged().size(), pass.last_damaged().size());
+  }
+  for (std::uint8_t r : pass.released_triangles()) released += r;
+  EXPECT_GT(damaged_steps, 50);
+  EXPECT_GT(released, 3);
+  EXPECT_EQ(found.springs.block, given.springs.block);
+  EXPECT_EQ(found.springs.state, given.springs.state);
+  EXPECT_EQ(found.springs.frame_weight, given.springs.frame_weight);
+  EXPECT_EQ(pass.triangle_weights(), shadow.triangle_weights());
+  EXPECT_EQ(pass.released_triangles(), shadow.released_triangles());
+  ASSERT_EQ(pass.log().size(), shadow.log().size());
+  EXPECT_GT(pass.log().size(), 3u);
+  for (std::size_t k = 0; k < pass.log().size(); ++k) {
+    const BreakEvent &a = pass.log()[k], &b = shadow.log()[k];
+    EXPECT_EQ(a.spring, b.spring);
+    EXPECT_EQ(a.step, b.step);
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.y, b.y);
+    EXPECT_EQ(a.strain, b.strain);
+    EXPECT_EQ(a.mode, b.mode);
+  }
+  EXPECT_EQ(pass.contact().size(), shadow.contact().size());
+  for (int e = 0; e < p.mesh.n_tris(); ++e) {
+    const TriangleSofteningState a = pass.softening()->state(e), b = shadow.softening()->state(e);
+    if (a.omega == 0)
+      continue;  // below the onset the pass raises histories the shadow is not given
+    EXPECT_EQ(a.kappa, b.kappa);
+    EXPECT_EQ(a.omega, b.omega);
+    EXPECT_EQ(a.width, b.width);
+    EXPECT_EQ(a.eps_f, b.eps_f);
+    EXPECT_EQ(a.onset, b.onset);
+  }
+  // A step from another damage than the triangle's is a bug of the caller.
+  int live = -1;
+  for (int e = 0; e < p.mesh.n_tris() && live < 0; ++e)
+    if (!shadow.released_triangles()[e]) live = e;
+  ASSERT_GE(live, 0);
+  const double omega = shadow.softening()->damage(live);
+  TriangleSofteningState st = shadow.softening()->state(live);
+  st.omega = std::min(1.0, omega + 0.1);
+  EXPECT_THROW(shadow.apply_damage(given, {{live, omega + 0.05, st.omega}}, {st}, u.data(),
+                                   v.data(), phi.data(), 1.0, 999),
+               InternalError);
+}
+
 // In a localised crack band the strain along the crack is that of the unloading material
 // beside it, a few eps_0, while the strain across it grows to eps_f: the band deforms in
 // uniaxial strain, not in the uniaxial stress the law is calibrated in. Its triangles store

@@ -151,6 +151,28 @@ void Fracture::reweigh_frames(Lattice& lat) const {
   for (const auto& r : last_released_) reweigh(r.first);
 }
 
+void Fracture::apply_damage(Lattice& lat, const std::vector<DamageStep>& steps,
+                            const std::vector<TriangleSofteningState>& states, const double* u,
+                            const double* v, const double* phi, double time, long step) {
+  LSMA_REQUIRE(softening_ && states.size() == steps.size(),
+               "apply_damage: a state per damage step, on a fracture that softens");
+  last_released_.clear();
+  last_broken_ = 0;
+  last_damaged_ = steps;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const DamageStep& d = steps[k];
+    LSMA_REQUIRE(!released_[d.triangle] && d.before == softening_->damage(d.triangle) &&
+                     states[k].omega == d.after,
+                 "apply_damage: a damage step that does not start from the triangle's damage");
+    softening_->set_state(d.triangle, states[k]);
+    if (d.after >= 1.0)
+      release_triangle(lat, d.triangle, u, v, phi, time, step, true);
+    else
+      damage_triangle(lat, d.triangle, d.before, d.after);
+  }
+  reweigh_frames(lat);
+}
+
 int Fracture::break_pass(Lattice& lat, const double* u, const double* v, const double* phi,
                          double time, long step, const double* vu, const double* vv) {
   const std::size_t first = log_.size();

@@ -66,6 +66,15 @@ class Fracture {
   /// law (fracture/dynamic_increase.hpp); null: their static strength.
   int break_pass(Lattice& lat, const double* u, const double* v, const double* phi, double time,
                  long step, const double* vu = nullptr, const double* vv = nullptr);
+  /// The softening part of a break_pass in which no spring broke, with the damage steps and
+  /// the triangles' softening states given instead of found by the update (a distributed
+  /// run's shadow takes them from the ranks that decide the triangles). `steps` in increasing
+  /// triangle id, states[k] the state triangle steps[k].triangle reached; (u, v, phi) are read
+  /// only at the corners of the triangles released (omega = 1: the log and the contact of the
+  /// springs they release). last_damaged() then holds `steps`, as break_pass leaves it.
+  void apply_damage(Lattice& lat, const std::vector<DamageStep>& steps,
+                    const std::vector<TriangleSofteningState>& states, const double* u,
+                    const double* v, const double* phi, double time, long step);
   /// The sequentially linear analysis's events (statics/sequentially_linear.hpp), one at a
   /// time and at its own threshold instead of the pass over all springs:
   /// spring s breaks (strain passed threshold at the event) and its triangles are released

@@ -323,6 +323,16 @@ void TriangleSoftening::raise(int e, double eq, const double* u, const double* v
   }
 }
 
+void TriangleSoftening::set_state(int e, const TriangleSofteningState& s) {
+  LSMA_REQUIRE(law_of_[e] >= 0 && s.omega >= omega_[e],
+               "softening: a state set on a triangle that does not soften, or with less damage");
+  kappa_[e] = s.kappa;
+  omega_[e] = s.omega;
+  width_[e] = s.width;
+  eps_f_[e] = s.eps_f;
+  onset_[e] = s.onset;
+}
+
 void TriangleSoftening::save_state(StateWriter& out) const {
   out.put("softening.kappa", kappa_);
   out.put("softening.omega", omega_);

@@ -79,6 +79,12 @@ struct DamageStep {
   double before, after;
 };
 
+/// What the softening holds of one triangle: history, damage, band width, failure strain and
+/// onset strain (0 before the onset).
+struct TriangleSofteningState {
+  double kappa = 0, omega = 0, width = 0, eps_f = 0, onset = 0;
+};
+
 class TriangleSoftening {
  public:
   /// law_by_region: one per mesh region (index = region id); tri_region: per triangle of eb.
@@ -99,6 +105,13 @@ class TriangleSoftening {
               const double* vv = nullptr);
 
   double damage(int e) const { return omega_[e]; }
+  TriangleSofteningState state(int e) const {
+    return {kappa_[e], omega_[e], width_[e], eps_f_[e], onset_[e]};
+  }
+  /// Sets triangle e's state to one that another TriangleSoftening of the same triangle reached
+  /// (a distributed run's shadow takes the damage steps of the ranks that decide them). Damage
+  /// only grows: InternalError if s.omega is below the triangle's damage.
+  void set_state(int e, const TriangleSofteningState& s);
   double history(int e) const { return kappa_[e]; }
   /// w_e [m]: the triangle's extent along the principal direction at the onset (0 before).
   double band_width(int e) const { return width_[e]; }

@@ -81,7 +81,7 @@ constexpr int stat_count = 8;  // owned, ghosts, neighbours, springs, sent, rece
 // summary.json "distributed": the partition and, per rank, what it held and what its halo
 // exchange sent each step.
 nlohmann::json distributed_json(const std::vector<double>& stats, int ranks, int values_per_point,
-                                long shadow_steps) {
+                                long shadow_steps, long damage_steps) {
   nlohmann::json j = {{"ranks", ranks},
                       {"partition", "METIS_PartGraphKway (parallel/partition.hpp)"},
                       {"halo_values_per_point", values_per_point},
@@ -103,9 +103,12 @@ nlohmann::json distributed_json(const std::vector<double>& stats, int ranks, int
          {"step_loop_seconds", s[7]}});
   }
   j["halo_bytes_per_step"] = bytes;  // all ranks' messages of one exchange
-  // The steps of this run (a continuation: since it resumed) in which something broke or grew
-  // in damage: rank 0 gathered every point and stepped the whole lattice's fracture then.
+  // The steps of this run (a continuation: since it resumed) in which something broke (or,
+  // with a rate law, grew in damage): rank 0 gathered every point and stepped the whole
+  // lattice's fracture; and those in which triangles grew in damage alone: the ranks sent
+  // rank 0 their damage steps.
   j["shadow_steps"] = shadow_steps;
+  j["damage_steps"] = damage_steps;
   return j;
 }
 
@@ -218,9 +221,9 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   // at the owned points, in the same order; a softening triangle with an owned corner has all
   // its corners there and grows in damage as the whole lattice's: the owned points' forces
   // keep the one-process bits. Rank 0 keeps the whole lattice's Fracture too (the shadow),
-  // stepped only in the steps where something broke or grew in damage, on the gathered
-  // positions: the break log, the triangles' weights, the contacts and the fracture and
-  // softening dissipation of one process, for the outputs.
+  // stepped only in the steps where something broke, on the gathered positions, or grew in
+  // damage, from the ranks' damage steps: the break log, the triangles' weights, the contacts
+  // and the fracture and softening dissipation of one process, for the outputs.
   std::optional<Fracture> fracture, shadow;
   if (fractures) {
     fracture.emplace(lat, local_mesh(p.mesh, mine), local_spring_values(critical, springs),
@@ -439,7 +442,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   std::optional<StreamedFile> csv, breaks_csv;
   std::size_t breaks_written = 0;                              // shadow log entries in breaks.csv
   double fracture_dissipation = 0, softening_dissipation = 0;  // rank 0's, from the shadow
-  long shadow_steps = 0;
+  long shadow_steps = 0, damage_steps = 0;
   long broken = 0;  // springs broken by their strain, on every rank alike
   std::optional<RunGuard> guard;
   // The frames' pieces: this rank's triangles (all local ones, for the points' damage; the
@@ -683,7 +686,8 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
     r.seconds = seconds_since(t_start);
     nlohmann::json j = run_summary(p, r, sim, shadow ? &*shadow : nullptr, walls, ranks);
     if (!rank_stats.empty())
-      j["distributed"] = distributed_json(rank_stats, ranks, exchanged_arrays, shadow_steps);
+      j["distributed"] =
+          distributed_json(rank_stats, ranks, exchanged_arrays, shadow_steps, damage_steps);
     write_file_atomically((dir / "summary.json").string(), j.dump(2) + "\n");
   };
   // breaks.csv up to date with the shadow's log (rank 0).
@@ -730,6 +734,18 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
         for (int a : all_owned.global_of[q]) start_velocity[c][a] = *in++;
     }
   };
+  // The first break_in rule that a log entry of the shadow from `first` on falls in (-1: none).
+  auto break_in_rule = [&](std::size_t first) {
+    const auto& log = shadow->log();
+    for (std::size_t s = 0; s < stops.size(); ++s) {
+      if (stops[s].criterion != StopCriterion::break_in) continue;
+      const auto& b = p.stop_boxes[s];
+      for (std::size_t k = first; k < log.size(); ++k)
+        if (log[k].x >= b[0] && log[k].x <= b[2] && log[k].y >= b[1] && log[k].y <= b[3])
+          return static_cast<int>(s);
+    }
+    return -1;
+  };
   // A step in which `count` springs broke by their strain and `damaged` softening triangles
   // grew in damage (on some rank): rank 0 runs the whole lattice's pass on the gathered
   // positions, as ExplicitDynamics::step runs it, and adds to the fracture term the released
@@ -755,15 +771,74 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       fracture_dissipation += weight * energy_of(e);
     for (const DamageStep& d : shadow->last_damaged())
       softening_dissipation += (d.after - d.before) * energy_of(d.triangle);
-    const auto& log = shadow->log();
-    for (std::size_t s = 0; s < stops.size(); ++s) {
-      if (stops[s].criterion != StopCriterion::break_in) continue;
-      const auto& b = p.stop_boxes[s];
-      for (std::size_t k = first; k < log.size(); ++k)
-        if (log[k].x >= b[0] && log[k].x <= b[2] && log[k].y >= b[1] && log[k].y <= b[3])
-          return static_cast<int>(s);
+    return break_in_rule(first);
+  };
+  // A step in which triangles grew in damage and no spring broke (without a rate law): each
+  // rank sends rank 0 what its decided triangles became (a record each), and the shadow takes
+  // those steps, merged in increasing triangle id as one process's update lists them, instead
+  // of running the update on the whole lattice; the positions it reads are those of the
+  // released triangles' corners, which come along. The softening term adds the deciders' terms
+  // in that order. Nothing of the size of the lattice is gathered.
+  constexpr int record_size = 18;  // id, before, after, the state (5), term, 3 corners' u v phi
+  std::vector<double> damage_send, damage_received;
+  std::vector<int> damage_counts(ranks), damage_displs(ranks, 0);
+  auto gather_damage = [&] {
+    damage_send.clear();
+    const auto& nodes = lat.nodes;
+    for (const DamageStep& d : fracture->last_damaged()) {
+      if (!decides_triangle[d.triangle]) continue;
+      const TriangleSofteningState st = fracture->softening()->state(d.triangle);
+      const double term = (d.after - d.before) *
+                          ledger_triangle_energy(lat, sim.triangle_energy(), d.triangle,
+                                                 nodes.u.data(), nodes.v.data(), nodes.phi.data());
+      damage_send.insert(damage_send.end(),
+                         {static_cast<double>(mine.triangles[d.triangle]), d.before, d.after,
+                          st.kappa, st.omega, st.width, st.eps_f, st.onset, term});
+      for (int a : lat.elements.tri[d.triangle])
+        damage_send.insert(damage_send.end(), {nodes.u[a], nodes.v[a], nodes.phi[a]});
     }
-    return -1;
+    const int my_count = static_cast<int>(damage_send.size());
+    MPI_Gather(&my_count, 1, MPI_INT, damage_counts.data(), 1, MPI_INT, 0, comm);
+    if (root) {
+      for (int q = 1; q < ranks; ++q)
+        damage_displs[q] = damage_displs[q - 1] + damage_counts[q - 1];
+      damage_received.resize(
+          static_cast<std::size_t>(damage_displs[ranks - 1] + damage_counts[ranks - 1]));
+    }
+    MPI_Gatherv(damage_send.data(), my_count, MPI_DOUBLE, damage_received.data(),
+                damage_counts.data(), damage_displs.data(), MPI_DOUBLE, 0, comm);
+  };
+  auto damage_step = [&](int damaged) {
+    const int records = static_cast<int>(damage_received.size()) / record_size;
+    LSMA_REQUIRE(records == damaged, "distributed run: " + std::to_string(damaged) +
+                                         " triangles damaged, " + std::to_string(records) +
+                                         " records received");
+    std::vector<int> order(records);
+    for (int r = 0; r < records; ++r) order[r] = r;
+    auto id = [&](int r) { return damage_received[static_cast<std::size_t>(record_size) * r]; };
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return id(a) < id(b); });
+    std::vector<DamageStep> steps;
+    std::vector<TriangleSofteningState> states;
+    std::vector<double> terms;
+    auto& nodes = p.lattice.nodes;
+    for (int r : order) {
+      const double* x = damage_received.data() + static_cast<std::size_t>(record_size) * r;
+      const int e = static_cast<int>(x[0]);
+      steps.push_back({e, x[1], x[2]});
+      states.push_back({x[3], x[4], x[5], x[6], x[7]});
+      terms.push_back(x[8]);
+      const auto& corners = p.lattice.elements.tri[e];
+      for (int c = 0; c < 3; ++c) {
+        nodes.u[corners[c]] = x[9 + 3 * c];
+        nodes.v[corners[c]] = x[10 + 3 * c];
+        nodes.phi[corners[c]] = x[11 + 3 * c];
+      }
+    }
+    const std::size_t first = shadow->log().size();
+    shadow->apply_damage(p.lattice, steps, states, nodes.u.data(), nodes.v.data(), nodes.phi.data(),
+                         sim.time(), sim.step_count());
+    for (double t : terms) softening_dissipation += t;
+    return break_in_rule(first);
   };
   // A row of timeseries.csv (rank 0): the ledger's checks, the guard, the probe rules. Returns
   // the first probe rule that holds (-1: none).
@@ -912,7 +987,11 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       for (const DamageStep& d : fracture->last_damaged())
         decided[1] += decides_triangle[d.triangle];
       MPI_Allreduce(decided.data(), count.data(), 2, MPI_INT, MPI_SUM, comm);
-      if (count[0] + count[1] > 0) {
+      if (count[0] == 0 && count[1] > 0 && !rate_law) {
+        ++damage_steps;
+        gather_damage();
+        break_rule = on_root([&] { return damage_step(count[1]); });
+      } else if (count[0] + count[1] > 0) {
         broken += count[0];
         ++shadow_steps;
         gather_state(3, all_owned);

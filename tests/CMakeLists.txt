@@ -230,8 +230,7 @@ if(LSMA_MPI)
   # also with cst (no phi: the linear springs' ledger, with the contact's terms) and Weibull
   # strengths (drawn per spring of the whole lattice), and on 2 with the principal measure.
   set(ct_deck ${PROJECT_SOURCE_DIR}/examples/compact_tension/ct.toml)
-  lsma_distributed_test(ct_np2 2 ${ct_deck} MIN_BREAKS 50 REFUSE
-      "fracture.measure=\"principal\"|model.element=\"cst\"|key 'fracture.measure': the principal measure of element \"cst\" does not run distributed")
+  lsma_distributed_test(ct_np2 2 ${ct_deck} MIN_BREAKS 50)
   lsma_distributed_test(ct_np3 3 ${ct_deck} MIN_BREAKS 50)
   lsma_distributed_test(ct_damped_np2 2 ${ct_deck} MIN_BREAKS 50
                         SETS "analysis.mass_damping=300.0" "output.vtu_interval=0")
@@ -239,6 +238,11 @@ if(LSMA_MPI)
                         SETS "model.element=\"cst\"" "fracture.weibull_modulus=5")
   lsma_distributed_test(ct_principal_np2 2 ${ct_deck} MIN_BREAKS 50
                         SETS "fracture.measure=\"principal\"" "output.vtu_interval=0")
+  # cst's principal measure reads a spring's two triangles (their rotations): a spring between
+  # two ghosts has its second triangle beyond them, so this deck's ranks hold two rings of
+  # ghosts (parallel/partition_report.hpp, halo_graph). 190 springs broken, 16 released.
+  lsma_distributed_test(ct_cst_principal_np3 3 ${ct_deck} MIN_BREAKS 100
+                        SETS "model.element=\"cst\"" "fracture.measure=\"principal\"")
   # Softening (the fracture-energy law): the compact tension deck of the mesh study, whose
   # concrete triangles grow in damage in most steps once the crack starts, to 1 ms (its first
   # 11 700 steps: 56 springs released); rank 0's shadow is stepped in each of those steps. On 3

@@ -165,6 +165,46 @@ TEST(Partition, GhostsAreExactlyThePointsTheRankReads) {
     }
 }
 
+// cst's principal measure under mpirun (parallel/partition_report.hpp, halo_graph): with the
+// points within two edges as a rank's needs, both triangles of every spring it holds (those
+// with an owned end and those between two ghosts along a local triangle) have all their
+// corners local. two_rings against a breadth-first search to depth 2.
+TEST(Partition, TwoRingsHoldBothTrianglesOfEveryLocalSpring) {
+  for (const MeshSprings& m : test::test_meshes())
+    for (int ranks : rank_counts) {
+      SCOPED_TRACE(m.name + ", " + std::to_string(ranks) + " ranks");
+      const PointGraph one = needs_graph(m), two = two_rings(one);
+      for (int a = 0; a < m.n; ++a) {
+        std::set<int> near;
+        for (int k = one.offset[a]; k < one.offset[a + 1]; ++k) {
+          near.insert(one.neighbour[k]);
+          const int b = one.neighbour[k];
+          for (int l = one.offset[b]; l < one.offset[b + 1]; ++l) near.insert(one.neighbour[l]);
+        }
+        near.erase(a);
+        ASSERT_EQ(std::vector<int>(two.neighbour.begin() + two.offset[a],
+                                   two.neighbour.begin() + two.offset[a + 1]),
+                  std::vector<int>(near.begin(), near.end()));
+      }
+      const std::vector<int> part = partition_points(springs_graph(m), ranks);
+      for (int r = 0; r < ranks; ++r) {
+        const RankPart p = rank_part(two, m.i, m.j, m.tri, part, ranks, r);
+        std::vector<int> held = p.springs;
+        held.insert(held.end(), p.ghost_edge_springs.begin(), p.ghost_edge_springs.end());
+        for (int s : held)
+          for (const auto& t : m.tri) {
+            const bool has_edge = std::count(t.begin(), t.end(), m.i[s]) == 1 &&
+                                  std::count(t.begin(), t.end(), m.j[s]) == 1;
+            if (!has_edge) continue;
+            for (int c : t) EXPECT_GE(p.local_index(c), 0) << "spring " << s;
+          }
+        if (ranks > 1) {
+          EXPECT_FALSE(p.ghost_edge_springs.empty());
+        }
+      }
+    }
+}
+
 TEST(Partition, SendListsAreTheOtherRanksReceiveLists) {
   for (const MeshSprings& m : test::test_meshes())
     for (int ranks : rank_counts) {

@@ -11,8 +11,9 @@ Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, const FractureOption
     : Fracture(lat, mesh, spring_critical_strains(lat, options.strength), options) {}
 
 Fracture::Fracture(const Lattice& lat, const TriMesh& mesh, std::vector<double> critical_strain,
-                   const FractureOptions& options)
-    : pass_(lat, mesh, std::move(critical_strain), options.measure),
+                   const FractureOptions& options, const TriMesh* principal_mesh)
+    : pass_(lat, principal_mesh ? *principal_mesh : mesh, std::move(critical_strain),
+            options.measure),
       contact_on_(options.contact),
       release_(options.release_triangles),
       elements_(lat.elements) {

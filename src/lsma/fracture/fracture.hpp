@@ -54,8 +54,11 @@ class Fracture {
   /// The same with the springs' critical strains given (one per spring of lat) instead of
   /// drawn from options.strength: a rank's piece of a distributed run takes the whole
   /// lattice's, cut to its springs (a Weibull strength is drawn per global spring id).
+  /// principal_mesh: where the principal measure of a lattice without phi finds each spring's
+  /// triangles for its rotation (BreakPass), if not in `mesh`: a rank's piece holds springs
+  /// between two ghosts whose second triangle has no owned corner.
   Fracture(const Lattice& lat, const TriMesh& mesh, std::vector<double> critical_strain,
-           const FractureOptions& options);
+           const FractureOptions& options, const TriMesh* principal_mesh = nullptr);
 
   /// Breaks what passes its threshold (see BreakPass), releases the triangles on both sides
   /// of each broken spring, and hands the broken springs to the contact; then raises the

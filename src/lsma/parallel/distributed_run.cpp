@@ -43,21 +43,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string not_yet(const std::string& what) {
-  return what + " does not run distributed yet (issue 17, work in progress): run the deck in one " +
-         "process (without mpirun, or mpirun -np 1)";
-}
-
-// What the distributed step does not do yet, refused before any work (alike on every rank).
-void refuse_unsupported(const Problem& p) {
-  const Deck& d = p.deck;
-  if (d.fracture) {
-    if (d.fracture->measure == StrainMeasure::principal && d.model == ElementModel::cst)
-      throw InputError(d.fracture->pos, "key 'fracture.measure': " +
-                                            not_yet("the principal measure of element \"cst\""));
-  }
-}
-
 // The positions, in `order`, of the (local node, dof) pairs `local` (local numbering, mapped to
 // global by `global_id`).
 std::vector<int> positions_in(const std::vector<std::pair<int, int>>& order,
@@ -125,7 +110,6 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   const AnalysisSpec& an = p.deck.analysis;
   const OutputSpec& out = p.deck.output;
   const std::vector<StopSpec>& stops = p.deck.stops;
-  refuse_unsupported(p);
   // A continuation (docs/parallel.md, "Checkpoints across rank counts"): rank 0 checks the
   // folder and reads its checkpoint before any work, then the other ranks read it too.
   const bool resume = !output.dir.empty() && output.mode == OutputMode::resume;
@@ -181,8 +165,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   }
   const auto& sp = p.lattice.springs;
   const std::vector<int> part = partition_points(point_graph(n, sp.i, sp.j), ranks);
-  const RankPart mine =
-      rank_part(point_graph(n, sp.i, sp.j, p.mesh.tri), sp.i, sp.j, p.mesh.tri, part, ranks, rank);
+  const RankPart mine = rank_part(halo_graph(p), sp.i, sp.j, p.mesh.tri, part, ranks, rank);
   const std::vector<int> springs = local_springs(mine, fractures);
   Lattice lat = local_lattice(p.lattice, mine, springs);
   std::vector<TimedLoad> loads = local_loads(p.timed_loads, mine);
@@ -226,8 +209,12 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
   // and the fracture and softening dissipation of one process, for the outputs.
   std::optional<Fracture> fracture, shadow;
   if (fractures) {
+    // cst's principal measure: each local spring's triangles, both of them (two rings of
+    // ghosts hold the corners of the second triangle of a spring between two ghosts).
+    std::optional<TriMesh> principal;
+    if (principal_measure_of_cst(p)) principal = local_mesh(p.mesh, mine, true);
     fracture.emplace(lat, local_mesh(p.mesh, mine), local_spring_values(critical, springs),
-                     fracture_opts);
+                     fracture_opts, principal ? &*principal : nullptr);
     options.fracture = &*fracture;
     options.forces = SpringForceModel::node_frame;  // as in one process (run/dynamic_run.cpp)
     options.frame = NodeFrame::chords;

@@ -103,7 +103,7 @@ Lattice local_lattice(const Lattice& global, const RankPart& part,
   return lat;
 }
 
-TriMesh local_mesh(const TriMesh& global, const RankPart& part) {
+TriMesh local_mesh(const TriMesh& global, const RankPart& part, bool all_local_corners) {
   TriMesh mesh;
   mesh.source = global.source;
   mesh.region_names = global.region_names;
@@ -111,15 +111,19 @@ TriMesh local_mesh(const TriMesh& global, const RankPart& part) {
     mesh.x.push_back(global.x[a]);
     mesh.y.push_back(global.y[a]);
   }
-  for (int e : part.triangles) {
+  auto add = [&](int e) {
     std::array<int, 3> t{};
-    for (int k = 0; k < 3; ++k) {
-      t[k] = part.local_index(global.tri[e][k]);
-      LSMA_REQUIRE(t[k] >= 0, "local_mesh: a corner of a local triangle is not local");
-    }
+    for (int k = 0; k < 3; ++k) t[k] = part.local_index(global.tri[e][k]);
+    if (all_local_corners && std::min({t[0], t[1], t[2]}) < 0) return;
+    LSMA_REQUIRE(std::min({t[0], t[1], t[2]}) >= 0,
+                 "local_mesh: a corner of a local triangle is not local");
     mesh.tri.push_back(t);
     mesh.tri_region.push_back(global.tri_region[e]);
-  }
+  };
+  if (all_local_corners)
+    for (int e = 0; e < global.n_tris(); ++e) add(e);
+  else
+    for (int e : part.triangles) add(e);
   return mesh;
 }
 

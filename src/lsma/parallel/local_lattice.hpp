@@ -39,8 +39,10 @@ inline Lattice local_lattice(const Lattice& global, const RankPart& part) {
 /// Every corner of such a triangle neighbours the owned corner, so it is local. Both triangles
 /// of a spring with an owned end are among them: the break pass over the local lattice
 /// (fracture/break_pass.hpp) sees what the whole pass sees at each of its springs. No node
-/// groups (the sets are resolved on the whole problem).
-TriMesh local_mesh(const TriMesh& global, const RankPart& part);
+/// groups (the sets are resolved on the whole problem). all_local_corners: every triangle of
+/// the whole mesh whose corners are all local instead, in increasing global id (with two
+/// rings of ghosts, both triangles of every local spring, cst's principal measure).
+TriMesh local_mesh(const TriMesh& global, const RankPart& part, bool all_local_corners = false);
 
 /// A per-spring array of the whole lattice (critical strains, ...) at the local springs.
 std::vector<double> local_spring_values(const std::vector<double>& global,

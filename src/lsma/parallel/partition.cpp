@@ -65,6 +65,29 @@ std::vector<int> partition_points(const PointGraph& springs, int parts) {
   return part;
 }
 
+PointGraph two_rings(const PointGraph& g) {
+  const int n = g.n_points();
+  PointGraph out;
+  out.offset.assign(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<int> mark(static_cast<std::size_t>(n), -1), near;
+  for (int a = 0; a < n; ++a) {
+    near.clear();
+    mark[a] = a;
+    for (int k = g.offset[a]; k < g.offset[a + 1]; ++k) {
+      const int b = g.neighbour[k];
+      if (mark[b] != a) mark[b] = a, near.push_back(b);
+      for (int l = g.offset[b]; l < g.offset[b + 1]; ++l) {
+        const int c = g.neighbour[l];
+        if (mark[c] != a) mark[c] = a, near.push_back(c);
+      }
+    }
+    std::sort(near.begin(), near.end());
+    out.neighbour.insert(out.neighbour.end(), near.begin(), near.end());
+    out.offset[a + 1] = static_cast<int>(out.neighbour.size());
+  }
+  return out;
+}
+
 int RankPart::local_index(int point) const {
   const auto it = std::lower_bound(local.begin(), local.end(), point);
   return it != local.end() && *it == point ? static_cast<int>(it - local.begin()) : -1;

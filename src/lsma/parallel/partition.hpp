@@ -41,6 +41,10 @@ struct PointGraph {
 PointGraph point_graph(int n, std::span<const int> spring_i, std::span<const int> spring_j,
                        std::span<const std::array<int, 3>> triangles = {});
 
+/// The graph joining each point to the points within two edges of it in g (its neighbours and
+/// theirs), in increasing id.
+PointGraph two_rings(const PointGraph& g);
+
 /// The part of each point, in [0, parts): the springs' graph cut by METIS_PartGraphKway,
 /// the vertex weights being the degree + 1, with a fixed seed, so the same graph always gives
 /// the same parts. parts = 1: all zero, without METIS. Throws InternalError if parts < 1 or

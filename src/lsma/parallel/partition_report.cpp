@@ -30,6 +30,17 @@ int halo_values_per_point(const Problem& p) {
   return 3;
 }
 
+bool principal_measure_of_cst(const Problem& p) {
+  return p.deck.fracture && p.deck.fracture->measure == StrainMeasure::principal &&
+         !p.lattice.has_rotation();
+}
+
+PointGraph halo_graph(const Problem& p) {
+  const auto& sp = p.lattice.springs;
+  PointGraph g = point_graph(p.lattice.n_nodes(), sp.i, sp.j, p.mesh.tri);
+  return principal_measure_of_cst(p) ? two_rings(g) : g;
+}
+
 nlohmann::json partition_report(const Problem& p, int ranks) {
   const int n = p.lattice.n_nodes();
   if (ranks < 1 || ranks > n)
@@ -38,7 +49,7 @@ nlohmann::json partition_report(const Problem& p, int ranks) {
   const auto& sp = p.lattice.springs;
   // As the distributed run cuts it (parallel/distributed_run.cpp).
   const std::vector<int> part = partition_points(point_graph(n, sp.i, sp.j), ranks);
-  const PartitionStats st = partition_stats(point_graph(n, sp.i, sp.j, p.mesh.tri), part, ranks);
+  const PartitionStats st = partition_stats(halo_graph(p), part, ranks);
   const long bytes_per_value = halo_values_per_point(p) * static_cast<long>(sizeof(double));
   const long sent = std::accumulate(st.sent.begin(), st.sent.end(), 0L);
   return {{"deck", p.deck.path},

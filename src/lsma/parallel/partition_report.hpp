@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lsma/parallel/partition.hpp"
 #include "lsma/run/problem.hpp"
 
 namespace lsma {
@@ -22,5 +23,15 @@ nlohmann::json partition_report(const Problem& p, int ranks);
 /// u, v, phi, and with a softening material with a rate law the velocities u', v' too (the
 /// strain rate of a triangle reads its corners', docs/parallel.md).
 int halo_values_per_point(const Problem& p);
+
+/// The points each point's rank needs as ghosts in a distributed run of p (rank_part's
+/// `needs`): those joined to it by a spring or a triangle, and for the principal measure of
+/// element cst those within two such edges (a spring between two ghosts then has both its
+/// triangles, whose rotations its strain reads; docs/parallel.md).
+PointGraph halo_graph(const Problem& p);
+
+/// The principal measure of element cst: the one fracture measure that reads a spring's two
+/// triangles.
+bool principal_measure_of_cst(const Problem& p);
 
 }  // namespace lsma

@@ -262,6 +262,11 @@ if(LSMA_MPI)
   lsma_distributed_test(ct_softening_brittle_steel_np2 2 ${ct_fe_deck} MIN_BREAKS 100
                         SETS ${ct_fe_sets} "output.vtu_interval=0"
                              "material.2.critical_strain=2e-5")
+  # cst with the principal measure: the log's strain of a released spring reads both its
+  # triangles, so damage steps take the whole shadow path (gathered positions) there.
+  lsma_distributed_test(ct_softening_cst_principal_np3 3 ${ct_fe_deck} MIN_BREAKS 50
+                        SETS ${ct_fe_sets} "output.vtu_interval=0" "model.element=\"cst\""
+                             "fracture.measure=\"principal\"")
   # Restart across rank counts (parallel/distributed_resume.cmake): a checkpoint written on 2
   # ranks (the bytes of one process's) resumed on 1 and on 3 to the uninterrupted one-process
   # run's files. The step-load deck loaded along its top edge by a traction (loaded DOFs on

@@ -760,13 +760,17 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       softening_dissipation += (d.after - d.before) * energy_of(d.triangle);
     return break_in_rule(first);
   };
-  // A step in which triangles grew in damage and no spring broke (without a rate law): each
+  // A step in which triangles grew in damage and no spring broke (see records_suffice): each
   // rank sends rank 0 what its decided triangles became (a record each), and the shadow takes
   // those steps, merged in increasing triangle id as one process's update lists them, instead
   // of running the update on the whole lattice; the positions it reads are those of the
   // released triangles' corners, which come along. The softening term adds the deciders' terms
   // in that order. Nothing of the size of the lattice is gathered.
   constexpr int record_size = 18;  // id, before, after, the state (5), term, 3 corners' u v phi
+  // Not with a rate law (the shadow's update reads every triangle's rate), nor with cst's
+  // principal measure (the log's strain of a released spring reads both its triangles, whose
+  // far corners the records do not carry).
+  const bool records_suffice = !rate_law && !principal_measure_of_cst(p);
   std::vector<double> damage_send, damage_received;
   std::vector<int> damage_counts(ranks), damage_displs(ranks, 0);
   auto gather_damage = [&] {
@@ -974,7 +978,7 @@ DynamicRunResult run_dynamic_distributed(Problem& p, const RunOutput& output,
       for (const DamageStep& d : fracture->last_damaged())
         decided[1] += decides_triangle[d.triangle];
       MPI_Allreduce(decided.data(), count.data(), 2, MPI_INT, MPI_SUM, comm);
-      if (count[0] == 0 && count[1] > 0 && !rate_law) {
+      if (count[0] == 0 && count[1] > 0 && records_suffice) {
         ++damage_steps;
         gather_damage();
         break_rule = on_root([&] { return damage_step(count[1]); });

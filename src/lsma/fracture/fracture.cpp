@@ -166,6 +166,15 @@ void Fracture::apply_damage(Lattice& lat, const std::vector<DamageStep>& steps,
                      states[k].omega == d.after,
                  "apply_damage: a damage step that does not start from the triangle's damage");
     softening_->set_state(d.triangle, states[k]);
+  }
+  take_damage_steps(lat, u, v, phi, time, step);
+}
+
+// The softening triangles of last_damaged_ damaged, or released at omega = 1, in its order;
+// then the frames of their springs reweighed.
+void Fracture::take_damage_steps(Lattice& lat, const double* u, const double* v, const double* phi,
+                                 double time, long step) {
+  for (const DamageStep& d : last_damaged_) {
     if (d.after >= 1.0)
       release_triangle(lat, d.triangle, u, v, phi, time, step, true);
     else
@@ -193,13 +202,7 @@ int Fracture::break_pass(Lattice& lat, const double* u, const double* v, const d
   }
   if (softening_) {
     softening_->update(u, v, released_, last_damaged_, vu, vv);
-    for (const DamageStep& d : last_damaged_) {
-      if (d.after >= 1.0)
-        release_triangle(lat, d.triangle, u, v, phi, time, step, true);
-      else
-        damage_triangle(lat, d.triangle, d.before, d.after);
-    }
-    reweigh_frames(lat);
+    take_damage_steps(lat, u, v, phi, time, step);
   }
   return n + static_cast<int>(last_damaged_.size());
 }

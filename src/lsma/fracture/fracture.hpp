@@ -123,6 +123,8 @@ class Fracture {
   void release_triangle(Lattice& lat, int e, const double* u, const double* v, const double* phi,
                         double time, long step, bool by_softening);
   void damage_triangle(Lattice& lat, int e, double before, double after);
+  void take_damage_steps(Lattice& lat, const double* u, const double* v, const double* phi,
+                         double time, long step);
   void reweigh_frames(Lattice& lat) const;
   BreakPass pass_;
   BrokenSpringContact contact_;
